@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(hbvp VERSION 0.1.0 LANGUAGES CXX)
+
+option(HBVP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HBVP_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+option(HBVP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(HBVP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder holding the third-party maps (shared/maps) used by tests and benchmarks")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Project-wide settings live on interface targets, never in global flags.
+add_library(hbvp_build_settings INTERFACE)
+add_library(hbvp::build_settings ALIAS hbvp_build_settings)
+target_compile_features(hbvp_build_settings INTERFACE cxx_std_20)
+target_compile_options(hbvp_build_settings INTERFACE -Wall -Wextra -Wpedantic)
+if(HBVP_SANITIZE)
+  target_compile_options(hbvp_build_settings INTERFACE -fsanitize=address,undefined
+                                                       -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(hbvp_build_settings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(HBVP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HBVP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

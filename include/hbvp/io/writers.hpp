@@ -1,0 +1,43 @@
+#pragma once
+// Result writers. Each writes to a temporary file beside the target and renames it into
+// place, so a failure never leaves a half-written file. Errors throw hbvp::Error.
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "hbvp/field.hpp"
+#include "hbvp/geometry.hpp"
+#include "hbvp/grid.hpp"
+#include "hbvp/occupancy_map.hpp"
+#include "hbvp/problem.hpp"
+
+namespace hbvp::io {
+
+/// float64 .npy, shape (height, width), C order, row 0 = the map file's first row.
+void writeNpy(const std::filesystem::path& file, const Grid<double>& values);
+/// Reads a float64 2-D .npy written by writeNpy (used by tests and tools).
+Grid<double> readNpy(const std::filesystem::path& file);
+
+struct RenderPath {
+  std::vector<GridPoint> points;  // cells
+  std::uint32_t rgb = 0xffffff;   // colour, 0xRRGGBB
+};
+
+struct RenderOptions {
+  int scale = 0;            // pixels per cell; 0 = choose so the image is about 1024 px wide
+  bool arrows = false;      // draw descent arrows on a coarse lattice
+  int arrow_spacing = 16;   // cells between arrows
+};
+
+/// PNG of the potential: a colour map of ln q (q = 1 - p, i.e. log scale), obstacles dark,
+/// unknown grey, goals marked, paths drawn as polylines.
+void writeFieldPng(const std::filesystem::path& file, const Problem& problem, const Field& field,
+                   std::span<const RenderPath> paths, const RenderOptions& options = {});
+
+/// Paths as CSV: path,index,x,y[,wx,wy] (cells, and metres where geometry is known).
+void writePathsCsv(const std::filesystem::path& file,
+                   std::span<const std::vector<GridPoint>> paths,
+                   const std::optional<MapGeometry>& geometry, int map_height);
+
+}  // namespace hbvp::io

@@ -1,0 +1,89 @@
+#pragma once
+// Solving the BVP: options in, field and report out (Ceres-style Options / Summary).
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hbvp/field.hpp"
+#include "hbvp/problem.hpp"
+
+namespace hbvp {
+
+enum class Method {
+  Hbvp,        // default: robust hierarchical (multigrid) solver
+  Sor,         // BVP-SOR, eq. (3) with the paper's omega
+  Gs,          // BVP-GS, lexicographic Gauss-Seidel, eq. (2)
+  GsRedBlack,  // red-black Gauss-Seidel (SIMD-friendly ordering)
+  LogGs,       // log-space red-black Gauss-Seidel (Wray et al., IROS 2016): the robust baseline
+};
+std::string_view toString(Method m);
+/// Parses "hbvp", "sor", "gs", "gs-rb", "loggs"; throws InputError otherwise.
+Method parseMethod(std::string_view name);
+
+enum class StopCriterion {
+  UpdateMaxNorm,     // the paper's: max |p_new - p_old| over one iteration/cycle <= tolerance
+  RelativeResidual,  // max over free cells |sum w_nb q_nb - q_c| / q_c <= tolerance
+};
+std::string_view toString(StopCriterion c);
+
+enum class StopReason { Converged, IterationLimit, TimeLimit, Diverging };
+std::string_view toString(StopReason r);
+
+/// Options of the multigrid (HBVP) solver, Algorithms 1-2.
+struct MultigridOptions {
+  int pre_smooth = 3;    // alpha_1: relaxations before restriction
+  int post_smooth = 4;   // alpha_2: relaxations after correction
+  int max_cycles = 50;   // upper bound on eta, the V-cycles per level (stop earlier on tolerance)
+  int coarsest_cells = 64;  // stop coarsening when a level has at most this many cells per side
+  /// true: follow Algorithms 1-2 line by line (point-injected coarse masks, fixed eta), for
+  /// reproducing the paper; false: the robust default (see docs/solvers.md).
+  bool paper_mode = false;
+  void validate() const;  // throws InputError naming field, value and rule
+};
+
+struct SolverOptions {
+  Method method = Method::Hbvp;
+  StopCriterion criterion = StopCriterion::RelativeResidual;
+  double tolerance = 1e-6;       // meaning depends on `criterion`; must be > 0
+  int max_iterations = 1000000;  // sweeps (GS, SOR) or V-cycles (HBVP)
+  double time_limit_s = 0.0;     // 0: no limit. Checked between sweeps/cycles.
+  MultigridOptions multigrid;
+  void validate() const;  // throws InputError naming field, value and rule
+};
+
+struct LevelReport {
+  int width = 0;          // cells
+  int height = 0;         // cells
+  int iterations = 0;     // sweeps or cycles spent on this level
+  double residual = 0.0;  // final residual on this level (criterion's norm)
+  double time_ms = 0.0;
+};
+
+/// Why and how a solve stopped. Data, not a bool.
+struct SolveReport {
+  Method method = Method::Hbvp;
+  StopCriterion criterion = StopCriterion::RelativeResidual;
+  StopReason reason = StopReason::IterationLimit;
+  int levels = 1;                // grids in the hierarchy (1 for GS/SOR)
+  int iterations = 0;            // fine-level sweeps or V-cycles
+  double residual = 0.0;         // final value of the stopping norm
+  double max_relative_residual = 0.0;  // max |sum w q_nb - q_c| / q_c over free reachable cells
+  double time_ms = 0.0;          // the solve alone, no I/O
+  std::vector<LevelReport> per_level;  // coarsest first
+  std::vector<double> history;         // stopping norm after each fine iteration/cycle
+  bool converged() const { return reason == StopReason::Converged; }
+};
+
+struct Solution {
+  Field field;
+  SolveReport report;
+};
+
+/// Solves `problem` with `options`. Throws InputError for invalid options or problem.
+Solution solve(const Problem& problem, const SolverOptions& options = {});
+
+/// Max relative residual of eq. (2) of a field, evaluated in log space, over free cells with
+/// finite ln q: max |sum_nb w_nb q_nb / q_c - 1|. Cells with -inf (cut off) are skipped.
+double maxRelativeResidual(const Problem& problem, const Field& field);
+
+}  // namespace hbvp

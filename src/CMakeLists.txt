@@ -1,0 +1,25 @@
+# hbvp::core: the planner itself. Standard library only.
+file(GLOB HBVP_CORE_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/grid/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/solve/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/multigrid/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/logspace/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/path/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/search/*.cpp)
+add_library(hbvp_core ${HBVP_CORE_SOURCES})
+add_library(hbvp::core ALIAS hbvp_core)
+target_include_directories(hbvp_core PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hbvp_core PUBLIC hbvp::build_settings)
+set_target_properties(hbvp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# hbvp::io: map readers and result writers, a thin layer over Debian's libraries.
+find_package(yaml-cpp REQUIRED)
+find_package(PNG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+file(GLOB HBVP_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+add_library(hbvp_io ${HBVP_IO_SOURCES})
+add_library(hbvp::io ALIAS hbvp_io)
+target_include_directories(hbvp_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hbvp_io PUBLIC hbvp::core nlohmann_json::nlohmann_json
+                              PRIVATE yaml-cpp PNG::PNG)

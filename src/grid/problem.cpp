@@ -1,0 +1,89 @@
+#include "hbvp/problem.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "hbvp/error.hpp"
+
+namespace hbvp {
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+void PerturbationOptions::validate() const {
+  if (!std::isfinite(epsilon) || epsilon < 0.0 || epsilon >= 2.0) {
+    throw InputError("perturbation.epsilon = " + num(epsilon) +
+                     ": must lie in [0, 2) so that every stencil weight stays positive");
+  }
+  if (!std::isfinite(direction.x) || !std::isfinite(direction.y)) {
+    throw InputError("perturbation.direction = (" + num(direction.x) + ", " + num(direction.y) +
+                     "): must be finite");
+  }
+  if (norm(direction) == 0.0) {
+    throw InputError("perturbation.direction = (0, 0): must be a non-zero vector");
+  }
+}
+
+void Problem::validate() const {
+  PerturbationOptions{epsilon, direction}.validate();
+  if (std::abs(norm(direction) - 1.0) > 1e-9) {
+    throw InputError("problem.direction: must be a unit vector, |v| = " + num(norm(direction)));
+  }
+  if (!uniform()) {
+    if (direction_field.width() != width() || direction_field.height() != height()) {
+      throw InputError("problem.direction_field: size must match the map");
+    }
+    for (const Vec2& v : direction_field.values()) {
+      if (!(std::abs(norm(v) - 1.0) <= 1e-9)) {
+        throw InputError("problem.direction_field: every vector must be a unit vector, found |v| = " +
+                         num(norm(v)));
+      }
+    }
+  }
+  bool any_goal = false;
+  for (Node n : nodes.values()) any_goal = any_goal || n == Node::Goal;
+  if (!any_goal) throw InputError("problem: no goal cell");
+}
+
+Problem makeProblem(const OccupancyMap& map, std::span<const Cell> goals,
+                    const ProblemOptions& options) {
+  options.perturbation.validate();
+  Problem pb;
+  pb.epsilon = options.perturbation.epsilon;
+  const Vec2 v = options.perturbation.direction;
+  pb.direction = {v.x / norm(v), v.y / norm(v)};
+  pb.nodes = Grid<Node>(map.width(), map.height(), Node::Free);
+  const bool unknown_blocks = options.unknown == UnknownPolicy::Obstacle;
+  for (std::size_t i = 0; i < map.cells.size(); ++i) {
+    const Occupancy o = map.cells.values()[i];
+    const bool blocked = o == Occupancy::Obstacle || (o == Occupancy::Unknown && unknown_blocks);
+    pb.nodes.values()[i] = blocked ? Node::Obstacle : Node::Free;
+  }
+  const std::span<const Cell> chosen = goals.empty() ? std::span<const Cell>(map.goals) : goals;
+  if (chosen.empty()) {
+    throw InputError("no goal: give one with --goal X,Y or mark goal pixels with --goal-value");
+  }
+  for (Cell g : chosen) {
+    const std::string where = "goal (" + std::to_string(g.x) + "," + std::to_string(g.y) + ")";
+    if (!map.cells.contains(g)) {
+      throw InputError(where + " is outside the " + std::to_string(map.width()) + "x" +
+                       std::to_string(map.height()) + " map");
+    }
+    if (pb.nodes[g] == Node::Obstacle) {
+      throw InputError(where + (map.cells[g] == Occupancy::Unknown
+                                    ? " is on an unknown cell (treated as obstacle; see --unknown)"
+                                    : " is on an obstacle"));
+    }
+    pb.nodes[g] = Node::Goal;
+  }
+  return pb;
+}
+
+}  // namespace hbvp

@@ -1,0 +1,2 @@
+// Placeholder: replaced by the readers.
+#include "hbvp/io/map_reader.hpp"

@@ -1,0 +1,19 @@
+#pragma once
+// Internal entry points of each solver family; solve() in solver.cpp dispatches to them.
+// Each receives validated options and a validated problem.
+#include "hbvp/solver.hpp"
+
+namespace hbvp::detail {
+
+/// Method::Gs (lexicographic) and Method::GsRedBlack; gauss_seidel.cpp.
+Solution solveGaussSeidel(const Problem& problem, const SolverOptions& options);
+/// Method::Sor, eq. (3); sor.cpp.
+Solution solveSor(const Problem& problem, const SolverOptions& options);
+/// Linear (q-space) FMG / V-cycles, Algorithms 1-2, paper mode and Galerkin mode; multigrid/.
+Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options);
+/// Method::LogGs; logspace/.
+Solution solveLogGs(const Problem& problem, const SolverOptions& options);
+/// The robust default Method::Hbvp (paper_mode == false); logspace/.
+Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options);
+
+}  // namespace hbvp::detail

@@ -1,0 +1,129 @@
+#include "hbvp/solver.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "hbvp/error.hpp"
+#include "solve/methods.hpp"
+
+namespace hbvp {
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string_view toString(Method m) {
+  switch (m) {
+    case Method::Hbvp: return "hbvp";
+    case Method::Sor: return "sor";
+    case Method::Gs: return "gs";
+    case Method::GsRedBlack: return "gs-rb";
+    case Method::LogGs: return "loggs";
+  }
+  return "?";
+}
+
+Method parseMethod(std::string_view name) {
+  for (Method m : {Method::Hbvp, Method::Sor, Method::Gs, Method::GsRedBlack, Method::LogGs}) {
+    if (toString(m) == name) return m;
+  }
+  throw InputError("solver.method = '" + std::string(name) +
+                   "': must be one of hbvp, sor, gs, gs-rb, loggs");
+}
+
+std::string_view toString(StopCriterion c) {
+  return c == StopCriterion::UpdateMaxNorm ? "update-max-norm" : "relative-residual";
+}
+
+std::string_view toString(StopReason r) {
+  switch (r) {
+    case StopReason::Converged: return "converged";
+    case StopReason::IterationLimit: return "iteration-limit";
+    case StopReason::TimeLimit: return "time-limit";
+    case StopReason::Diverging: return "diverging";
+  }
+  return "?";
+}
+
+void MultigridOptions::validate() const {
+  if (pre_smooth < 0 || pre_smooth > 100) {
+    throw InputError("multigrid.pre_smooth = " + std::to_string(pre_smooth) +
+                     ": must lie in [0, 100]");
+  }
+  if (post_smooth < 0 || post_smooth > 100) {
+    throw InputError("multigrid.post_smooth = " + std::to_string(post_smooth) +
+                     ": must lie in [0, 100]");
+  }
+  if (pre_smooth + post_smooth == 0) {
+    throw InputError("multigrid: pre_smooth + post_smooth must be at least 1");
+  }
+  if (max_cycles < 1) {
+    throw InputError("multigrid.max_cycles = " + std::to_string(max_cycles) + ": must be >= 1");
+  }
+  if (coarsest_cells < 2) {
+    throw InputError("multigrid.coarsest_cells = " + std::to_string(coarsest_cells) +
+                     ": must be >= 2");
+  }
+}
+
+void SolverOptions::validate() const {
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
+    throw InputError("solver.tolerance = " + num(tolerance) + ": must be a finite number > 0");
+  }
+  if (max_iterations < 1) {
+    throw InputError("solver.max_iterations = " + std::to_string(max_iterations) +
+                     ": must be >= 1");
+  }
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) {
+    throw InputError("solver.time_limit_s = " + num(time_limit_s) +
+                     ": must be a finite number >= 0 (0 = no limit)");
+  }
+  multigrid.validate();
+}
+
+Solution solve(const Problem& problem, const SolverOptions& options) {
+  options.validate();
+  problem.validate();
+  switch (options.method) {
+    case Method::Gs:
+    case Method::GsRedBlack: return detail::solveGaussSeidel(problem, options);
+    case Method::Sor: return detail::solveSor(problem, options);
+    case Method::LogGs: return detail::solveLogGs(problem, options);
+    case Method::Hbvp:
+      return options.multigrid.paper_mode ? detail::solveMultigridLinear(problem, options)
+                                          : detail::solveLogMultigrid(problem, options);
+  }
+  throw InputError("solver.method: unknown value");
+}
+
+double maxRelativeResidual(const Problem& problem, const Field& field) {
+  const Grid<double>& l = field.log_q;
+  const int w = problem.width(), h = problem.height();
+  const double ninf = -std::numeric_limits<double>::infinity();
+  auto at = [&](int x, int y) { return (x < 0 || y < 0 || x >= w || y >= h) ? ninf : l(x, y); };
+  double worst = 0.0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (problem.nodes(x, y) != Node::Free) continue;
+      const double lc = l(x, y);
+      if (!std::isfinite(lc)) continue;
+      const Stencil s = problem.stencil(x, y);
+      // sum_nb w_nb exp(l_nb - l_c), accumulated without overflow: l_nb - l_c is bounded by
+      // the local ratio of neighbours, never by the global range of q.
+      const double sum = s.left * std::exp(at(x - 1, y) - lc) + s.right * std::exp(at(x + 1, y) - lc) +
+                         s.up * std::exp(at(x, y - 1) - lc) + s.down * std::exp(at(x, y + 1) - lc);
+      const double r = std::abs(sum - 1.0);
+      if (!(r <= worst)) worst = r;  // also propagates NaN
+    }
+  }
+  return worst;
+}
+
+}  // namespace hbvp

@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # test oracle only (SparseLU)
+
+# One executable per component test file, so each can be built and run on its own.
+file(GLOB HBVP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${HBVP_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE hbvp::core hbvp::io GTest::gtest_main Eigen3::Eigen)
+  target_compile_definitions(${name} PRIVATE HBVP_SHARED_DIR="${HBVP_SHARED_DIR}"
+                                             HBVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             HBVP_CLI_PATH="$<TARGET_FILE:hbvp>")
+  add_dependencies(${name} hbvp)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 900)
+endforeach()
