@@ -8,9 +8,15 @@ MapCounts countCells(const OccupancyMap& map) {
   MapCounts n;
   for (Occupancy o : map.cells.values()) {
     switch (o) {
-      case Occupancy::Free: ++n.free; break;
-      case Occupancy::Obstacle: ++n.obstacle; break;
-      case Occupancy::Unknown: ++n.unknown; break;
+      case Occupancy::Free:
+        ++n.free;
+        break;
+      case Occupancy::Obstacle:
+        ++n.obstacle;
+        break;
+      case Occupancy::Unknown:
+        ++n.unknown;
+        break;
     }
   }
   // Goals are Free cells; duplicates in the list are counted once.

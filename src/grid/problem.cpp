@@ -42,8 +42,9 @@ void Problem::validate() const {
     }
     for (const Vec2& v : direction_field.values()) {
       if (!(std::abs(norm(v) - 1.0) <= 1e-9)) {
-        throw InputError("problem.direction_field: every vector must be a unit vector, found |v| = " +
-                         num(norm(v)));
+        throw InputError(
+            "problem.direction_field: every vector must be a unit vector, found |v| = " +
+            num(norm(v)));
       }
     }
   }

@@ -1,0 +1,278 @@
+#include "cli_common.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+
+#include "hbvp/error.hpp"
+#include "hbvp/io/map_reader.hpp"
+#include "hbvp/search.hpp"
+
+namespace hbvp::cli {
+namespace {
+
+std::vector<std::string> splitComma(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    parts.push_back(text.substr(start, comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return parts;
+}
+
+double parseNumber(const std::string& s, const std::string& what, const std::string& whole) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size() || !std::isfinite(v)) {
+    throw InputError(what + " '" + whole + "': expected two numbers X,Y");
+  }
+  return v;
+}
+
+}  // namespace
+
+void MapArgs::add(CLI::App& app, bool with_goals) {
+  app.add_option("map", file, "Map file: Moving AI .map, ROS map_server .yaml, or .png/.pgm")
+      ->required();
+  if (with_goals) {
+    app.add_option("--goal", goals,
+                   "Goal cell X,Y (column,row; repeatable). Default: the map's "
+                   "goal pixels (--goal-value)");
+  }
+  app.add_option("--goal-value", goal_value,
+                 "Image maps: pixels whose 8-bit grey value is exactly V are goal cells")
+      ->check(CLI::Range(0, 255));
+  app.add_option("--unknown", unknown, "How unknown cells are planned: obstacle or free")
+      ->check(CLI::IsMember({"obstacle", "free"}))
+      ->capture_default_str();
+}
+
+void SolveArgs::add(CLI::App& app) {
+  app.add_option("--method", method, "hbvp (default), sor, gs, gs-rb, loggs, astar, dijkstra")
+      ->check(CLI::IsMember({"hbvp", "sor", "gs", "gs-rb", "loggs", "astar", "dijkstra"}))
+      ->capture_default_str();
+  app.add_option("--epsilon", epsilon, "Perturbation strength eps of eq. (1), in [0, 2)")
+      ->capture_default_str();
+  app.add_option("--direction", direction, "Perturbation direction VX,VY (normalised)")
+      ->capture_default_str();
+  app.add_option("--tolerance", tolerance,
+                 "Stopping tolerance (default: 1e-6 relative residual for hbvp/loggs, 1e-3 "
+                 "update max-norm for gs/sor and --paper)");
+  app.add_option("--criterion", criterion, "Stopping rule: residual (relative) or update (paper)")
+      ->check(CLI::IsMember({"residual", "update"}));
+  app.add_option("--max-iterations", max_iterations, "Limit on sweeps (GS/SOR) or V-cycles");
+  app.add_option("--alpha1", alpha1, "HBVP pre-smoothing sweeps (paper: 3)");
+  app.add_option("--alpha2", alpha2, "HBVP post-smoothing sweeps (paper: 4)");
+  app.add_flag("--paper", paper, "HBVP exactly as the paper's Algorithms 1-2 (reproduction mode)");
+  app.add_option("--time-limit", time_limit_s, "Stop a solve after this many seconds (0: none)");
+}
+
+SolverOptions SolveArgs::solverOptions() const {
+  SolverOptions o;
+  o.method = parseMethod(method);
+  const bool linear = o.method == Method::Gs || o.method == Method::GsRedBlack ||
+                      o.method == Method::Sor || (o.method == Method::Hbvp && paper);
+  o.multigrid.paper_mode = paper;
+  if (linear) {
+    o.criterion = StopCriterion::UpdateMaxNorm;
+    o.tolerance = 1e-3;
+  }
+  if (criterion == "residual") o.criterion = StopCriterion::RelativeResidual;
+  if (criterion == "update") o.criterion = StopCriterion::UpdateMaxNorm;
+  if (tolerance) o.tolerance = *tolerance;
+  if (max_iterations) o.max_iterations = *max_iterations;
+  if (alpha1) o.multigrid.pre_smooth = *alpha1;
+  if (alpha2) o.multigrid.post_smooth = *alpha2;
+  o.time_limit_s = time_limit_s;
+  o.validate();
+  return o;
+}
+
+PerturbationOptions SolveArgs::perturbation() const {
+  PerturbationOptions p;
+  p.epsilon = epsilon;
+  p.direction = parseVec2(direction, "--direction");
+  p.validate();
+  return p;
+}
+
+OccupancyMap loadMapOnly(const MapArgs& a) {
+  io::MapReadOptions ro;
+  ro.goal_value = a.goal_value;
+  return io::readMap(a.file, ro);
+}
+
+Loaded load(const MapArgs& a, const SolveArgs& s) {
+  Loaded out;
+  const PerturbationOptions perturbation = s.perturbation();  // option errors before file I/O
+  out.map = loadMapOnly(a);
+  std::vector<Cell> goals;
+  for (const std::string& g : a.goals) goals.push_back(parseCell(g, "--goal"));
+  ProblemOptions po;
+  po.unknown = a.unknown == "free" ? UnknownPolicy::Free : UnknownPolicy::Obstacle;
+  po.perturbation = perturbation;
+  out.problem = makeProblem(out.map, goals, po);
+  return out;
+}
+
+Computed computeField(const Problem& problem, const SolveArgs& args) {
+  Computed c;
+  if (args.isSearch()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Grid<double> dist = dijkstraField(problem, Connectivity::Eight);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    c.field.log_q = Grid<double>(dist.width(), dist.height());
+    for (std::size_t i = 0; i < dist.size(); ++i) {
+      const double d = dist.values()[i];
+      c.field.log_q.values()[i] = std::isfinite(d) ? -d : -std::numeric_limits<double>::infinity();
+    }
+    c.time_ms = ms;
+    c.solve = {{"method", "dijkstra"}, {"levels", 1},   {"iterations", 1},
+               {"residual", 0.0},      {"time_ms", ms}, {"converged", true},
+               {"reason", "converged"}};
+    return c;
+  }
+  Solution sol = solve(problem, args.solverOptions());
+  c.field = std::move(sol.field);
+  c.solve = toJson(sol.report);
+  c.time_ms = sol.report.time_ms;
+  return c;
+}
+
+Cell parseCell(const std::string& text, const std::string& what) {
+  const GridPoint p = parseGridPoint(text, what);
+  if (p.x != std::floor(p.x) || p.y != std::floor(p.y) || std::abs(p.x) > 1e9 ||
+      std::abs(p.y) > 1e9) {
+    throw InputError(what + " '" + text + "': expected integer cell coordinates X,Y");
+  }
+  return {static_cast<int>(p.x), static_cast<int>(p.y)};
+}
+
+GridPoint parseGridPoint(const std::string& text, const std::string& what) {
+  const std::vector<std::string> parts = splitComma(text);
+  if (parts.size() != 2) throw InputError(what + " '" + text + "': expected two numbers X,Y");
+  return {parseNumber(parts[0], what, text), parseNumber(parts[1], what, text)};
+}
+
+Vec2 parseVec2(const std::string& text, const std::string& what) {
+  const GridPoint p = parseGridPoint(text, what);
+  return {p.x, p.y};
+}
+
+nlohmann::json toJson(const SolveReport& r) {
+  nlohmann::json levels = nlohmann::json::array();
+  for (const LevelReport& l : r.per_level) {
+    levels.push_back({{"width", l.width},
+                      {"height", l.height},
+                      {"iterations", l.iterations},
+                      {"residual", l.residual},
+                      {"time_ms", l.time_ms}});
+  }
+  return {{"method", std::string(toString(r.method))},
+          {"levels", r.levels},
+          {"iterations", r.iterations},
+          {"residual", r.residual},
+          {"max_relative_residual", r.max_relative_residual},
+          {"criterion", std::string(toString(r.criterion))},
+          {"time_ms", r.time_ms},
+          {"converged", r.converged()},
+          {"reason", std::string(toString(r.reason))},
+          {"per_level", levels}};
+}
+
+nlohmann::json cellJson(Cell c) {
+  return nlohmann::json::array({c.x, c.y});
+}
+nlohmann::json pointJson(GridPoint p) {
+  return nlohmann::json::array({p.x, p.y});
+}
+
+void printJson(const nlohmann::json& j) {
+  // NaN/inf are not JSON; nlohmann writes them as null, which is what we want for "unknown".
+  std::cout << j.dump(2) << '\n';
+}
+
+Progress::Progress(std::string label) : label_(std::move(label)), enabled_(isatty(2) != 0) {}
+
+void Progress::update(long done, long total) {
+  if (!enabled_ || total <= 0) return;
+  const long pct = done * 100 / total;
+  if (pct == last_percent_) return;
+  last_percent_ = pct;
+  std::fprintf(stderr, "\r%s: %ld/%ld (%ld%%)", label_.c_str(), done, total, pct);
+  std::fflush(stderr);
+}
+
+Progress::~Progress() {
+  if (enabled_ && last_percent_ >= 0) std::fprintf(stderr, "\n");
+}
+
+}  // namespace hbvp::cli
+
+namespace hbvp::cli {
+
+PlannedPath planPath(const Problem& problem, const Field& field, const Grid<double>& clearance,
+                     GridPoint start, bool use_astar, std::optional<double> resolution_m) {
+  PlannedPath out;
+  out.start = start;
+  const Cell sc = cellOf(start);
+  const std::string where =
+      "start (" + std::to_string(start.x) + "," + std::to_string(start.y) + ")";
+  if (!problem.nodes.contains(sc)) throw InputError(where + " is outside the map");
+  if (problem.nodes[sc] == Node::Obstacle) throw InputError(where + " is on an obstacle");
+  if (use_astar) {
+    const SearchResult r = astar(problem, sc, Connectivity::Eight);
+    out.reached = r.found;
+    if (!r.found) out.reason = "no path: the start is cut off from every goal";
+    for (Cell c : r.cells) out.points.push_back(centre(c));
+  } else {
+    StreamlineResult r = traceStreamline(problem, field, start);
+    out.reached = r.reached();
+    out.reason = r.reason;
+    out.points = std::move(r.points);
+  }
+  out.metrics = measurePath(out.points, clearance, resolution_m);
+  return out;
+}
+
+nlohmann::json toJson(const PlannedPath& p, const OccupancyMap& map, bool with_points) {
+  nlohmann::json j = {{"start", pointJson(p.start)},
+                      {"reached", p.reached},
+                      {"reason", p.reason},
+                      {"length_cells", p.metrics.length_cells},
+                      {"min_clearance_cells", p.metrics.min_clearance_cells},
+                      {"mean_clearance_cells", p.metrics.mean_clearance_cells},
+                      {"turning_rad", p.metrics.turning_rad},
+                      {"max_curvature", p.metrics.max_curvature},
+                      {"num_points", p.metrics.points}};
+  if (p.metrics.length_m) j["length_m"] = *p.metrics.length_m;
+  if (with_points) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (GridPoint q : p.points) pts.push_back(pointJson(q));
+    j["points"] = std::move(pts);
+    if (map.geometry) {
+      nlohmann::json world = nlohmann::json::array();
+      for (GridPoint q : p.points) {
+        const Point w = toWorld(*map.geometry, map.height(), q);
+        world.push_back({w.x, w.y});
+      }
+      j["world_points"] = std::move(world);
+    }
+  }
+  return j;
+}
+
+}  // namespace hbvp::cli

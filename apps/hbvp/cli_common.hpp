@@ -1,0 +1,102 @@
+#pragma once
+// Shared pieces of the hbvp subcommands: option groups, argument parsing, the solve step and
+// JSON conversion. The CLI is a thin layer: every decision of substance lives in the library.
+#include <CLI/CLI.hpp>
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hbvp/field.hpp"
+#include "hbvp/occupancy_map.hpp"
+#include "hbvp/path.hpp"
+#include "hbvp/problem.hpp"
+#include "hbvp/solver.hpp"
+
+namespace hbvp::cli {
+
+/// Options that say how to read a map and which cells are goals.
+struct MapArgs {
+  std::string file;
+  std::vector<std::string> goals;  // "X,Y" cells
+  std::optional<int> goal_value;
+  std::string unknown = "obstacle";
+  void add(CLI::App& app, bool with_goals = true);
+};
+
+/// Options of the field computation.
+struct SolveArgs {
+  std::string method = "hbvp";  // a BVP method, or astar / dijkstra
+  double epsilon = 0.0;
+  std::string direction = "1,0";
+  std::optional<double> tolerance;
+  std::string criterion;  // "" = the method's default
+  std::optional<int> max_iterations;
+  std::optional<int> alpha1, alpha2;
+  bool paper = false;
+  double time_limit_s = 0.0;
+  void add(CLI::App& app);
+  bool isSearch() const { return method == "astar" || method == "dijkstra"; }
+  SolverOptions solverOptions() const;
+  PerturbationOptions perturbation() const;
+};
+
+struct Loaded {
+  OccupancyMap map;
+  Problem problem;
+};
+Loaded load(const MapArgs& map_args, const SolveArgs& solve_args);
+OccupancyMap loadMapOnly(const MapArgs& map_args);
+
+/// A field from any method. For BVP methods, ln q; for dijkstra/astar, -distance (cells), a
+/// descent value with the same orientation (higher is closer to the goal).
+struct Computed {
+  Field field;
+  nlohmann::json solve;  // the "solve" JSON object
+  double time_ms = 0.0;
+};
+Computed computeField(const Problem& problem, const SolveArgs& args);
+
+Cell parseCell(const std::string& text, const std::string& what);
+GridPoint parseGridPoint(const std::string& text, const std::string& what);
+Vec2 parseVec2(const std::string& text, const std::string& what);
+
+nlohmann::json toJson(const SolveReport& report);
+nlohmann::json cellJson(Cell c);
+nlohmann::json pointJson(GridPoint p);
+
+/// Progress lines on stderr, only when stderr is a terminal.
+class Progress {
+ public:
+  explicit Progress(std::string label);
+  void update(long done, long total);
+  ~Progress();
+
+ private:
+  std::string label_;
+  bool enabled_;
+  long last_percent_ = -1;
+};
+
+/// Writes JSON to stdout (pretty, one object).
+void printJson(const nlohmann::json& j);
+
+}  // namespace hbvp::cli
+
+namespace hbvp::cli {
+
+/// One planned path with its metrics, from a streamline or (method astar) from A*.
+struct PlannedPath {
+  GridPoint start;
+  std::vector<GridPoint> points;
+  bool reached = false;
+  std::string reason;
+  PathMetrics metrics;
+};
+/// Throws InputError when the start is outside the map or on an obstacle.
+PlannedPath planPath(const Problem& problem, const Field& field, const Grid<double>& clearance,
+                     GridPoint start, bool use_astar, std::optional<double> resolution_m);
+nlohmann::json toJson(const PlannedPath& path, const OccupancyMap& map, bool with_points = true);
+
+}  // namespace hbvp::cli

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Quick start, part 1: install what is missing, build in Release, plan on the bundled map.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DHBVP_BUILD_TESTS=OFF \
+      -DHBVP_BUILD_BENCH=OFF >/dev/null
+cmake --build build/release -j"$(nproc)" --target hbvp >/dev/null
+build/release/apps/hbvp plan data/maps/arena2.map --goal 1,112 \
+  --start 268,190 --start 273,207 --start 150,40 --start 60,180 --png demo.png

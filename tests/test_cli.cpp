@@ -1,0 +1,217 @@
+// End-to-end tests of the hbvp executable: exit codes, error lines, JSON shape, outputs.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_runner.hpp"
+#include "hbvp/io/writers.hpp"
+
+namespace hbvp {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::runCli;
+
+const std::string kSource = HBVP_SOURCE_DIR;
+const std::string kShared = HBVP_SHARED_DIR;
+const std::string kArena = kSource + "/data/maps/arena2.map";
+
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("hbvp-cli-test-" + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name, const std::string& content = "") const {
+    const fs::path p = path_ / name;
+    if (!content.empty()) std::ofstream(p, std::ios::binary) << content;
+    return p.string();
+  }
+  std::size_t entries() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(path_), {}));
+  }
+
+ private:
+  fs::path path_;
+};
+
+// One clear error line on stderr, beginning "hbvp: error:".
+void expectUsageError(const testing::CliResult& r, const std::string& needle) {
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("hbvp: error:", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << "missing '" << needle << "' in " << r.err;
+}
+
+// A 7x3 map: goal region on the left, a pocket on the right sealed by a wall column.
+const std::string kSmallMap =
+    "type octile\nheight 3\nwidth 7\nmap\n"
+    "....@..\n"
+    "....@..\n"
+    "....@..\n";
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"", "info", "plan", "check", "scen"}) {
+    const testing::CliResult r = runCli(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, InfoJsonOnBundledMap) {
+  const testing::CliResult r = runCli("info " + kArena + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 281);
+  EXPECT_EQ(j["height"], 209);
+  EXPECT_EQ(j["free_cells"].get<long>() + j["obstacle_cells"].get<long>() +
+                j["unknown_cells"].get<long>() + j["goal_cells"].get<long>(),
+            281L * 209L);
+  EXPECT_EQ(j["free_cells"], 24311);  // passable count from shared/maps/README.md
+}
+
+TEST(Cli, InfoLoadsEverySharedMap) {
+  std::vector<std::string> maps;
+  for (const auto& e : fs::recursive_directory_iterator(kShared + "/maps")) {
+    const std::string ext = e.path().extension().string();
+    if (ext == ".map" || ext == ".yaml" || ext == ".png") maps.push_back(e.path().string());
+  }
+  ASSERT_GE(maps.size(), 16u);
+  for (const std::string& m : maps) {
+    const bool epic = m.find("/epic/") != std::string::npos;
+    const testing::CliResult r =
+        runCli("info " + m + (epic ? " --goal-value 255" : "") + " --json");
+    ASSERT_EQ(r.code, 0) << m << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["free_cells"].get<long>() + j["obstacle_cells"].get<long>() +
+                  j["unknown_cells"].get<long>() + j["goal_cells"].get<long>(),
+              j["width"].get<long>() * j["height"].get<long>())
+        << m;
+    if (epic) EXPECT_GT(j["goal_cells"].get<long>(), 0) << m;
+    if (m.find("/ros/") != std::string::npos) EXPECT_GT(j["unknown_cells"].get<long>(), 0) << m;
+  }
+}
+
+TEST(Cli, BadInputsExitTwoWithOneLine) {
+  TempDir tmp;
+  const std::string small = tmp.file("small.map", kSmallMap);
+  expectUsageError(runCli("info " + tmp.file("missing.map")), "missing.map");
+  expectUsageError(runCli("info " + tmp.file("empty.map", " ")), "empty.map");
+  expectUsageError(runCli("plan " + small + " --goal 0,0 --epsilon 2"), "epsilon");
+  expectUsageError(runCli("plan " + small + " --goal 0,0 --epsilon nan"), "epsilon");
+  expectUsageError(runCli("plan " + small + " --goal 0,0 --epsilon 1 --direction 0,0"),
+                   "direction");
+  expectUsageError(runCli("plan " + small + " --goal 4,1"), "obstacle");
+  expectUsageError(runCli("plan " + small + " --goal 9,1"), "outside");
+  expectUsageError(runCli("plan " + small), "goal");
+  expectUsageError(runCli("plan " + small + " --goal 0,0 --start 4,0"), "obstacle");
+  expectUsageError(runCli("plan " + small + " --goal a,b"), "--goal");
+  expectUsageError(runCli("plan " + small + " --goal 0,0 --tolerance -1"), "tolerance");
+  expectUsageError(runCli("plan " + small + " --goal 0,0 --method bogus"), "method");
+  expectUsageError(runCli("plan " + small + " --goal 0,0 --no-such-flag"), "no-such-flag");
+}
+
+TEST(Cli, BadInputWritesNoFile) {
+  TempDir tmp;
+  const std::string small = tmp.file("small.map", kSmallMap);
+  const std::size_t before = tmp.entries();
+  const std::string png = tmp.file("out.png"), npy = tmp.file("out.npy");
+  const testing::CliResult r =
+      runCli("plan " + small + " --goal 4,1 --png " + png + " --field " + npy);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(tmp.entries(), before);
+}
+
+TEST(Cli, PlanJsonAndOutputs) {
+  TempDir tmp;
+  const std::string png = tmp.file("f.png"), npy = tmp.file("f.npy"), csv = tmp.file("p.csv");
+  const testing::CliResult r = runCli("plan " + kArena +
+                                      " --goal 1,112 --start 268,190 --start 150.5,40.25 --json"
+                                      " --png " +
+                                      png + " --field " + npy + " --csv " + csv);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"method", "levels", "iterations", "residual", "time_ms", "converged"}) {
+    EXPECT_TRUE(j["solve"].contains(key)) << key;
+  }
+  EXPECT_TRUE(j["solve"]["converged"].get<bool>());
+  ASSERT_EQ(j["paths"].size(), 2u);
+  for (const auto& p : j["paths"]) {
+    EXPECT_TRUE(p["reached"].get<bool>()) << p["reason"];
+    EXPECT_GT(p["length_cells"].get<double>(), 100.0);
+    EXPECT_GT(p["min_clearance_cells"].get<double>(), 0.0);
+    EXPECT_TRUE(p.contains("turning_rad"));
+    const auto& last = p["points"].back();
+    EXPECT_LE(std::hypot(last[0].get<double>() - 1.0, last[1].get<double>() - 112.0), 1.0 + 1e-9);
+  }
+  EXPECT_TRUE(fs::exists(png));
+  EXPECT_TRUE(fs::exists(csv));
+  const Grid<double> field = io::readNpy(npy);
+  ASSERT_EQ(field.width(), 281);
+  ASSERT_EQ(field.height(), 209);
+  EXPECT_EQ(field(1, 112), 0.0);                            // goal: ln q = 0
+  EXPECT_TRUE(std::isinf(field(0, 0)) && field(0, 0) < 0);  // '@' obstacle: -inf
+}
+
+TEST(Cli, UnreachableStartExitsOne) {
+  TempDir tmp;
+  const std::string small = tmp.file("small.map", kSmallMap);
+  const testing::CliResult r = runCli("plan " + small + " --goal 0,1 --start 6,1 --json");
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["paths"][0]["reached"].get<bool>());
+  EXPECT_FALSE(j["paths"][0]["reason"].get<std::string>().empty());
+}
+
+TEST(Cli, StartEqualsGoal) {
+  TempDir tmp;
+  const testing::CliResult r =
+      runCli("plan " + tmp.file("small.map", kSmallMap) + " --goal 0,1 --start 0,1 --json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["paths"][0]["reached"].get<bool>());
+}
+
+TEST(Cli, CheckAndSearchMethods) {
+  for (const char* method : {"hbvp", "dijkstra"}) {
+    const testing::CliResult r =
+        runCli("check " + kArena + " --goal 1,112 --method " + std::string(method) + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_GT(j["reachable_cells"].get<long>(), 20000) << method;
+    EXPECT_EQ(j["valid_cells"], j["reachable_cells"]) << method;
+    EXPECT_DOUBLE_EQ(j["valid_fraction"].get<double>(), 1.0) << method;
+    EXPECT_TRUE(j["invalid_examples"].empty());
+    EXPECT_TRUE(j.contains("solve"));
+  }
+  const testing::CliResult a =
+      runCli("plan " + kArena + " --goal 1,112 --start 268,190 --method astar --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_TRUE(nlohmann::json::parse(a.out)["paths"][0]["reached"].get<bool>());
+}
+
+TEST(Cli, ScenRunsRows) {
+  const testing::CliResult r =
+      runCli("scen " + kArena + " " + kSource + "/data/maps/arena2.map.scen --limit 30 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["rows"], 30);
+  EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), 1.0);
+  // Streamlines are any-angle, so they may be a little shorter than the octile optimum.
+  EXPECT_GT(j["mean_length_ratio"].get<double>(), 0.9);
+  EXPECT_GE(j["max_length_ratio"].get<double>(), j["mean_length_ratio"].get<double>());
+  for (const char* key : {"reached", "time_ms"}) EXPECT_TRUE(j.contains(key)) << key;
+  const testing::CliResult astar =
+      runCli("scen " + kArena + " " + kSource + "/data/maps/arena2.map.scen --method astar --json");
+  ASSERT_EQ(astar.code, 0) << astar.err;
+  const auto ja = nlohmann::json::parse(astar.out);
+  EXPECT_NEAR(ja["max_length_ratio"].get<double>(), 1.0, 1e-6);  // A* is optimal
+}
+
+}  // namespace
+}  // namespace hbvp
