@@ -22,16 +22,16 @@ enum class PathStatus {
 std::string_view toString(PathStatus s);
 
 struct StreamlineOptions {
-  double step = 0.5;         // cells, RK step length
-  int max_steps = 200000;    // hard bound on steps; never loops forever
-  double goal_radius = 1.0;  // cells: stop within this distance of a goal cell centre
-  void validate() const;     // throws InputError naming field, value and rule
+  double step = 0.5;           // cells, RK step length
+  int max_steps = 200000;      // hard bound on steps; never loops forever
+  double goal_radius = 1.0;    // cells: stop within this distance of a goal cell centre
+  void validate() const;       // throws InputError naming field, value and rule
 };
 
 struct StreamlineResult {
   std::vector<GridPoint> points;  // cell coordinates, start first; never NaN
   PathStatus status = PathStatus::StepLimit;
-  std::string reason;  // human-readable, empty when reached
+  std::string reason;             // human-readable, empty when reached
   bool reached() const { return status == PathStatus::Reached; }
 };
 
@@ -50,8 +50,8 @@ struct PathMetrics {
   std::optional<double> length_m;  // where the map has a resolution
   double min_clearance_cells = 0.0;
   double mean_clearance_cells = 0.0;
-  double turning_rad = 0.0;    // sum of |heading change|
-  double max_curvature = 0.0;  // 1/cells
+  double turning_rad = 0.0;        // sum of |heading change|
+  double max_curvature = 0.0;      // 1/cells
   std::int64_t points = 0;
 };
 PathMetrics measurePath(std::span<const GridPoint> points, const Grid<double>& clearance,
