@@ -1,2 +1,0 @@
-// Placeholder: replaced by the readers.
-#include "hbvp/io/map_reader.hpp"
