@@ -44,9 +44,8 @@ TEST_P(EpicFiles, CountsMatchTheReadme) {
   EXPECT_EQ(n.unknown, 0);
   EXPECT_EQ(static_cast<std::int64_t>(map.goals.size()), ec.goal255);
   // Goals are listed in row-major order and are free cells.
-  EXPECT_TRUE(std::is_sorted(map.goals.begin(), map.goals.end(), [](Cell a, Cell b) {
-    return a.y != b.y ? a.y < b.y : a.x < b.x;
-  }));
+  EXPECT_TRUE(std::is_sorted(map.goals.begin(), map.goals.end(),
+                             [](Cell a, Cell b) { return a.y != b.y ? a.y < b.y : a.x < b.x; }));
   for (Cell g : map.goals) ASSERT_EQ(map.at(g), Occupancy::Free);
   EXPECT_FALSE(map.geometry.has_value());
 
@@ -89,8 +88,7 @@ TEST(ImageDecode, PngColourTypesBecomeGrey) {
   EXPECT_EQ(greyOf(makePng(4, 1, 0, g)), g);
   EXPECT_EQ(greyOf(makePng(2, 2, 4, {0, 9, 127, 9, 128, 9, 255, 9})), g);
   EXPECT_EQ(greyOf(makePng(4, 1, 2, {0, 0, 0, 127, 127, 127, 128, 128, 128, 255, 255, 255})), g);
-  const GreyImage rgba =
-      decodePng(makePng(1, 2, 6, {10, 10, 10, 0, 200, 200, 200, 255}), "rgba");
+  const GreyImage rgba = decodePng(makePng(1, 2, 6, {10, 10, 10, 0, 200, 200, 200, 255}), "rgba");
   EXPECT_EQ(rgba.width, 1);
   EXPECT_EQ(rgba.height, 2);
   EXPECT_EQ(rgba.grey, (std::vector<std::uint8_t>{10, 200}));

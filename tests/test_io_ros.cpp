@@ -40,7 +40,8 @@ RawPgm decodeP5(const std::string& b) {
       break;
     }
     int v = 0;
-    while (p < b.size() && std::isdigit(static_cast<unsigned char>(b[p]))) v = v * 10 + (b[p++] - '0');
+    while (p < b.size() && std::isdigit(static_cast<unsigned char>(b[p])))
+      v = v * 10 + (b[p++] - '0');
     return v;
   };
   r.width = next();
@@ -73,8 +74,8 @@ TEST_P(RosFiles, CountsFollowMapServerAndTheReadme) {
   for (std::size_t i = 0; i < raw.pixels.size(); ++i) {
     const double p = (255.0 - static_cast<unsigned char>(raw.pixels[i])) / 255.0;
     const Occupancy o = p > rc.occupied_thresh ? Occupancy::Obstacle
-                        : p < rc.free_thresh  ? Occupancy::Free
-                                              : Occupancy::Unknown;
+                        : p < rc.free_thresh   ? Occupancy::Free
+                                               : Occupancy::Unknown;
     want.free += o == Occupancy::Free;
     want.obstacle += o == Occupancy::Obstacle;
     want.unknown += o == Occupancy::Unknown;
@@ -107,8 +108,8 @@ INSTANTIATE_TEST_SUITE_P(
     SharedMaps, RosFiles,
     ::testing::Values(RosCase{"turtlebot3_world/map.yaml", "turtlebot3_world/map.pgm", 0.05, -10,
                               -10, 0, 0.65, 0.196, 7939, 795, 138722},
-                      RosCase{"nav2_warehouse/warehouse.yaml", "nav2_warehouse/warehouse.pgm",
-                              0.03, -15.1, -25, 0, 0.65, 0.1, 1422292, 30951, 230801}),
+                      RosCase{"nav2_warehouse/warehouse.yaml", "nav2_warehouse/warehouse.pgm", 0.03,
+                              -15.1, -25, 0, 0.65, 0.1, 1422292, 30951, 230801}),
     [](const auto& info) { return info.index == 0 ? std::string("turtlebot3") : "warehouse"; });
 
 /// A 6 x 1 P5 image holding the given grey values, and a YAML naming it.
@@ -120,11 +121,14 @@ struct SmallRos {
     yaml = dir / "m.yaml";
     spit(yaml, std::string("image: ") + image +
                    "\nresolution: 0.1\norigin: [1.0, 2.0, 0.5]\noccupied_thresh: 0.65\n"
-                   "free_thresh: 0.196\n" + extra_yaml);
+                   "free_thresh: 0.196\n" +
+                   extra_yaml);
   }
 };
 
-std::vector<Occupancy> cellsOf(const OccupancyMap& m) { return m.cells.values(); }
+std::vector<Occupancy> cellsOf(const OccupancyMap& m) {
+  return m.cells.values();
+}
 
 const Occupancy F = Occupancy::Free, X = Occupancy::Obstacle, U = Occupancy::Unknown;
 
@@ -189,10 +193,10 @@ TEST(RosMap, BadFieldsNameTheKeyAndLine) {
       << m;
   m = message("image: m.pgm\nresolution: 0.1\norigin: [0, 0]\n" + ok_tail);
   EXPECT_NE(m.find(":3: expected origin as a sequence [x, y, yaw]"), std::string::npos) << m;
-  m = message("image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
-              "occupied_thresh: 1.5\nfree_thresh: 0.1\n");
-  EXPECT_NE(m.find(":5: expected occupied_thresh in [0, 1], found '1.5'"), std::string::npos)
-      << m;
+  m = message(
+      "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+      "occupied_thresh: 1.5\nfree_thresh: 0.1\n");
+  EXPECT_NE(m.find(":5: expected occupied_thresh in [0, 1], found '1.5'"), std::string::npos) << m;
   m = message("image: m.pgm\norigin: [0, 0, 0]\n" + ok_tail);
   EXPECT_NE(m.find("expected the key 'resolution'"), std::string::npos) << m;
   m = message("image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n" + ok_tail + "mode: fancy\n");

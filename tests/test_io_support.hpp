@@ -28,8 +28,8 @@ inline void spit(const std::filesystem::path& path, const std::string& bytes) {
 class TempDir {
  public:
   explicit TempDir(const std::string& tag) {
-    path_ = std::filesystem::temp_directory_path() /
-            ("hbvp-" + tag + "-" + std::to_string(::getpid()));
+    path_ =
+        std::filesystem::temp_directory_path() / ("hbvp-" + tag + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

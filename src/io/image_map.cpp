@@ -55,15 +55,29 @@ OccupancyMap imageToMap(const GreyImage& image, const MapReadOptions& options) {
   return map;
 }
 
-OccupancyMap readImageMap(const std::filesystem::path& file, const MapReadOptions& options) {
-  options.validate();
-  return imageToMap(decodeImage(readFileBytes(file), file.string()), options);
-}
-
-OccupancyMap readMap(const std::filesystem::path& file, const MapReadOptions& options) {
+namespace {
+std::string lowerExtension(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+}  // namespace
+
+OccupancyMap readImageMap(const std::filesystem::path& file, const MapReadOptions& options) {
+  options.validate();
+  // The extension picks the decoder, so a ".png" that is not a PNG says exactly that.
+  const std::string ext = lowerExtension(file);
+  const std::string bytes = readFileBytes(file);
+  const std::string name = file.string();
+  const GreyImage img = ext == ".png"   ? decodePng(bytes, name)
+                        : ext == ".pgm" ? decodePgm(bytes, name)
+                                        : decodeImage(bytes, name);
+  return imageToMap(img, options);
+}
+
+OccupancyMap readMap(const std::filesystem::path& file, const MapReadOptions& options) {
+  const std::string ext = lowerExtension(file);
   if (ext == ".map") return readMovingAiMap(file);
   if (ext == ".yaml" || ext == ".yml") return readRosMap(file);
   if (ext == ".png" || ext == ".pgm") return readImageMap(file, options);

@@ -122,6 +122,19 @@ GreyImage decodePng(std::string_view bytes, const std::string& name) {
         name, 0,
         "expected the PNG signature (\\x89PNG\\r\\n\\x1a\\n), found " +
             (bytes.empty() ? std::string("an empty file") : detail::quoted(bytes.substr(0, 8))));
+  // Check the IHDR dimensions before libpng sees them, for a clear message about absurd sizes.
+  if (bytes.size() >= 24 && bytes.substr(12, 4) == "IHDR") {
+    auto be32 = [&](std::size_t p) {
+      return (std::uint32_t{data[p]} << 24) | (std::uint32_t{data[p + 1]} << 16) |
+             (std::uint32_t{data[p + 2]} << 8) | std::uint32_t{data[p + 3]};
+    };
+    const std::uint32_t w = be32(16), h = be32(20);
+    if (w > kMaxPngSide || h > kMaxPngSide || std::int64_t{w} * h > kMaxCells)
+      detail::failAtByte(name, 16,
+                         "expected width * height at most " + std::to_string(kMaxCells) +
+                             " pixels and each side at most " + std::to_string(kMaxPngSide) +
+                             ", found " + std::to_string(w) + " x " + std::to_string(h));
+  }
   PngContext ctx;
   ctx.data = data;
   ctx.size = bytes.size();
