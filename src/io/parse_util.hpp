@@ -14,9 +14,10 @@
 
 namespace hbvp::io::detail {
 
-/// Printable, single-line, length-limited rendering of a token for error messages.
-inline std::string quoted(std::string_view s, std::size_t max_len = 24) {
-  std::string out = "'";
+/// Printable, single-line, length-limited rendering of text for error messages: bytes
+/// outside printable ASCII become \xNN.
+inline std::string printable(std::string_view s, std::size_t max_len = 160) {
+  std::string out;
   std::size_t n = 0;
   for (char ch : s) {
     if (n++ == max_len) {
@@ -33,7 +34,15 @@ inline std::string quoted(std::string_view s, std::size_t max_len = 24) {
       out += kHex[u & 15];
     }
   }
-  return out + "'";
+  return out;
+}
+
+/// A token for error messages: printable() in single quotes.
+inline std::string quoted(std::string_view s, std::size_t max_len = 24) {
+  std::string out(1, '\'');
+  out.append(printable(s, max_len));
+  out.push_back('\'');
+  return out;
 }
 
 /// Describes what was found: a quoted token, or "an empty line" / "end of file".

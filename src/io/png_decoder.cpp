@@ -146,7 +146,7 @@ GreyImage decodePng(std::string_view bytes, const std::string& name) {
   png_set_user_limits(s.png, kMaxPngSide, kMaxPngSide);
 
   auto fail = [&]() -> void {
-    detail::failAtByte(name, ctx.pos, std::string("invalid PNG: ") + ctx.message);
+    detail::failAtByte(name, ctx.pos, "invalid PNG: " + detail::printable(ctx.message));
   };
   PngLayout layout;
   if (!readInfo(s.png, s.info, &layout)) fail();

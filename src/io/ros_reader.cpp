@@ -109,7 +109,7 @@ RosMapInfo parseYaml(const std::string& text, const std::string& name,
     return interpretYaml(YAML::Load(text), name, yaml_dir);
   } catch (const YAML::Exception& e) {
     const std::int64_t line = e.mark.line >= 0 ? e.mark.line + 1 : 1;
-    detail::failAtLine(name, line, "valid YAML", "an error (" + e.msg + ")");
+    detail::failAtLine(name, line, "valid YAML", "an error (" + detail::printable(e.msg) + ")");
   }
 }
 
