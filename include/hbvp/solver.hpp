@@ -31,13 +31,23 @@ std::string_view toString(StopReason r);
 
 /// Options of the multigrid (HBVP) solver, Algorithms 1-2.
 struct MultigridOptions {
-  int pre_smooth = 3;    // alpha_1: relaxations before restriction
-  int post_smooth = 4;   // alpha_2: relaxations after correction
-  int max_cycles = 50;   // upper bound on eta, the V-cycles per level (stop earlier on tolerance)
+  int pre_smooth = 3;   // alpha_1: relaxations before restriction
+  int post_smooth = 4;  // alpha_2: relaxations after correction
+  int max_cycles = 50;  // upper bound on eta, the V-cycles per level (stop earlier on tolerance)
   int coarsest_cells = 64;  // stop coarsening when a level has at most this many cells per side
   /// true: follow Algorithms 1-2 line by line (point-injected coarse masks, fixed eta), for
   /// reproducing the paper; false: the robust default (see docs/solvers.md).
   bool paper_mode = false;
+  /// Paper mode only: how coarse levels see obstacles. Injection (the paper): a coarse node
+  /// copies the fine node it sits on. Dilated: a coarse node is an obstacle if any fine node
+  /// under its full-weighting footprint is. Either way a coarse node is a goal if any fine
+  /// node under the footprint is.
+  enum class CoarseMask { Injection, Dilated };
+  CoarseMask coarse_mask = CoarseMask::Injection;
+  /// Paper mode only: Gauss-Seidel ordering of the smoother. The paper says "GS" without an
+  /// ordering; red-black vectorises, lexicographic is the classic sweep.
+  enum class Smoother { RedBlack, Lexicographic };
+  Smoother smoother = Smoother::RedBlack;
   void validate() const;  // throws InputError naming field, value and rule
 };
 
@@ -48,6 +58,9 @@ struct SolverOptions {
   int max_iterations = 1000000;  // sweeps (GS, SOR) or V-cycles (HBVP)
   double time_limit_s = 0.0;     // 0: no limit. Checked between sweeps/cycles.
   MultigridOptions multigrid;
+  /// Method::Sor only: 0 uses the paper's omega = 4 / (2 + sqrt(4 - c^2)); a value in (0, 2)
+  /// overrides it (the paper's value is tuned for eps = 0 and grows transiently for large eps).
+  double sor_omega = 0.0;
   void validate() const;  // throws InputError naming field, value and rule
 };
 
@@ -64,13 +77,15 @@ struct SolveReport {
   Method method = Method::Hbvp;
   StopCriterion criterion = StopCriterion::RelativeResidual;
   StopReason reason = StopReason::IterationLimit;
-  int levels = 1;                // grids in the hierarchy (1 for GS/SOR)
-  int iterations = 0;            // fine-level sweeps or V-cycles
-  double residual = 0.0;         // final value of the stopping norm
+  int levels = 1;                      // grids in the hierarchy (1 for GS/SOR)
+  int iterations = 0;                  // fine-level sweeps or V-cycles
+  double residual = 0.0;               // final value of the stopping norm
   double max_relative_residual = 0.0;  // max |sum w q_nb - q_c| / q_c over free reachable cells
-  double time_ms = 0.0;          // the solve alone, no I/O
+  double time_ms = 0.0;                // the solve alone, no I/O
   std::vector<LevelReport> per_level;  // coarsest first
   std::vector<double> history;         // stopping norm after each fine iteration/cycle
+  /// Free-text caveat, e.g. why a relative residual could not be reached (q underflow).
+  std::string note;
   bool converged() const { return reason == StopReason::Converged; }
 };
 

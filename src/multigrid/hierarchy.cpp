@@ -1,0 +1,101 @@
+#include "multigrid/hierarchy.hpp"
+
+#include <algorithm>
+
+namespace hbvp::detail {
+namespace {
+
+using CoarseMask = MultigridOptions::CoarseMask;
+
+// Node type of coarse node (I, J) from the fine nodes under its full-weighting footprint
+// (fine 2I-1..2I+1 x 2J-1..2J+1). A goal anywhere under it makes it a goal, so no goal
+// vanishes on coarse grids (the FMG's coarsest solve needs one).
+Node coarseNode(const QLevel& fine, int I, int J, CoarseMask mode) {
+  bool goal = false, obstacle = false;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const Node n = fine.node[fine.at(2 * I + dx, 2 * J + dy)];
+      goal = goal || n == Node::Goal;
+      obstacle = obstacle || n == Node::Obstacle;
+    }
+  }
+  if (goal) return Node::Goal;
+  if (mode == CoarseMask::Dilated) return obstacle ? Node::Obstacle : Node::Free;
+  const Node centre = fine.node[fine.at(2 * I, 2 * J)];  // point injection (the paper)
+  return centre == Node::Obstacle ? Node::Obstacle : Node::Free;
+}
+
+}  // namespace
+
+std::vector<QLevel> buildHierarchy(const Problem& pb, const MultigridOptions& opt) {
+  std::vector<QLevel> levels;
+  levels.push_back(makeFineLevel(pb));
+  std::vector<Vec2> dirs;  // padded per-node directions of the current level (non-uniform)
+  if (!pb.uniform()) {
+    dirs.assign(levels[0].padded(), pb.direction);
+    for (int y = 0; y < pb.height(); ++y) {
+      for (int x = 0; x < pb.width(); ++x)
+        dirs[levels[0].at(x + 1, y + 1)] = pb.direction_field(x, y);
+    }
+  }
+  double eps = pb.epsilon;
+  while (true) {
+    const QLevel& fine = levels.back();
+    if (std::max(fine.w, fine.h) <= opt.coarsest_cells || fine.w < 2 || fine.h < 2) break;
+    QLevel coarse = allocateLevel(fine.w / 2, fine.h / 2);
+    std::vector<Vec2> cdirs;
+    if (!dirs.empty()) cdirs.assign(coarse.padded(), pb.direction);
+    for (int J = 1; J <= coarse.h; ++J) {
+      for (int I = 1; I <= coarse.w; ++I) {
+        coarse.node[coarse.at(I, J)] = coarseNode(fine, I, J, opt.coarse_mask);
+        if (!dirs.empty()) cdirs[coarse.at(I, J)] = dirs[fine.at(2 * I, 2 * J)];
+      }
+    }
+    eps = std::min(2.0 * eps, kMaxCoarseEpsilon);
+    finishLevel(coarse, eps, pb.direction, cdirs);
+    levels.push_back(std::move(coarse));
+    dirs = std::move(cdirs);
+  }
+  return levels;
+}
+
+void restrictResidual(const QLevel& fine, QLevel& coarse) {
+  const double* r = fine.r.data();
+  const std::ptrdiff_t s = fine.stride;
+  for (int J = 1; J <= coarse.h; ++J) {
+    for (int I = 1; I <= coarse.w; ++I) {
+      const std::ptrdiff_t c = static_cast<std::ptrdiff_t>(fine.at(2 * I, 2 * J));
+      // R of the paper: [1 2 1; 2 4 2; 1 2 1] / 16, times the factor 4 of the coarse scaling.
+      const double sum = 4.0 * r[c] + 2.0 * (r[c - 1] + r[c + 1] + r[c - s] + r[c + s]) +
+                         (r[c - s - 1] + r[c - s + 1] + r[c + s - 1] + r[c + s + 1]);
+      const std::size_t ci = coarse.at(I, J);
+      coarse.f[ci] = coarse.mask[ci] * 0.25 * sum;
+    }
+  }
+}
+
+void prolongAdd(const QLevel& coarse, QLevel& fine) {
+  const double* e = coarse.u.data();
+  for (int Y = 1; Y <= fine.h; ++Y) {
+    // Fine row Y lies on coarse row Y/2 (even) or between rows (Y-1)/2 and (Y+1)/2 (odd).
+    const double* ea = e + coarse.at(0, Y >> 1);
+    const double* eb = e + coarse.at(0, (Y + 1) >> 1);
+    const double wa = (Y & 1) ? 0.5 : 1.0;
+    const double wb = (Y & 1) ? 0.5 : 0.0;
+    double* u = fine.u.data() + fine.at(0, Y);
+    const double* m = fine.mask.data() + fine.at(0, Y);
+    for (int X = 1; X <= fine.w; ++X) {
+      const int I0 = X >> 1, I1 = (X + 1) >> 1;  // equal for even X
+      const double v = 0.5 * (wa * (ea[I0] + ea[I1]) + wb * (eb[I0] + eb[I1]));
+      u[X] += m[X] * v;
+    }
+  }
+}
+
+void prolongSolution(const QLevel& coarse, QLevel& fine) {
+  const std::size_t n = fine.padded();
+  for (std::size_t i = 0; i < n; ++i) fine.u[i] = fine.node[i] == Node::Goal ? 1.0 : 0.0;
+  prolongAdd(coarse, fine);
+}
+
+}  // namespace hbvp::detail

@@ -1,0 +1,104 @@
+#include "solve/q_level.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "hbvp/reachability.hpp"
+
+namespace hbvp::detail {
+
+QLevel allocateLevel(int w, int h) {
+  QLevel L;
+  L.w = w;
+  L.h = h;
+  L.stride = w + 2;
+  const std::size_t n = L.padded();
+  for (std::vector<double>* a : {&L.u, &L.f, &L.r, &L.prev, &L.mask, &L.colour[0], &L.colour[1]}) {
+    a->assign(n, 0.0);
+  }
+  L.node.assign(n, Node::Obstacle);
+  L.reach.assign(n, 0);
+  return L;
+}
+
+void finishLevel(QLevel& L, double epsilon, Vec2 direction,
+                 const std::vector<Vec2>& direction_field) {
+  L.epsilon = epsilon;
+  L.uniform = direction_field.empty();
+  L.s = stencilFor(epsilon, direction);
+  const std::size_t n = L.padded();
+  if (!L.uniform) {
+    for (std::vector<double>* a : {&L.wl, &L.wr, &L.wu, &L.wd}) a->assign(n, 0.0);
+  }
+  for (int py = 1; py <= L.h; ++py) {
+    for (int px = 1; px <= L.w; ++px) {
+      const std::size_t i = L.at(px, py);
+      const bool is_free = L.node[i] == Node::Free;
+      const double m = is_free ? 1.0 : 0.0;
+      L.mask[i] = m;
+      L.colour[(px + py) & 1][i] = m;
+      L.colour[1 - ((px + py) & 1)][i] = 0.0;
+      L.u[i] = L.node[i] == Node::Goal ? 1.0 : 0.0;
+      if (!L.uniform && is_free) {
+        const Stencil s = stencilFor(epsilon, direction_field[i]);
+        L.wl[i] = s.left;
+        L.wr[i] = s.right;
+        L.wu[i] = s.up;
+        L.wd[i] = s.down;
+      }
+    }
+  }
+  // Reachability on this level: free nodes 4-connected to a goal (the rest keep q = 0).
+  std::vector<std::size_t> stack;
+  std::fill(L.reach.begin(), L.reach.end(), std::uint8_t{0});
+  for (std::size_t i = 0; i < n; ++i) {
+    if (L.node[i] == Node::Goal) stack.push_back(i);
+  }
+  const std::ptrdiff_t offs[4] = {1, -1, L.stride, -L.stride};
+  while (!stack.empty()) {
+    const std::size_t i = stack.back();
+    stack.pop_back();
+    for (std::ptrdiff_t o : offs) {
+      const std::size_t j = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + o);
+      if (L.node[j] != Node::Free || L.reach[j]) continue;  // ghosts are Obstacle
+      L.reach[j] = 1;
+      stack.push_back(j);
+    }
+  }
+}
+
+QLevel makeFineLevel(const Problem& pb) {
+  QLevel L = allocateLevel(pb.width(), pb.height());
+  std::vector<Vec2> dirs;
+  if (!pb.uniform()) dirs.assign(L.padded(), pb.direction);
+  for (int y = 0; y < pb.height(); ++y) {
+    for (int x = 0; x < pb.width(); ++x) {
+      const std::size_t i = L.at(x + 1, y + 1);
+      L.node[i] = pb.nodes(x, y);
+      if (!pb.uniform()) dirs[i] = pb.direction_field(x, y);
+    }
+  }
+  finishLevel(L, pb.epsilon, pb.direction, dirs);
+  return L;
+}
+
+Field toField(const QLevel& L) {
+  Grid<double> q(L.w, L.h, 0.0);
+  for (int y = 0; y < L.h; ++y) {
+    for (int x = 0; x < L.w; ++x) {
+      const std::size_t i = L.at(x + 1, y + 1);
+      const bool keep = L.node[i] == Node::Goal || L.reach[i];
+      q(x, y) = keep ? L.u[i] : 0.0;
+    }
+  }
+  return Field::fromQ(q);
+}
+
+double paperSorOmega(int m, int n) {
+  if (m * static_cast<long long>(n) <= 1) return 1.0;
+  const double c = std::cos(std::numbers::pi / m) + std::cos(std::numbers::pi / n);
+  return 4.0 / (2.0 + std::sqrt(std::max(0.0, 4.0 - c * c)));
+}
+
+}  // namespace hbvp::detail

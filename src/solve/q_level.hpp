@@ -1,0 +1,58 @@
+#pragma once
+// One grid of the linear (q-space) solvers: q = 1 - p, stored with a 1-cell ghost border that
+// holds q = 0 (outside the map is an obstacle), so the 5-point stencil of eq. (2) needs no
+// bounds checks. Padded coordinates: interior cell (x, y) of the map sits at (x + 1, y + 1).
+//
+// Every level solves (I - W) u = f, W = the stencil weights of eq. (2) on free nodes, with u
+// fixed on obstacle/goal nodes. On the solution level u = q and f = 0; on the coarse levels of
+// a V-cycle u is the error e and f the restricted residual (eq. (7)).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "hbvp/field.hpp"
+#include "hbvp/problem.hpp"
+
+namespace hbvp::detail {
+
+struct QLevel {
+  int w = 0;                           // interior cells per row
+  int h = 0;                           // interior rows
+  std::ptrdiff_t stride = 0;           // w + 2
+  double epsilon = 0.0;                // eps used for this level's stencil
+  bool uniform = true;                 // one stencil for every cell (else the w* arrays hold it)
+  Stencil s;                           // the uniform stencil
+  std::vector<double> u;               // unknown (q or e), padded, ghost border = 0
+  std::vector<double> f;               // right-hand side, padded (0 on the finest level)
+  std::vector<double> r;               // residual scratch, padded, ghost border = 0
+  std::vector<double> prev;            // copy of u, for the update norm over a V-cycle
+  std::vector<double> mask;            // 1.0 on free nodes, 0.0 on fixed nodes and ghosts
+  std::vector<double> colour[2];       // mask restricted to (x + y) even / odd (red / black)
+  std::vector<double> wl, wr, wu, wd;  // per-node weights when !uniform (0 on fixed nodes)
+  std::vector<Node> node;              // padded; ghosts are Obstacle
+  std::vector<std::uint8_t> reach;     // padded; 1 on free nodes 4-connected to a goal
+
+  std::size_t at(int px, int py) const {
+    return static_cast<std::size_t>(py) * static_cast<std::size_t>(stride) +
+           static_cast<std::size_t>(px);
+  }
+  std::size_t padded() const { return static_cast<std::size_t>(stride) * (h + 2); }
+};
+
+/// Allocates every array of a w x h level (all zero, all nodes Obstacle).
+QLevel allocateLevel(int w, int h);
+/// Fills masks, colour masks, weights and the reachability flags from `node`, with stencil
+/// weights of eq. (2) for `epsilon` and the uniform direction or a per-node direction grid
+/// (padded, may be empty). Sets u to the Dirichlet data (1 on goals, 0 elsewhere).
+void finishLevel(QLevel& level, double epsilon, Vec2 direction,
+                 const std::vector<Vec2>& direction_field);
+/// The finest level of `problem`.
+QLevel makeFineLevel(const Problem& problem);
+/// The field ln q of the interior of `level.u`; free cells not 4-connected to a goal get -inf.
+Field toField(const QLevel& level);
+
+/// The paper's SOR factor, eq. (3): omega = 4 / (2 + sqrt(4 - c^2)), c = cos(pi/m) + cos(pi/n).
+/// A 1 x 1 grid would give omega = 2 (no convergence); it gets 1.
+double paperSorOmega(int m, int n);
+
+}  // namespace hbvp::detail

@@ -1,0 +1,61 @@
+#include "solve/stationary.hpp"
+
+#include <chrono>
+#include <string>
+
+namespace hbvp::detail {
+
+Solution runStationary(const Problem& problem, const SolverOptions& options, Order order,
+                       double omega) {
+  using Clock = std::chrono::steady_clock;
+  QLevel L = makeFineLevel(problem);  // all allocation happens here, before the clock starts
+  SolveReport rep;
+  rep.method = options.method;
+  rep.criterion = options.criterion;
+  rep.levels = 1;
+  rep.history.reserve(static_cast<std::size_t>(std::min(options.max_iterations, 1 << 20)));
+  const bool by_update = options.criterion == StopCriterion::UpdateMaxNorm;
+
+  const auto t0 = Clock::now();
+  const auto elapsed_s = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  double first_update = 0.0;
+  long long underflowed = 0;
+  rep.reason = StopReason::IterationLimit;
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    const double update = relax<false, true>(L, order, omega);
+    if (it == 1) first_update = update;
+    double norm = update;
+    if (!by_update) {
+      const RelativeResidual rr = relativeResidual(L);
+      norm = rr.max;
+      underflowed = rr.underflowed;
+    }
+    rep.iterations = it;
+    rep.residual = norm;
+    rep.history.push_back(norm);
+    if (isDiverging(update, first_update) || !std::isfinite(norm)) {
+      rep.reason = StopReason::Diverging;
+      break;
+    }
+    if (norm <= options.tolerance && underflowed == 0) {
+      rep.reason = StopReason::Converged;
+      break;
+    }
+    if (options.time_limit_s > 0.0 && elapsed_s() >= options.time_limit_s) {
+      rep.reason = StopReason::TimeLimit;
+      break;
+    }
+  }
+  rep.time_ms = elapsed_s() * 1e3;
+  if (underflowed > 0) {
+    rep.note = std::to_string(underflowed) +
+               " reachable free cells hold q = 0 (underflow, or not reached yet), so the "
+               "relative residual is undefined there; use a log-space method";
+  }
+  rep.per_level.push_back({L.w, L.h, rep.iterations, rep.residual, rep.time_ms});
+  Solution sol{toField(L), std::move(rep)};
+  sol.report.max_relative_residual = maxRelativeResidual(problem, sol.field);
+  return sol;
+}
+
+}  // namespace hbvp::detail

@@ -1,0 +1,85 @@
+#pragma once
+// Test and bench support for the linear solvers: a seeded random-obstacle map generator and a
+// minimal Moving AI .map parser (so these tests do not depend on hbvp::io). Header-only.
+#include <cstdint>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "hbvp/occupancy_map.hpp"
+#include "hbvp/problem.hpp"
+
+namespace hbvp::testing {
+
+/// w x h map with square obstacle blocks of side 1..max_block dropped at seeded random places
+/// until `density` of the cells are blocked; one goal cell at the centre (kept free).
+inline OccupancyMap randomBlockMap(int w, int h, double density, int max_block,
+                                   std::uint64_t seed) {
+  OccupancyMap m;
+  m.cells = Grid<Occupancy>(w, h, Occupancy::Free);
+  std::mt19937_64 rng(seed);
+  const auto target = static_cast<std::int64_t>(density * w * h);
+  std::int64_t blocked = 0;
+  while (blocked < target) {
+    const int side = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(max_block));
+    const int x0 = static_cast<int>(rng() % static_cast<std::uint64_t>(w));
+    const int y0 = static_cast<int>(rng() % static_cast<std::uint64_t>(h));
+    for (int y = y0; y < y0 + side && y < h; ++y) {
+      for (int x = x0; x < x0 + side && x < w; ++x) {
+        if (m.cells(x, y) == Occupancy::Free) ++blocked;
+        m.cells(x, y) = Occupancy::Obstacle;
+      }
+    }
+  }
+  const Cell goal{w / 2, h / 2};
+  m.cells[goal] = Occupancy::Free;
+  m.goals.push_back(goal);
+  return m;
+}
+
+/// Problem of a map with its own goals and the given perturbation.
+inline Problem problemOf(const OccupancyMap& m, double eps = 0.0, Vec2 dir = {1.0, 0.0}) {
+  ProblemOptions o;
+  o.perturbation.epsilon = eps;
+  o.perturbation.direction = dir;
+  return makeProblem(m, {}, o);
+}
+
+/// Minimal Moving AI reader: '.', 'G', 'S' passable, everything else blocked.
+inline OccupancyMap readMovingAi(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  std::string line, key;
+  int w = 0, h = 0;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    ls >> key;
+    if (key == "height") ls >> h;
+    if (key == "width") ls >> w;
+    if (key == "map") break;
+  }
+  OccupancyMap m;
+  m.cells = Grid<Occupancy>(w, h, Occupancy::Obstacle);
+  for (int y = 0; y < h && std::getline(in, line); ++y) {
+    for (int x = 0; x < w && x < static_cast<int>(line.size()); ++x) {
+      const char c = line[static_cast<std::size_t>(x)];
+      m.cells(x, y) = (c == '.' || c == 'G' || c == 'S') ? Occupancy::Free : Occupancy::Obstacle;
+    }
+  }
+  return m;
+}
+
+/// The free cell nearest to (x, y) in scan order from there (for placing goals on real maps).
+inline Cell firstFreeFrom(const OccupancyMap& m, int x, int y) {
+  for (int k = 0; k < m.width() * m.height(); ++k) {
+    const int i = (y * m.width() + x + k) % (m.width() * m.height());
+    const Cell c{i % m.width(), i / m.width()};
+    if (m.cells[c] == Occupancy::Free) return c;
+  }
+  throw std::runtime_error("map has no free cell");
+}
+
+}  // namespace hbvp::testing
