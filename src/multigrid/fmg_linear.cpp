@@ -117,9 +117,9 @@ class LinearFmg {
     StopReason reason = StopReason::IterationLimit;
     double first = 0.0, n = 0.0;
     int j = 0;
+    L.prev = L.u;      // same size: copies, never allocates
     while (j < eta) {  // line 6
       ++j;
-      L.prev = L.u;  // same size: copies, never allocates
       for (int a = 0; a < mg.pre_smooth; ++a) relax<false, false>(L, order_);  // line 7
       residual(L);
       restrictResidual(L, C);                                                   // line 8
@@ -127,7 +127,7 @@ class LinearFmg {
       vcycle(k + 1);                                                            // line 10
       prolongAdd(C, L);                                                         // line 11
       for (int a = 0; a < mg.post_smooth; ++a) relax<false, false>(L, order_);  // line 12
-      const double update = maxChange(L);
+      const double update = takeChange(L);
       if (j == 1) first = update;
       n = norm(k, update);
       if (finest) rep.history.push_back(n);

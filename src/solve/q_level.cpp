@@ -14,7 +14,7 @@ QLevel allocateLevel(int w, int h) {
   L.h = h;
   L.stride = w + 2;
   const std::size_t n = L.padded();
-  for (std::vector<double>* a : {&L.u, &L.f, &L.r, &L.prev, &L.mask, &L.colour[0], &L.colour[1]}) {
+  for (std::vector<double>* a : {&L.u, &L.f, &L.r, &L.prev, &L.mask}) {
     a->assign(n, 0.0);
   }
   L.node.assign(n, Node::Obstacle);
@@ -37,8 +37,6 @@ void finishLevel(QLevel& L, double epsilon, Vec2 direction,
       const bool is_free = L.node[i] == Node::Free;
       const double m = is_free ? 1.0 : 0.0;
       L.mask[i] = m;
-      L.colour[(px + py) & 1][i] = m;
-      L.colour[1 - ((px + py) & 1)][i] = 0.0;
       L.u[i] = L.node[i] == Node::Goal ? 1.0 : 0.0;
       if (!L.uniform && is_free) {
         const Stencil s = stencilFor(epsilon, direction_field[i]);

@@ -14,54 +14,104 @@ enum class Order { Lexicographic, RedBlack };
 
 namespace kernel {
 
+// The stencil as plain locals (or per-node arrays), so the compiler never has to reload the
+// weights after a store to u (a double* store may alias any double in the level).
+template <bool kUniform>
+struct Weights {
+  double l, r, up, dn;
+  const double* __restrict wl;
+  const double* __restrict wr;
+  const double* __restrict wu;
+  const double* __restrict wd;
+  explicit Weights(const QLevel& L)
+      : l(L.s.left),
+        r(L.s.right),
+        up(L.s.up),
+        dn(L.s.down),
+        wl(L.wl.data()),
+        wr(L.wr.data()),
+        wu(L.wu.data()),
+        wd(L.wd.data()) {}
+  double L(std::ptrdiff_t i) const {
+    if constexpr (kUniform)
+      return l;
+    else
+      return wl[i];
+  }
+  double R(std::ptrdiff_t i) const {
+    if constexpr (kUniform)
+      return r;
+    else
+      return wr[i];
+  }
+  double U(std::ptrdiff_t i) const {
+    if constexpr (kUniform)
+      return up;
+    else
+      return wu[i];
+  }
+  double D(std::ptrdiff_t i) const {
+    if constexpr (kUniform)
+      return dn;
+    else
+      return wd[i];
+  }
+};
+
 // Weighted neighbour sum of eq. (2) at padded index i.
 template <bool kUniform>
-inline double neighbourSum(const double* u, const QLevel& L, std::ptrdiff_t i) {
-  const std::ptrdiff_t s = L.stride;
-  if constexpr (kUniform) {
-    return L.s.left * u[i - 1] + L.s.right * u[i + 1] + L.s.up * u[i - s] + L.s.down * u[i + s];
-  } else {
-    return L.wl[i] * u[i - 1] + L.wr[i] * u[i + 1] + L.wu[i] * u[i - s] + L.wd[i] * u[i + s];
-  }
+inline double neighbourSum(const double* u, const Weights<kUniform>& w, std::ptrdiff_t i,
+                           std::ptrdiff_t s) {
+  return w.L(i) * u[i - 1] + w.R(i) * u[i + 1] + w.U(i) * u[i - s] + w.D(i) * u[i + s];
 }
 
-// One relaxation of every node selected by `m` (the free mask or a colour mask), in
-// lexicographic order: u_c += omega * m_c * (sum_nb w u_nb + f_c - u_c). omega = 1 is eq. (2),
-// omega > 1 is eq. (3). Returns max |change| when kNorm.
+// One lexicographic sweep of every free node: u_c += omega * m_c * (sum_nb w u_nb + f_c - u_c).
+// omega = 1 is eq. (2), omega > 1 is eq. (3). Returns max |change| when kNorm. Only the left
+// neighbour was written in this row, so everything else is computed off the dependency chain
+// and the chain is one multiply-add per node.
 template <bool kUniform, bool kRhs, bool kNorm>
-inline double sweepLex(QLevel& L, const double* m, double omega) {
+inline double sweepLex(QLevel& L, double omega) {
   double* u = L.u.data();
-  const double* f = L.f.data();
+  const double* __restrict f = L.f.data();
+  const double* __restrict m = L.mask.data();
+  const Weights<kUniform> w(L);
+  const std::ptrdiff_t s = L.stride;
   double worst = 0.0;
   for (int py = 1; py <= L.h; ++py) {
     const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
     const std::ptrdiff_t e = b + L.w;
+    double left = u[b - 1];
     for (std::ptrdiff_t i = b; i < e; ++i) {
-      double rhs = neighbourSum<kUniform>(u, L, i) - u[i];
-      if constexpr (kRhs) rhs += f[i];
-      const double d = omega * m[i] * rhs;
-      u[i] += d;
-      if constexpr (kNorm) worst = std::max(worst, std::abs(d));
+      const double g = omega * m[i];
+      double rest = w.R(i) * u[i + 1] + w.U(i) * u[i - s] + w.D(i) * u[i + s] - u[i];
+      if constexpr (kRhs) rest += f[i];
+      const double base = u[i] + g * rest;  // independent of the left neighbour
+      const double next = base + (g * w.L(i)) * left;
+      if constexpr (kNorm) worst = std::max(worst, std::abs(next - u[i]));
+      u[i] = next;
+      left = next;
     }
   }
   return worst;
 }
 
-// One colour of red-black GS. Nodes of one colour only read nodes of the other, so the whole
-// row can be computed as one contiguous vector loop: nodes of the other colour get a zero
-// mask, i.e. are rewritten with their own (unchanged) value, and ivdep is safe.
+// One colour of red-black GS: nodes of one colour only read nodes of the other, so the row
+// loop has no dependence. Stride 2 over the nodes of the colour; fixed nodes get a zero mask.
 template <bool kUniform, bool kRhs, bool kNorm>
 inline double sweepColour(QLevel& L, int colour) {
-  double* u = L.u.data();
-  const double* f = L.f.data();
-  const double* m = L.colour[colour].data();
+  double* __restrict u = L.u.data();
+  const double* __restrict f = L.f.data();
+  const double* __restrict m = L.mask.data();
+  const Weights<kUniform> w(L);
+  const std::ptrdiff_t s = L.stride;
   double worst = 0.0;
   for (int py = 1; py <= L.h; ++py) {
     const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
     const std::ptrdiff_t e = b + L.w;
-#pragma GCC ivdep
-    for (std::ptrdiff_t i = b; i < e; ++i) {
-      double rhs = neighbourSum<kUniform>(u, L, i) - u[i];
+    // First node of the colour in this row: padded (px + py) & 1 == colour, px starts at 1.
+    const std::ptrdiff_t first = b + ((1 + py + colour) & 1);
+    for (std::ptrdiff_t i = first; i < e; i += 2) {
+      double rhs = neighbourSum<kUniform>(u, w, i, s) - u[i];
       if constexpr (kRhs) rhs += f[i];
       const double d = m[i] * rhs;
       u[i] += d;
@@ -73,9 +123,7 @@ inline double sweepColour(QLevel& L, int colour) {
 
 template <bool kUniform, bool kRhs, bool kNorm>
 inline double relaxImpl(QLevel& L, Order order, double omega) {
-  if (order == Order::Lexicographic) {
-    return sweepLex<kUniform, kRhs, kNorm>(L, L.mask.data(), omega);
-  }
+  if (order == Order::Lexicographic) return sweepLex<kUniform, kRhs, kNorm>(L, omega);
   const double a = sweepColour<kUniform, kRhs, kNorm>(L, 0);
   const double b = sweepColour<kUniform, kRhs, kNorm>(L, 1);
   return std::max(a, b);
@@ -93,15 +141,17 @@ inline double relax(QLevel& L, Order order, double omega = 1.0) {
 /// r = f - (I - W) u on free nodes, 0 on fixed nodes (ghost border stays 0).
 template <bool kUniform>
 inline void residualImpl(QLevel& L) {
-  const double* u = L.u.data();
-  const double* f = L.f.data();
-  const double* m = L.mask.data();
-  double* r = L.r.data();
+  const double* __restrict u = L.u.data();
+  const double* __restrict f = L.f.data();
+  const double* __restrict m = L.mask.data();
+  double* __restrict r = L.r.data();
+  const kernel::Weights<kUniform> w(L);
+  const std::ptrdiff_t s = L.stride;
   for (int py = 1; py <= L.h; ++py) {
     const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
     const std::ptrdiff_t e = b + L.w;
     for (std::ptrdiff_t i = b; i < e; ++i) {
-      r[i] = m[i] * (kernel::neighbourSum<kUniform>(u, L, i) + f[i] - u[i]);
+      r[i] = m[i] * (kernel::neighbourSum<kUniform>(u, w, i, s) + f[i] - u[i]);
     }
   }
 }
@@ -128,7 +178,8 @@ inline RelativeResidual relativeResidual(const QLevel& L) {
         continue;
       }
       const double sum =
-          L.uniform ? kernel::neighbourSum<true>(u, L, i) : kernel::neighbourSum<false>(u, L, i);
+          L.uniform ? kernel::neighbourSum<true>(u, kernel::Weights<true>(L), i, L.stride)
+                    : kernel::neighbourSum<false>(u, kernel::Weights<false>(L), i, L.stride);
       const double rel = std::abs(sum - u[i]) / u[i];
       if (!(rel <= out.max)) out.max = rel;  // keeps NaN
     }
@@ -136,11 +187,17 @@ inline RelativeResidual relativeResidual(const QLevel& L) {
   return out;
 }
 
-/// max |u - prev| over the interior (the update norm of a whole V-cycle).
-inline double maxChange(const QLevel& L) {
-  double worst = 0.0;
+/// max |u - prev| over the level (the update norm of a whole V-cycle), and prev = u for the
+/// next cycle: one pass instead of a copy plus a compare.
+inline double takeChange(QLevel& L) {
+  double* __restrict u = L.u.data();
+  double* __restrict prev = L.prev.data();
   const std::size_t n = L.padded();
-  for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, std::abs(L.u[i] - L.prev[i]));
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    worst = std::max(worst, std::abs(u[i] - prev[i]));
+    prev[i] = u[i];
+  }
   return worst;
 }
 

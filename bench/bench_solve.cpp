@@ -1,0 +1,186 @@
+// Linear solvers: ns per cell per GS sweep (lexicographic, red-black) and per V-cycle, HBVP
+// time versus GS time to the same update-norm tolerance, and the paper-mode convergence factor
+// per V-cycle on the shared Moving AI maps. Times are SolveReport::time_ms (solve only, no
+// setup), fed to Google Benchmark as manual time.
+//
+//   build/bench/bench_solve --benchmark_filter=Sweep
+//   build/bench/bench_solve --benchmark_filter=VCycle
+//   build/bench/bench_solve --benchmark_filter=ToTolerance
+//   build/bench/bench_solve --benchmark_filter=SharedMap
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "../tests/solve_support.hpp"
+#include "hbvp/solver.hpp"
+
+namespace {
+
+using namespace hbvp;
+using Mask = MultigridOptions::CoarseMask;
+
+// The random-obstacle maps of the bench: square blocks of side 1..4 covering 10% of the map,
+// goal at the centre, seed 1.
+const Problem& randomProblem(int n) {
+  static std::vector<std::pair<int, Problem>> cache;
+  for (auto& [size, pb] : cache) {
+    if (size == n) return pb;
+  }
+  cache.emplace_back(n, testing::problemOf(testing::randomBlockMap(n, n, 0.10, 4, 1)));
+  return cache.back().second;
+}
+
+SolverOptions paperOptions(Mask mask) {
+  SolverOptions o;
+  o.method = Method::Hbvp;
+  o.criterion = StopCriterion::UpdateMaxNorm;
+  o.multigrid.paper_mode = true;
+  o.multigrid.coarse_mask = mask;
+  o.multigrid.coarsest_cells = 16;
+  return o;
+}
+
+void Sweep(benchmark::State& state, Method method) {
+  const int n = static_cast<int>(state.range(0));
+  const Problem& pb = randomProblem(n);
+  SolverOptions o;
+  o.method = method;
+  o.criterion = StopCriterion::UpdateMaxNorm;
+  o.tolerance = 1e-300;  // never met: run exactly max_iterations sweeps
+  o.max_iterations = 20;
+  for (auto _ : state) {
+    const Solution s = solve(pb, o);
+    state.SetIterationTime(s.report.time_ms * 1e-3);
+  }
+  state.counters["ns_per_cell_sweep"] = benchmark::Counter(
+      1e9 / (static_cast<double>(o.max_iterations) * n * n),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// One V-cycle of Algorithm 1 lines 7-12 on the finest level (alpha1 = 3, alpha2 = 4), with all
+// coarse levels below it: the finest level's time divided by its cycles.
+void VCycle(benchmark::State& state, Mask mask) {
+  const int n = static_cast<int>(state.range(0));
+  const Problem& pb = randomProblem(n);
+  SolverOptions o = paperOptions(mask);
+  o.tolerance = 1e-300;
+  o.multigrid.max_cycles = 10;
+  double ns = 0.0;
+  int runs = 0;
+  for (auto _ : state) {
+    const Solution s = solve(pb, o);
+    const LevelReport& fine = s.report.per_level.back();
+    const double t = fine.time_ms * 1e-3 / std::max(1, fine.iterations);
+    state.SetIterationTime(t);
+    ns += t * 1e9 / (static_cast<double>(n) * n);
+    ++runs;
+    state.counters["fine_cycles"] = fine.iterations;
+    state.counters["diverged"] = s.report.reason == StopReason::Diverging;
+  }
+  state.counters["ns_per_cell_vcycle"] = ns / std::max(1, runs);
+}
+
+// Paper HBVP and GS-RB to the same update-norm tolerance (the paper's 1e-3); GS capped at 5 s.
+void ToTolerance(benchmark::State& state, Method method, Mask mask) {
+  const int n = static_cast<int>(state.range(0));
+  const Problem& pb = randomProblem(n);
+  SolverOptions o = paperOptions(mask);
+  o.method = method;
+  o.tolerance = 1e-3;
+  o.time_limit_s = 5.0;
+  for (auto _ : state) {
+    const Solution s = solve(pb, o);
+    state.SetIterationTime(s.report.time_ms * 1e-3);
+    state.counters["iterations"] = s.report.iterations;
+    state.counters["converged"] = s.report.converged();
+    state.counters["time_limit"] = s.report.reason == StopReason::TimeLimit;
+    state.counters["max_rel_residual"] = s.report.max_relative_residual;
+  }
+}
+
+Cell longestScenarioGoal(const std::string& scen) {
+  std::ifstream in(scen);
+  std::string line;
+  std::getline(in, line);  // "version 1"
+  double best = -1.0;
+  Cell goal;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    int bucket = 0, w = 0, h = 0, sx = 0, sy = 0, gx = 0, gy = 0;
+    std::string map;
+    double len = 0.0;
+    if (ls >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy >> len && len > best) {
+      best = len;
+      goal = {gx, gy};
+    }
+  }
+  return goal;
+}
+
+// Paper-mode convergence factor per V-cycle on a shared map (goal: the scen file's longest
+// row). Reports the factor of the last cycle and the worst factor after the first cycle.
+void SharedMap(benchmark::State& state, const char* name, Mask mask) {
+  const std::string base = std::string(HBVP_SHARED_DIR) + "/maps/movingai/" + name + ".map";
+  OccupancyMap map = testing::readMovingAi(base);
+  map.goals = {longestScenarioGoal(base + ".scen")};
+  const Problem pb = makeProblem(map, {});
+  SolverOptions o = paperOptions(mask);
+  o.tolerance = 1e-10;
+  o.multigrid.max_cycles = 30;
+  for (auto _ : state) {
+    const Solution s = solve(pb, o);
+    state.SetIterationTime(s.report.time_ms * 1e-3);
+    const std::vector<double>& h = s.report.history;
+    double worst = 0.0, last = 0.0;
+    for (std::size_t i = 1; i < h.size(); ++i) {
+      const double f = h[i] / h[i - 1];
+      if (i > 1) worst = std::max(worst, f);
+      last = f;
+    }
+    state.counters["levels"] = s.report.levels;
+    state.counters["fine_cycles"] = s.report.iterations;
+    state.counters["factor_last"] = last;
+    state.counters["factor_worst"] = worst;
+    state.counters["diverged"] = s.report.reason == StopReason::Diverging;
+    state.counters["converged"] = s.report.converged();
+  }
+}
+
+void sizes(benchmark::internal::Benchmark* b) {
+  b->Arg(257)->Arg(513)->Arg(1025)->UseManualTime()->Unit(benchmark::kMillisecond);
+}
+
+BENCHMARK_CAPTURE(Sweep, gs_lex, Method::Gs)->Apply(sizes);
+BENCHMARK_CAPTURE(Sweep, gs_red_black, Method::GsRedBlack)->Apply(sizes);
+BENCHMARK_CAPTURE(VCycle, dilated, Mask::Dilated)->Apply(sizes);
+BENCHMARK_CAPTURE(VCycle, injection, Mask::Injection)->Apply(sizes);
+BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_dilated, Method::Hbvp, Mask::Dilated)->Apply(sizes);
+BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::Hbvp, Mask::Injection)->Apply(sizes);
+BENCHMARK_CAPTURE(ToTolerance, gs_red_black, Method::GsRedBlack, Mask::Dilated)
+    ->Apply(sizes)
+    ->Iterations(1);
+
+#define HBVP_SHARED_MAP(id, file)                                     \
+  BENCHMARK_CAPTURE(SharedMap, id##_injection, file, Mask::Injection) \
+      ->UseManualTime()                                               \
+      ->Unit(benchmark::kMillisecond)                                 \
+      ->Iterations(1);                                                \
+  BENCHMARK_CAPTURE(SharedMap, id##_dilated, file, Mask::Dilated)     \
+      ->UseManualTime()                                               \
+      ->Unit(benchmark::kMillisecond)                                 \
+      ->Iterations(1)
+
+HBVP_SHARED_MAP(arena2, "arena2");
+HBVP_SHARED_MAP(AR0500SR, "AR0500SR");
+HBVP_SHARED_MAP(random512_10_0, "random512-10-0");
+HBVP_SHARED_MAP(room8_000, "8room_000");
+HBVP_SHARED_MAP(Berlin_0_512, "Berlin_0_512");
+HBVP_SHARED_MAP(maze512_1_0, "maze512-1-0");
+HBVP_SHARED_MAP(Milan_1_1024, "Milan_1_1024");
+
+}  // namespace
+
+BENCHMARK_MAIN();
