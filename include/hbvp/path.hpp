@@ -4,10 +4,12 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hbvp/field.hpp"
 #include "hbvp/geometry.hpp"
+#include "hbvp/occupancy_map.hpp"
 #include "hbvp/problem.hpp"
 
 namespace hbvp {
@@ -21,17 +23,22 @@ enum class PathStatus {
 };
 std::string_view toString(PathStatus s);
 
+/// Step rule (docs/paths.md): RK2 midpoint on the unit ascent direction of ln q, fixed step
+/// length; a step that would leave free space is halved up to 3 times, then replaced by the
+/// discrete steepest-ascent move between cell centres.
 struct StreamlineOptions {
-  double step = 0.5;           // cells, RK step length
-  int max_steps = 200000;      // hard bound on steps; never loops forever
-  double goal_radius = 1.0;    // cells: stop within this distance of a goal cell centre
-  void validate() const;       // throws InputError naming field, value and rule
+  double step = 0.5;              // cells, RK step length, in (0, 1]
+  int max_steps = 200000;         // hard bound on steps; never loops forever
+  double goal_radius = 1.0;       // cells: stop within this distance of a goal cell centre
+  double flat_tolerance = 1e-12;  // |grad ln q| (1/cell) below this counts as flat
+  int stall_window = 200;         // steps without a new best ln q before reporting Oscillating
+  void validate() const;          // throws InputError naming field, value and rule
 };
 
 struct StreamlineResult {
   std::vector<GridPoint> points;  // cell coordinates, start first; never NaN
   PathStatus status = PathStatus::StepLimit;
-  std::string reason;             // human-readable, empty when reached
+  std::string reason;  // human-readable, empty when reached
   bool reached() const { return status == PathStatus::Reached; }
 };
 
@@ -40,6 +47,10 @@ struct StreamlineResult {
 /// an obstacle.
 StreamlineResult traceStreamline(const Problem& problem, const Field& field, GridPoint start,
                                  const StreamlineOptions& options = {});
+
+/// A cell-unit polyline in world metres (hbvp::toWorld applied to every point).
+std::vector<Point> polylineToWorld(const MapGeometry& geometry, int map_height,
+                                   std::span<const GridPoint> points);
 
 /// Euclidean distance (cells) from each cell centre to the nearest obstacle cell centre
 /// (outside the map counts as obstacle). 0 on obstacles.
@@ -50,8 +61,8 @@ struct PathMetrics {
   std::optional<double> length_m;  // where the map has a resolution
   double min_clearance_cells = 0.0;
   double mean_clearance_cells = 0.0;
-  double turning_rad = 0.0;        // sum of |heading change|
-  double max_curvature = 0.0;      // 1/cells
+  double turning_rad = 0.0;    // sum of |heading change|
+  double max_curvature = 0.0;  // 1/cells
   std::int64_t points = 0;
 };
 PathMetrics measurePath(std::span<const GridPoint> points, const Grid<double>& clearance,

@@ -17,9 +17,9 @@ enum class Connectivity {
 
 struct SearchResult {
   bool found = false;
-  std::vector<Cell> cells;       // start first, goal last; empty if not found
-  double length = 0.0;           // cells
-  std::int64_t expanded = 0;     // nodes popped
+  std::vector<Cell> cells;    // start first, goal last; empty if not found
+  double length = 0.0;        // cells
+  std::int64_t expanded = 0;  // nodes popped
 };
 
 /// A* from start to the nearest of the problem's goal cells (obstacles block). Throws

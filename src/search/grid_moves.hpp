@@ -1,0 +1,40 @@
+#pragma once
+// Internal: the 8 grid moves and the corner rule shared by A*, Dijkstra, validity and
+// streamlines. A diagonal move is legal only when both orthogonal neighbours it passes between
+// are traversable (no corner cutting).
+#include <cmath>
+#include <cstdint>
+
+#include "hbvp/problem.hpp"
+
+namespace hbvp::detail {
+
+inline constexpr double kSqrt2 = 1.41421356237309504880;
+
+/// Move k: orthogonal first (+x, -x, +y, -y), then diagonals. This order is also the
+/// documented tie-break of the steepest-descent rule.
+inline constexpr int kMoveDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+inline constexpr int kMoveDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+inline constexpr double kMoveCost[8] = {1.0, 1.0, 1.0, 1.0, kSqrt2, kSqrt2, kSqrt2, kSqrt2};
+
+/// Traversable: inside the map and not an obstacle (goal cells are traversable).
+inline bool traversable(const Problem& pb, int x, int y) {
+  return pb.nodes.contains(x, y) && pb.nodes(x, y) != Node::Obstacle;
+}
+
+/// Whether move k from (x, y) is legal: the target is traversable and, for a diagonal, both
+/// orthogonal cells it passes between are traversable too.
+inline bool moveLegal(const Problem& pb, int x, int y, int k) {
+  const int nx = x + kMoveDx[k], ny = y + kMoveDy[k];
+  if (!traversable(pb, nx, ny)) return false;
+  if (k < 4) return true;
+  return traversable(pb, nx, y) && traversable(pb, x, ny);
+}
+
+/// Octile distance: consistent lower bound of the 8-connected path length.
+inline double octile(int dx, int dy) {
+  const double ax = std::abs(dx), ay = std::abs(dy);
+  return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
+}
+
+}  // namespace hbvp::detail

@@ -1,0 +1,194 @@
+#pragma once
+// Test-only helpers for the path/search/validity tests: an independent segment checker, an
+// independent distance reference, random maps and a tiny Moving AI reader (the library's
+// readers live in hbvp::io; these tests must not depend on them).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hbvp/geometry.hpp"
+#include "hbvp/grid.hpp"
+#include "hbvp/occupancy_map.hpp"
+#include "hbvp/problem.hpp"
+
+namespace hbvp::testing {
+
+inline bool passable(const Problem& pb, int x, int y) {
+  return pb.nodes.contains(x, y) && pb.nodes(x, y) != Node::Obstacle;
+}
+
+/// Whether the closed segment a-b meets the closed square of cell (cx, cy): Liang-Barsky
+/// clipping, so touching an edge or a corner counts.
+inline bool segmentMeetsCell(GridPoint a, GridPoint b, int cx, int cy) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  double t0 = 0.0, t1 = 1.0;
+  const double p[4] = {-dx, dx, -dy, dy};
+  const double q[4] = {a.x - (cx - 0.5), (cx + 0.5) - a.x, a.y - (cy - 0.5), (cy + 0.5) - a.y};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return false;
+      continue;
+    }
+    const double r = q[i] / p[i];
+    if (p[i] < 0.0)
+      t0 = std::max(t0, r);
+    else
+      t1 = std::min(t1, r);
+  }
+  return t0 <= t1;
+}
+
+/// True when the segment touches (even at one corner point) a blocked or outside cell: this is
+/// how "enters an obstacle or cuts a blocked corner" is checked, independently of the library.
+inline bool segmentTouchesBlocked(const Problem& pb, GridPoint a, GridPoint b) {
+  const int x0 = static_cast<int>(std::floor(std::min(a.x, b.x))) - 1;
+  const int x1 = static_cast<int>(std::ceil(std::max(a.x, b.x))) + 1;
+  const int y0 = static_cast<int>(std::floor(std::min(a.y, b.y))) - 1;
+  const int y1 = static_cast<int>(std::ceil(std::max(a.y, b.y))) + 1;
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      if (!passable(pb, x, y) && segmentMeetsCell(a, b, x, y)) return true;
+    }
+  }
+  return false;
+}
+
+/// Index of the first bad segment of a polyline (or of a non-finite point), -1 when clean.
+inline long firstBadSegment(const Problem& pb, const std::vector<GridPoint>& pts) {
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!std::isfinite(pts[i].x) || !std::isfinite(pts[i].y)) return static_cast<long>(i);
+    if (i > 0 && segmentTouchesBlocked(pb, pts[i - 1], pts[i])) return static_cast<long>(i);
+  }
+  return -1;
+}
+
+/// Distance from p to the nearest goal cell centre (brute force).
+inline double distanceToGoal(const Problem& pb, GridPoint p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int y = 0; y < pb.height(); ++y) {
+    for (int x = 0; x < pb.width(); ++x) {
+      if (pb.nodes(x, y) == Node::Goal) best = std::min(best, std::hypot(p.x - x, p.y - y));
+    }
+  }
+  return best;
+}
+
+/// Shortest path lengths to the nearest goal by repeated relaxation sweeps (Bellman-Ford):
+/// deliberately unlike the library's heap-based Dijkstra. eight: octile, no corner cutting.
+inline Grid<double> referenceDistances(const Problem& pb, bool eight) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Grid<double> d(pb.width(), pb.height(), inf);
+  for (int y = 0; y < pb.height(); ++y)
+    for (int x = 0; x < pb.width(); ++x)
+      if (pb.nodes(x, y) == Node::Goal) d(x, y) = 0.0;
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (int y = 0; y < pb.height(); ++y) {
+      for (int x = 0; x < pb.width(); ++x) {
+        if (!passable(pb, x, y)) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if ((dx == 0 && dy == 0) || !passable(pb, x + dx, y + dy)) continue;
+            const bool diag = dx != 0 && dy != 0;
+            if (diag && (!eight || !passable(pb, x + dx, y) || !passable(pb, x, y + dy))) continue;
+            const double c = d(x + dx, y + dy) + (diag ? std::sqrt(2.0) : 1.0);
+            if (c < d(x, y) - 1e-12) {
+              d(x, y) = c;
+              changed = true;
+            }
+          }
+        }
+      }
+    }
+  }
+  return d;
+}
+
+inline OccupancyMap randomMap(int w, int h, double density, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution blocked(density);
+  OccupancyMap m;
+  m.cells = Grid<Occupancy>(w, h, Occupancy::Free);
+  for (auto& c : m.cells.values()) c = blocked(rng) ? Occupancy::Obstacle : Occupancy::Free;
+  return m;
+}
+
+/// A Moving AI .map (octile): '.', 'G', 'S' passable; everything else blocked. CRLF tolerated.
+inline OccupancyMap readMovingAi(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open " + file);
+  std::string line, key;
+  int w = 0, h = 0;
+  auto chomp = [](std::string& s) {
+    while (!s.empty() && (s.back() == '\r' || s.back() == '\n')) s.pop_back();
+  };
+  while (std::getline(in, line)) {
+    chomp(line);
+    if (line == "map") break;
+    std::istringstream ls(line);
+    ls >> key;
+    if (key == "width") ls >> w;
+    if (key == "height") ls >> h;
+  }
+  OccupancyMap m;
+  m.cells = Grid<Occupancy>(w, h, Occupancy::Obstacle);
+  for (int y = 0; y < h && std::getline(in, line); ++y) {
+    chomp(line);
+    for (int x = 0; x < w && x < static_cast<int>(line.size()); ++x) {
+      const char c = line[static_cast<std::size_t>(x)];
+      m.cells(x, y) = (c == '.' || c == 'G' || c == 'S') ? Occupancy::Free : Occupancy::Obstacle;
+    }
+  }
+  return m;
+}
+
+struct ScenRow {
+  Cell start, goal;
+  double optimal = 0.0;
+};
+
+inline std::vector<ScenRow> readScen(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot open " + file);
+  std::vector<ScenRow> rows;
+  std::string line;
+  std::getline(in, line);  // "version 1"
+  while (std::getline(in, line)) {
+    if (line.empty() || line == "\r") continue;
+    std::istringstream ls(line);
+    std::string map;
+    int bucket, w, h;
+    ScenRow r;
+    ls >> bucket >> map >> w >> h >> r.start.x >> r.start.y >> r.goal.x >> r.goal.y >> r.optimal;
+    if (ls) rows.push_back(r);
+  }
+  return rows;
+}
+
+inline std::string movingAi(const std::string& name) {
+  return std::string(HBVP_SHARED_DIR) + "/maps/movingai/" + name;
+}
+
+inline const std::vector<std::string>& movingAiMaps() {
+  static const std::vector<std::string> maps = {
+      "arena2.map",         "AR0500SR.map",     "maze512-1-0.map", "8room_000.map",
+      "random512-10-0.map", "Berlin_0_512.map", "Milan_1_1024.map"};
+  return maps;
+}
+
+/// The goal of a scen file's longest row (as in shared/notes/numerics.md).
+inline Cell longestRowGoal(const std::vector<ScenRow>& rows) {
+  const auto it =
+      std::max_element(rows.begin(), rows.end(),
+                       [](const ScenRow& a, const ScenRow& b) { return a.optimal < b.optimal; });
+  return it->goal;
+}
+
+}  // namespace hbvp::testing
