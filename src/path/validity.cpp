@@ -22,8 +22,9 @@ constexpr std::size_t kMaxExamples = 20;
 std::int64_t successor(const Problem& pb, const Grid<double>& value, int x, int y) {
   double best = value(x, y);
   std::int64_t arg = -1;
+  const unsigned legal = detail::legalMoves(pb, x, y);
   for (int k = 0; k < 8; ++k) {
-    if (!detail::moveLegal(pb, x, y, k)) continue;
+    if (!(legal & (1u << k))) continue;
     const int nx = x + detail::kMoveDx[k], ny = y + detail::kMoveDy[k];
     const double v = value(nx, ny);
     if (v < best) {  // strict; false for NaN

@@ -83,8 +83,9 @@ SearchResult search(const Problem& pb, Cell start, std::int64_t goal_index, cons
       break;
     }
     const int x = e.cell % w, y = e.cell / w;
+    const unsigned legal = detail::legalMoves(pb, x, y);
     for (int k = 0; k < moves; ++k) {
-      if (!detail::moveLegal(pb, x, y, k)) continue;
+      if (!(legal & (1u << k))) continue;
       const int nx = x + detail::kMoveDx[k], ny = y + detail::kMoveDy[k];
       const auto ni = static_cast<std::int32_t>(ny * w + nx);
       if (ws.closed(ni)) continue;

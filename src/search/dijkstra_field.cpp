@@ -33,8 +33,9 @@ Grid<double> dijkstraField(const Problem& problem, Connectivity conn) {
     if (done[e.cell] || e.f > d[e.cell]) continue;  // stale
     done[e.cell] = 1;
     const int x = e.cell % w, y = e.cell / w;
+    const unsigned legal = detail::legalMoves(problem, x, y);
     for (int k = 0; k < moves; ++k) {
-      if (!detail::moveLegal(problem, x, y, k)) continue;
+      if (!(legal & (1u << k))) continue;
       const auto ni =
           static_cast<std::int32_t>((y + detail::kMoveDy[k]) * w + x + detail::kMoveDx[k]);
       const double g = e.f + detail::kMoveCost[k];

@@ -31,6 +31,20 @@ inline bool moveLegal(const Problem& pb, int x, int y, int k) {
   return traversable(pb, nx, y) && traversable(pb, x, ny);
 }
 
+/// Bit k set when move k from (x, y) is legal (same rule as moveLegal, computed once per cell:
+/// the orthogonal results are reused for the diagonals).
+inline unsigned legalMoves(const Problem& pb, int x, int y) {
+  unsigned m = 0;
+  for (int k = 0; k < 4; ++k) m |= traversable(pb, x + kMoveDx[k], y + kMoveDy[k]) ? 1u << k : 0u;
+  // Diagonal k (4..7) needs its x-neighbour (bit 0 for +x, 1 for -x) and y-neighbour (bit 2
+  // for +y, 3 for -y).
+  for (int k = 4; k < 8; ++k) {
+    const unsigned xbit = kMoveDx[k] > 0 ? 1u : 2u, ybit = kMoveDy[k] > 0 ? 4u : 8u;
+    if ((m & xbit) && (m & ybit) && traversable(pb, x + kMoveDx[k], y + kMoveDy[k])) m |= 1u << k;
+  }
+  return m;
+}
+
 /// Octile distance: consistent lower bound of the 8-connected path length.
 inline double octile(int dx, int dy) {
   const double ax = std::abs(dx), ay = std::abs(dy);

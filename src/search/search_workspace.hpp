@@ -27,29 +27,25 @@ class SearchWorkspace {
  public:
   /// Prepares for a new search over `cells` cells (allocates only when the size grows).
   void begin(std::size_t cells) {
-    if (stamp_.size() < cells) {
-      stamp_.assign(cells, 0);
-      closed_.assign(cells, 0);
-      g_.resize(cells);
-      parent_.resize(cells);
+    if (state_.size() < cells) {
+      state_.assign(cells, NodeState{});
       generation_ = 0;
     }
-    if (++generation_ == 0) {  // wrapped: clear once every 2^32 searches
-      std::fill(stamp_.begin(), stamp_.end(), 0u);
-      std::fill(closed_.begin(), closed_.end(), 0u);
+    if (++generation_ >= kMaxGeneration) {  // wrapped: clear once every 2^31 searches
+      std::fill(state_.begin(), state_.end(), NodeState{});
       generation_ = 1;
     }
     heap_.clear();
   }
-  bool seen(std::size_t i) const { return stamp_[i] == generation_; }
-  bool closed(std::size_t i) const { return closed_[i] == generation_; }
-  void close(std::size_t i) { closed_[i] = generation_; }
-  double g(std::size_t i) const { return seen(i) ? g_[i] : kInf; }
-  std::int32_t parent(std::size_t i) const { return parent_[i]; }
+  // One 16-byte record per cell, so a visit touches one cache line. stamp = 2 * generation:
+  // seen in this search; 2 * generation + 1: closed.
+  bool seen(std::size_t i) const { return (state_[i].stamp >> 1) == generation_; }
+  bool closed(std::size_t i) const { return state_[i].stamp == 2 * generation_ + 1; }
+  void close(std::size_t i) { state_[i].stamp = 2 * generation_ + 1; }
+  double g(std::size_t i) const { return seen(i) ? state_[i].g : kInf; }
+  std::int32_t parent(std::size_t i) const { return state_[i].parent; }
   void set(std::size_t i, double g, std::int32_t parent) {
-    stamp_[i] = generation_;
-    g_[i] = g;
-    parent_[i] = parent;
+    state_[i] = {2 * generation_, parent, g};
   }
   void push(HeapEntry e) {
     heap_.push_back(e);
@@ -62,15 +58,17 @@ class SearchWorkspace {
     heap_.pop_back();
     return e;
   }
-  void reserveHeap(std::size_t n) { heap_.reserve(n); }
 
   static constexpr double kInf = 1e300;
 
  private:
-  std::vector<std::uint32_t> stamp_;
-  std::vector<std::uint32_t> closed_;
-  std::vector<double> g_;
-  std::vector<std::int32_t> parent_;
+  struct NodeState {
+    std::uint32_t stamp = 0;
+    std::int32_t parent = -1;
+    double g = 0.0;
+  };
+  static constexpr std::uint32_t kMaxGeneration = 0x7fffffffu;
+  std::vector<NodeState> state_;
   std::vector<HeapEntry> heap_;
   std::uint32_t generation_ = 0;
 };
