@@ -7,4 +7,4 @@ cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DHBVP_BUILD_TESTS=OFF \
       -DHBVP_BUILD_BENCH=OFF >/dev/null
 cmake --build build/release -j"$(nproc)" --target hbvp >/dev/null
 build/release/apps/hbvp plan data/maps/arena2.map --goal 1,112 \
-  --start 268,190 --start 273,207 --start 150,40 --start 60,180 --png demo.png
+  --start 268,190 --start 273,207 --start 110,60 --start 130,150 --png demo.png

@@ -93,8 +93,12 @@ TEST(Cli, InfoLoadsEverySharedMap) {
                   j["unknown_cells"].get<long>() + j["goal_cells"].get<long>(),
               j["width"].get<long>() * j["height"].get<long>())
         << m;
-    if (epic) EXPECT_GT(j["goal_cells"].get<long>(), 0) << m;
-    if (m.find("/ros/") != std::string::npos) EXPECT_GT(j["unknown_cells"].get<long>(), 0) << m;
+    if (epic) {
+      EXPECT_GT(j["goal_cells"].get<long>(), 0) << m;
+    }
+    if (m.find("/ros/") != std::string::npos) {
+      EXPECT_GT(j["unknown_cells"].get<long>(), 0) << m;
+    }
   }
 }
 
