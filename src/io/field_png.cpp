@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,8 @@ constexpr Rgb kUnknown{128, 128, 128};
 constexpr Rgb kCutOff{60, 60, 60};
 constexpr Rgb kGoal{255, 0, 255};
 constexpr Rgb kArrow{255, 255, 255};
-constexpr int kContourBands = 24;  // iso-lines of ln q, to show the shape of the field
+constexpr int kContourBands = 12;          // iso-lines of ln q, to show the shape of the field
+constexpr std::size_t kMaxGoalRings = 64;  // ring markers around goals when there are few
 constexpr std::int64_t kMaxPixels = std::int64_t{1} << 26;
 
 Rgb ramp(double t) {
@@ -194,7 +196,7 @@ void render(const std::filesystem::path& file, const OccupancyMap* map, const Pr
         const int b = band(x, y);
         const bool edge = (x + 1 < w && band(x + 1, y) > b) || (x > 0 && band(x - 1, y) > b) ||
                           (y + 1 < h && band(x, y + 1) > b) || (y > 0 && band(x, y - 1) > b);
-        if (edge && s >= 2) c = {c.r * 0.75f, c.g * 0.75f, c.b * 0.75f};
+        if (edge && s >= 2) c = {c.r * 0.8f, c.g * 0.8f, c.b * 0.8f};
       }
       canvas.fillRect(x * s, y * s, s, c);
     }
@@ -204,7 +206,7 @@ void render(const std::filesystem::path& file, const OccupancyMap* map, const Pr
   auto px = [s](double cell) { return (cell + 0.5) * s; };
   if (options.arrows) {
     const int sp = options.arrow_spacing;
-    const double len = 0.35 * sp * s, head = std::max(2.0, 0.3 * len);
+    const double len = 0.35 * sp * s, head = std::max(3.0, 0.4 * len);
     for (int y = sp / 2; y < h; y += sp) {
       for (int x = sp / 2; x < w; x += sp) {
         if (problem.nodes(x, y) != Node::Free || !std::isfinite(field.log_q(x, y))) continue;
@@ -212,27 +214,46 @@ void render(const std::filesystem::path& file, const OccupancyMap* map, const Pr
         if (d.x == 0.0 && d.y == 0.0) continue;
         const double cx = px(x), cy = px(y);
         const double tx = cx + d.x * len, ty = cy + d.y * len;  // tip
-        canvas.stroke(cx - d.x * len, cy - d.y * len, tx, ty, 0.6);
+        canvas.stroke(cx - d.x * len, cy - d.y * len, tx, ty, 0.5);
         // Head: two strokes at +-30 degrees back from the tip.
         for (double sign : {-1.0, 1.0}) {
           const double c30 = 0.8660254037844386, s30 = 0.5 * sign;
           const double hx = -(d.x * c30 - d.y * s30), hy = -(d.x * s30 + d.y * c30);
-          canvas.stroke(tx, ty, tx + hx * head, ty + hy * head, 0.6);
+          canvas.stroke(tx, ty, tx + hx * head, ty + hy * head, 0.7);
         }
       }
     }
     canvas.flush(kArrow);
   }
-  const double half = std::max(0.75, 0.2 * s);
+  // Few goal cells are hard to see at one cell each: ring them.
+  std::vector<Cell> goals;
+  for (std::size_t i = 0; i < problem.nodes.size() && goals.size() <= kMaxGoalRings; ++i)
+    if (problem.nodes.values()[i] == Node::Goal) goals.push_back(problem.nodes.cellAt(i));
+  if (goals.size() <= kMaxGoalRings) {
+    const double r = std::max(6.0, 2.5 * s);
+    constexpr int kSides = 24;
+    for (Cell g : goals) {
+      for (int k = 0; k < kSides; ++k) {
+        const double a0 = 2.0 * std::numbers::pi * k / kSides,
+                     a1 = 2.0 * std::numbers::pi * (k + 1) / kSides;
+        canvas.stroke(px(g.x) + r * std::cos(a0), px(g.y) + r * std::sin(a0),
+                      px(g.x) + r * std::cos(a1), px(g.y) + r * std::sin(a1), 1.0);
+      }
+    }
+    canvas.flush(kGoal);
+  }
+
+  const double half = std::max(1.0, 0.3 * s);
   for (const RenderPath& path : paths) {
     for (std::size_t i = 0; i + 1 < path.points.size(); ++i) {
       const GridPoint a = path.points[i], b = path.points[i + 1];
       if (!std::isfinite(a.x + a.y + b.x + b.y)) continue;
       canvas.stroke(px(a.x), px(a.y), px(b.x), px(b.y), half);
     }
-    if (path.points.size() == 1 && std::isfinite(path.points[0].x + path.points[0].y))
+    // A dot marks the start.
+    if (!path.points.empty() && std::isfinite(path.points[0].x + path.points[0].y))
       canvas.stroke(px(path.points[0].x), px(path.points[0].y), px(path.points[0].x),
-                    px(path.points[0].y), half * 1.5);
+                    px(path.points[0].y), half * 2.5);
     canvas.flush(fromHex(path.rgb));
   }
   detail::writeFileAtomic(file,
