@@ -126,7 +126,7 @@ TEST(FieldPng, RendersARealMapAndReadsBack) {
   const Problem problem = makeProblem(map, goal);
   const Field field = bfsField(problem);
   std::vector<RenderPath> paths(1);
-  for (int i = 0; i <= 20; ++i) paths[0].points.push_back({140.0 - i, 100.0});
+  for (int i = 0; i <= 20; ++i) paths[0].points.push_back({140.0 - i, 96.0});  // not over the goal
   paths[0].rgb = 0xff0000;
   RenderOptions opt;
   opt.arrows = true;
