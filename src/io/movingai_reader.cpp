@@ -91,27 +91,36 @@ OccupancyMap parseMovingAiMap(const std::string& text, const std::string& name) 
     failAtLine(name, lines.line(), "width * height at most " + std::to_string(kMaxCells) + " cells",
                std::to_string(width) + " x " + std::to_string(height));
 
+  // Reads the rows into `out`, or only checks them when `out` is null.
+  auto readRows = [&](detail::LineCursor& cursor, Occupancy* out) {
+    for (std::int64_t r = 0; r < height; ++r) {
+      const auto line = cursor.next();
+      const std::string expected_row = "map row " + std::to_string(r + 1) + " of " +
+                                       std::to_string(height) + " with " + std::to_string(width) +
+                                       " characters";
+      if (!line) failAtLine(name, cursor.lineAfterLast(), expected_row, "end of file");
+      if (static_cast<std::int64_t>(line->size()) != width)
+        failAtLine(name, cursor.line(), expected_row, std::to_string(line->size()) + " characters");
+      for (std::size_t c = 0; c < line->size(); ++c) {
+        const Symbol s = kSymbols[static_cast<unsigned char>((*line)[c])];
+        if (s == Symbol::Invalid)
+          failAtLine(name, cursor.line(),
+                     "a map character (. G S passable, @ O T W blocked) at column " +
+                         std::to_string(c + 1),
+                     quoted(line->substr(c, 1)));
+        if (out) *out++ = s == Symbol::Free ? Occupancy::Free : Occupancy::Obstacle;
+      }
+    }
+  };
+  // A header promising more cells than there are bytes left cannot be satisfied: find the
+  // exact error without allocating the grid.
+  if (lines.remaining() < static_cast<std::size_t>(width * height)) {
+    detail::LineCursor probe = lines;
+    readRows(probe, nullptr);
+  }
   OccupancyMap map;
   map.cells = Grid<Occupancy>(static_cast<int>(width), static_cast<int>(height));
-  Occupancy* out = map.cells.data();
-  for (std::int64_t r = 0; r < height; ++r) {
-    const auto line = lines.next();
-    const std::string expected_row = "map row " + std::to_string(r + 1) + " of " +
-                                     std::to_string(height) + " with " + std::to_string(width) +
-                                     " characters";
-    if (!line) failAtLine(name, lines.lineAfterLast(), expected_row, "end of file");
-    if (static_cast<std::int64_t>(line->size()) != width)
-      failAtLine(name, lines.line(), expected_row, std::to_string(line->size()) + " characters");
-    for (std::size_t c = 0; c < line->size(); ++c) {
-      const Symbol s = kSymbols[static_cast<unsigned char>((*line)[c])];
-      if (s == Symbol::Invalid)
-        failAtLine(
-            name, lines.line(),
-            "a map character (. G S passable, @ O T W blocked) at column " + std::to_string(c + 1),
-            quoted(line->substr(c, 1)));
-      *out++ = s == Symbol::Free ? Occupancy::Free : Occupancy::Obstacle;
-    }
-  }
+  readRows(lines, map.cells.data());
   while (const auto line = lines.next()) {
     if (!detail::isBlank(*line))
       failAtLine(name, lines.line(), "end of file after " + std::to_string(height) + " map rows",

@@ -82,6 +82,8 @@ class LineCursor {
   }
   /// Number of the line last returned by next().
   std::int64_t line() const { return line_; }
+  /// Bytes not yet consumed.
+  std::size_t remaining() const { return text_.size() - pos_; }
   /// Number to report for an error at end of input.
   std::int64_t lineAfterLast() const { return line_ + 1; }
 
