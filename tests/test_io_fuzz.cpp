@@ -230,6 +230,11 @@ TEST(Fuzz, PngImages) {
     ga.push_back(static_cast<std::uint8_t>(i % 3 == 0 ? 0 : 255));
   }
   fuzz("grey+alpha png", testing::makePng(32, 24, 4, ga), true, 3000, 8, parse);
+  std::vector<std::string> rows(30);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) rows[y] += static_cast<char>((x * y) % 7 == 0 ? 0 : 150 + x);
+  fuzz("interlaced png", testing::encodeWithLibpng(40, 30, 8, PNG_COLOR_TYPE_GRAY, true, rows),
+       true, 1500, 10, parse);
 }
 
 TEST(Fuzz, RosYaml) {

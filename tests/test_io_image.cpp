@@ -13,6 +13,7 @@
 namespace hbvp::io {
 namespace {
 
+using testing::encodeWithLibpng;
 using testing::makePng;
 using testing::spit;
 using testing::TempDir;
@@ -77,6 +78,41 @@ INSTANTIATE_TEST_SUITE_P(
       std::string n = info.param.file;
       return n.substr(0, n.find('.'));
     });
+
+TEST(ImageDecode, PaletteBitDepthsAndInterlacing) {
+  // 3 x 2 palette image: black, white, mid-grey (150), and pure green.
+  const std::vector<png_color> pal = {{0, 0, 0}, {255, 255, 255}, {150, 150, 150}, {0, 255, 0}};
+  const std::string pal_rows[] = {std::string("\x00\x01\x02", 3), std::string("\x02\x01\x00", 3)};
+  const GreyImage p = decodePng(
+      encodeWithLibpng(3, 2, 8, PNG_COLOR_TYPE_PALETTE, false, {pal_rows[0], pal_rows[1]}, pal),
+      "pal");
+  EXPECT_EQ(p.grey, (std::vector<std::uint8_t>{0, 255, 150, 150, 255, 0}));
+  // 1-bit grey: 0 -> 0, 1 -> 255 (row of 10 pixels, packed MSB first).
+  const GreyImage b = decodePng(
+      encodeWithLibpng(10, 1, 1, PNG_COLOR_TYPE_GRAY, false, {std::string("\xa5\xc0", 2)}), "1bit");
+  EXPECT_EQ(b.grey, (std::vector<std::uint8_t>{255, 0, 255, 0, 0, 255, 0, 255, 255, 255}));
+  // 16-bit grey (big-endian samples) scaled to 8 bits.
+  const GreyImage w = decodePng(encodeWithLibpng(3, 1, 16, PNG_COLOR_TYPE_GRAY, false,
+                                                 {std::string("\xff\xff\x00\x00\x96\x96", 6)}),
+                                "16bit");
+  EXPECT_EQ(w.grey, (std::vector<std::uint8_t>{255, 0, 150}));
+  // Interlaced (Adam7) 9 x 7 grey gradient decodes to the same pixels as non-interlaced.
+  std::vector<std::string> rows;
+  for (int y = 0; y < 7; ++y) {
+    std::string r;
+    for (int x = 0; x < 9; ++x) r += static_cast<char>(x * 20 + y * 3);
+    rows.push_back(r);
+  }
+  const GreyImage plain =
+      decodePng(encodeWithLibpng(9, 7, 8, PNG_COLOR_TYPE_GRAY, false, rows), "p");
+  const GreyImage adam7 =
+      decodePng(encodeWithLibpng(9, 7, 8, PNG_COLOR_TYPE_GRAY, true, rows), "i");
+  ASSERT_EQ(plain.grey.size(), 63u);
+  EXPECT_EQ(plain.grey[8 + 9 * 6], 8 * 20 + 6 * 3);
+  EXPECT_EQ(adam7.grey, plain.grey);
+  EXPECT_EQ(adam7.width, 9);
+  EXPECT_EQ(adam7.height, 7);
+}
 
 std::vector<std::uint8_t> greyOf(const std::string& bytes) {
   return decodeImage(bytes, "mem").grey;

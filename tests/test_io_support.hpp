@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the I/O tests: file access, a scratch directory, and a minimal PNG
 // builder (stored, uncompressed deflate) so tests can make PNGs the readers have never seen.
+#include <png.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -122,6 +123,37 @@ inline std::string makePng(int width, int height, int colour_type,
   appendChunk(png, "IDAT", z);
   appendChunk(png, "IEND", "");
   return png;
+}
+
+/// Encodes with libpng itself (test-side), to cover layouts the stored-deflate builder cannot
+/// make: palette, 1-bit and 16-bit grey, Adam7 interlacing. `rows` hold packed samples.
+inline std::string encodeWithLibpng(int w, int h, int bit_depth, int colour_type, bool interlace,
+                                    const std::vector<std::string>& rows,
+                                    const std::vector<png_color>& palette = {}) {
+  std::string out;
+  std::vector<png_bytep> ptrs;
+  for (const std::string& r : rows)
+    ptrs.push_back(reinterpret_cast<png_bytep>(const_cast<char*>(r.data())));
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png))) {  // C++ objects all exist before this point
+    png_destroy_write_struct(&png, &info);
+    return {};
+  }
+  png_set_write_fn(
+      png, &out,
+      [](png_structp p, png_bytep data, png_size_t n) {
+        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<char*>(data), n);
+      },
+      nullptr);
+  png_set_IHDR(png, info, w, h, bit_depth, colour_type,
+               interlace ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  if (!palette.empty()) png_set_PLTE(png, info, palette.data(), static_cast<int>(palette.size()));
+  png_set_rows(png, info, ptrs.data());
+  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
 }
 
 }  // namespace hbvp::io::testing
