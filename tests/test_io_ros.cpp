@@ -176,6 +176,15 @@ TEST(RosMap, AbsoluteImagePathAndGeometry) {
   EXPECT_EQ(countCells(m).free, 6);
 }
 
+TEST(RosMap, CrlfYamlAndAsciiPgm) {
+  SmallRos s(std::string(6, '\xff'), "negate: 0\n");
+  spit(s.dir / "m.pgm", "P2\r\n3 1\r\n255\r\n0 205 254\r\n");
+  spit(s.yaml,
+       "image: m.pgm\r\nresolution: 0.1\r\norigin: [0, 0, 0]\r\nnegate: 0\r\n"
+       "occupied_thresh: 0.65\r\nfree_thresh: 0.196\r\n");
+  EXPECT_EQ(cellsOf(readMap(s.yaml)), (std::vector<Occupancy>{X, U, F}));
+}
+
 TEST(RosMap, BadFieldsNameTheKeyAndLine) {
   SmallRos s(std::string(6, '\xff'), "negate: 0\n");
   auto message = [&](const std::string& yaml) {
