@@ -158,6 +158,11 @@ TEST(FieldPng, RendersARealMapAndReadsBack) {
   const GreyImage img2 = decodePng(slurp(dir / "two.png"), "two.png");
   EXPECT_EQ(img2.width, map.width() * 2);
   EXPECT_EQ(img2.height, map.height() * 2);
+  // Paths far outside the map, or with non-finite points, are clipped, not a crash.
+  std::vector<RenderPath> wild(1);
+  wild[0].points = {{-1e300, 5}, {1e300, 7}, {kInf, 0}, {3, std::nan("")}, {10, 10}};
+  writeFieldPng(dir / "wild.png", problem, field, wild, two);
+  EXPECT_EQ(decodePng(slurp(dir / "wild.png"), "wild.png").width, map.width() * 2);
   // Readable through readMap as a plain image, too.
   EXPECT_EQ(readMap(dir / "two.png").width(), map.width() * 2);
 }

@@ -80,10 +80,14 @@ class Canvas {
   /// `flush` blends it in one colour.
   void stroke(double ax, double ay, double bx, double by, double half_width) {
     const double pad = half_width + 1.0;
-    const int x0 = std::max(0, static_cast<int>(std::floor(std::min(ax, bx) - pad)));
-    const int x1 = std::min(w_ - 1, static_cast<int>(std::ceil(std::max(ax, bx) + pad)));
-    const int y0 = std::max(0, static_cast<int>(std::floor(std::min(ay, by) - pad)));
-    const int y1 = std::min(h_ - 1, static_cast<int>(std::ceil(std::max(ay, by) + pad)));
+    // Clamp in floating point first: far-off points must not overflow the int conversion.
+    auto clampTo = [](double v, int hi) {
+      return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(hi)));
+    };
+    const int x0 = std::max(0, clampTo(std::floor(std::min(ax, bx) - pad), w_));
+    const int x1 = std::min(w_ - 1, clampTo(std::ceil(std::max(ax, bx) + pad), w_));
+    const int y0 = std::max(0, clampTo(std::floor(std::min(ay, by) - pad), h_));
+    const int y1 = std::min(h_ - 1, clampTo(std::ceil(std::max(ay, by) + pad), h_));
     if (x0 > x1 || y0 > y1) return;
     const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
     for (int y = y0; y <= y1; ++y) {
