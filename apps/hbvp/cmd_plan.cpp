@@ -50,7 +50,7 @@ int runPlan(const PlanArgs& a) {
     }
     io::RenderOptions ro;
     ro.arrows = a.arrows;
-    io::writeFieldPng(a.png_out, in.problem, computed.field, drawn, ro);
+    io::writeFieldPng(a.png_out, in.map, in.problem, computed.field, drawn, ro);
   }
   if (!a.csv_out.empty()) {
     std::vector<std::vector<GridPoint>> polylines;
