@@ -95,28 +95,39 @@ inline double sweepLex(QLevel& L, double omega) {
   return worst;
 }
 
-// One colour of red-black GS: nodes of one colour only read nodes of the other, so the row
-// loop has no dependence. Stride 2 over the nodes of the colour; fixed nodes get a zero mask.
+// One row of one colour of red-black GS: nodes of one colour only read nodes of the other,
+// so the loop has no dependence. Stride 2 over the nodes of the colour; fixed nodes get a zero
+// mask (no branch on the node type).
 template <bool kUniform, bool kRhs, bool kNorm>
-inline double sweepColour(QLevel& L, int colour) {
+inline double sweepColourRow(QLevel& L, const Weights<kUniform>& w, int py, int colour) {
   double* __restrict u = L.u.data();
   const double* __restrict f = L.f.data();
   const double* __restrict m = L.mask.data();
-  const Weights<kUniform> w(L);
   const std::ptrdiff_t s = L.stride;
+  const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
+  const std::ptrdiff_t e = b + L.w;
   double worst = 0.0;
-  for (int py = 1; py <= L.h; ++py) {
-    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
-    const std::ptrdiff_t e = b + L.w;
-    // First node of the colour in this row: padded (px + py) & 1 == colour, px starts at 1.
-    const std::ptrdiff_t first = b + ((1 + py + colour) & 1);
-    for (std::ptrdiff_t i = first; i < e; i += 2) {
-      double rhs = neighbourSum<kUniform>(u, w, i, s) - u[i];
-      if constexpr (kRhs) rhs += f[i];
-      const double d = m[i] * rhs;
-      u[i] += d;
-      if constexpr (kNorm) worst = std::max(worst, std::abs(d));
-    }
+  // First node of the colour in this row: padded (px + py) & 1 == colour, px starts at 1.
+  for (std::ptrdiff_t i = b + ((1 + py + colour) & 1); i < e; i += 2) {
+    double rhs = neighbourSum<kUniform>(u, w, i, s) - u[i];
+    if constexpr (kRhs) rhs += f[i];
+    const double d = m[i] * rhs;
+    u[i] += d;
+    if constexpr (kNorm) worst = std::max(worst, std::abs(d));
+  }
+  return worst;
+}
+
+// A full red-black sweep in one pass over memory: black row y - 1 is relaxed right after red
+// row y, when all four of its red neighbours (rows y - 2, y - 1, y) are final. Same result as
+// a red pass followed by a black pass, with half the memory traffic.
+template <bool kUniform, bool kRhs, bool kNorm>
+inline double sweepRedBlack(QLevel& L) {
+  const Weights<kUniform> w(L);
+  double worst = 0.0;
+  for (int py = 1; py <= L.h + 1; ++py) {
+    if (py <= L.h) worst = std::max(worst, sweepColourRow<kUniform, kRhs, kNorm>(L, w, py, 0));
+    if (py >= 2) worst = std::max(worst, sweepColourRow<kUniform, kRhs, kNorm>(L, w, py - 1, 1));
   }
   return worst;
 }
@@ -124,9 +135,7 @@ inline double sweepColour(QLevel& L, int colour) {
 template <bool kUniform, bool kRhs, bool kNorm>
 inline double relaxImpl(QLevel& L, Order order, double omega) {
   if (order == Order::Lexicographic) return sweepLex<kUniform, kRhs, kNorm>(L, omega);
-  const double a = sweepColour<kUniform, kRhs, kNorm>(L, 0);
-  const double b = sweepColour<kUniform, kRhs, kNorm>(L, 1);
-  return std::max(a, b);
+  return sweepRedBlack<kUniform, kRhs, kNorm>(L);
 }
 
 }  // namespace kernel
