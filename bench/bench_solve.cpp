@@ -10,8 +10,6 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "../tests/solve_support.hpp"
@@ -51,13 +49,15 @@ void Sweep(benchmark::State& state, Method method) {
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.tolerance = 1e-300;  // never met: run exactly max_iterations sweeps
   o.max_iterations = 20;
+  double ns = 0.0;
+  int runs = 0;
   for (auto _ : state) {
     const Solution s = solve(pb, o);
     state.SetIterationTime(s.report.time_ms * 1e-3);
+    ns += s.report.time_ms * 1e6 / (static_cast<double>(o.max_iterations) * n * n);
+    ++runs;
   }
-  state.counters["ns_per_cell_sweep"] = benchmark::Counter(
-      1e9 / (static_cast<double>(o.max_iterations) * n * n),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_cell_sweep"] = ns / std::max(1, runs);
 }
 
 // One V-cycle of Algorithm 1 lines 7-12 on the finest level (alpha1 = 3, alpha2 = 4), with all
@@ -83,14 +83,15 @@ void VCycle(benchmark::State& state, Mask mask) {
   state.counters["ns_per_cell_vcycle"] = ns / std::max(1, runs);
 }
 
-// Paper HBVP and GS-RB to the same update-norm tolerance (the paper's 1e-3); GS capped at 5 s.
+// Paper HBVP and GS-RB to the same update-norm tolerance (the paper's 1e-3); capped at 2 s
+// (time_limit counter = 1: report "> 2 s").
 void ToTolerance(benchmark::State& state, Method method, Mask mask) {
   const int n = static_cast<int>(state.range(0));
   const Problem& pb = randomProblem(n);
   SolverOptions o = paperOptions(mask);
   o.method = method;
   o.tolerance = 1e-3;
-  o.time_limit_s = 5.0;
+  o.time_limit_s = 2.0;
   for (auto _ : state) {
     const Solution s = solve(pb, o);
     state.SetIterationTime(s.report.time_ms * 1e-3);
@@ -101,31 +102,12 @@ void ToTolerance(benchmark::State& state, Method method, Mask mask) {
   }
 }
 
-Cell longestScenarioGoal(const std::string& scen) {
-  std::ifstream in(scen);
-  std::string line;
-  std::getline(in, line);  // "version 1"
-  double best = -1.0;
-  Cell goal;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    int bucket = 0, w = 0, h = 0, sx = 0, sy = 0, gx = 0, gy = 0;
-    std::string map;
-    double len = 0.0;
-    if (ls >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy >> len && len > best) {
-      best = len;
-      goal = {gx, gy};
-    }
-  }
-  return goal;
-}
-
 // Paper-mode convergence factor per V-cycle on a shared map (goal: the scen file's longest
 // row). Reports the factor of the last cycle and the worst factor after the first cycle.
 void SharedMap(benchmark::State& state, const char* name, Mask mask) {
   const std::string base = std::string(HBVP_SHARED_DIR) + "/maps/movingai/" + name + ".map";
   OccupancyMap map = testing::readMovingAi(base);
-  map.goals = {longestScenarioGoal(base + ".scen")};
+  map.goals = {testing::longestScenarioGoal(base + ".scen")};
   const Problem pb = makeProblem(map, {});
   SolverOptions o = paperOptions(mask);
   o.tolerance = 1e-10;
@@ -149,14 +131,15 @@ void SharedMap(benchmark::State& state, const char* name, Mask mask) {
   }
 }
 
+// Fixed repetitions: a run that diverges at once reports ~0 s and would otherwise be repeated
+// until Google Benchmark's minimum time is reached.
 void sizes(benchmark::internal::Benchmark* b) {
-  b->Arg(257)->Arg(513)->Arg(1025)->UseManualTime()->Unit(benchmark::kMillisecond);
+  b->Arg(257)->Arg(513)->Arg(1025)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(5);
 }
 
 BENCHMARK_CAPTURE(Sweep, gs_lex, Method::Gs)->Apply(sizes);
 BENCHMARK_CAPTURE(Sweep, gs_red_black, Method::GsRedBlack)->Apply(sizes);
 BENCHMARK_CAPTURE(VCycle, dilated, Mask::Dilated)->Apply(sizes);
-BENCHMARK_CAPTURE(VCycle, injection, Mask::Injection)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_dilated, Method::Hbvp, Mask::Dilated)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::Hbvp, Mask::Injection)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, gs_red_black, Method::GsRedBlack, Mask::Dilated)

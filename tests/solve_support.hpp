@@ -82,4 +82,34 @@ inline Cell firstFreeFrom(const OccupancyMap& m, int x, int y) {
   throw std::runtime_error("map has no free cell");
 }
 
+/// Goal of the longest row of a Moving AI scenario file (the convention of the numerics notes).
+inline Cell longestScenarioGoal(const std::string& scen) {
+  std::ifstream in(scen);
+  if (!in) throw std::runtime_error("cannot open " + scen);
+  std::string line;
+  std::getline(in, line);  // "version 1"
+  double best = -1.0;
+  Cell goal;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    int bucket = 0, w = 0, h = 0, sx = 0, sy = 0, gx = 0, gy = 0;
+    std::string map;
+    double len = 0.0;
+    if (ls >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy >> len && len > best) {
+      best = len;
+      goal = {gx, gy};
+    }
+  }
+  return goal;
+}
+
+/// The sub-map [x0, x0 + w) x [y0, y0 + h) of m (no goals).
+inline OccupancyMap crop(const OccupancyMap& m, int x0, int y0, int w, int h) {
+  OccupancyMap c;
+  c.cells = Grid<Occupancy>(w, h, Occupancy::Obstacle);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) c.cells(x, y) = m.at({x0 + x, y0 + y});
+  return c;
+}
+
 }  // namespace hbvp::testing

@@ -1,0 +1,111 @@
+// Linear solvers on the shared third-party maps (../shared/maps/movingai): agreement with a
+// direct sparse solve on a real-map crop, and the paper-mode HBVP convergence per V-cycle.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "hbvp/solver.hpp"
+#include "solve_oracle.hpp"
+#include "solve_support.hpp"
+
+namespace hbvp {
+namespace {
+
+using Mask = MultigridOptions::CoarseMask;
+
+std::string movingAi(const std::string& name) {
+  return std::string(HBVP_SHARED_DIR) + "/maps/movingai/" + name;
+}
+
+SolverOptions options(Method m, double tol) {
+  SolverOptions o;
+  o.method = m;
+  o.criterion = StopCriterion::UpdateMaxNorm;
+  o.tolerance = tol;
+  o.max_iterations = 200000;
+  return o;
+}
+
+SolverOptions paper(Mask mask, double tol) {
+  SolverOptions o = options(Method::Hbvp, tol);
+  o.multigrid.paper_mode = true;
+  o.multigrid.coarse_mask = mask;
+  o.multigrid.coarsest_cells = 8;
+  o.multigrid.max_cycles = 100;
+  return o;
+}
+
+TEST(SolveSharedMaps, Arena2CropAgreesWithSparseLu) {
+  const OccupancyMap full = testing::readMovingAi(movingAi("arena2.map"));
+  ASSERT_EQ(full.width(), 281);
+  OccupancyMap crop = testing::crop(full, 100, 60, 64, 64);
+  crop.goals = {testing::firstFreeFrom(crop, 32, 32)};
+  for (double eps : {0.0, 0.5, 1.5}) {
+    const Problem pb = testing::problemOf(crop, eps, {0.8, 0.6});
+    const Grid<double> exact = testing::directSolveQ(pb);
+    struct Case {
+      const char* name;
+      SolverOptions o;
+    };
+    SolverOptions sor = options(Method::Sor, 1e-12);
+    if (eps >= 1.5) sor.sor_omega = 1.3;  // the paper's omega grows transiently there
+    for (const Case& c : {Case{"gs-rb", options(Method::GsRedBlack, 1e-12)}, Case{"sor", sor},
+                          Case{"hbvp-dilated", paper(Mask::Dilated, 1e-12)}}) {
+      const Solution s = solve(pb, c.o);
+      ASSERT_TRUE(s.report.converged()) << c.name << " eps=" << eps;
+      double worst = 0.0;
+      for (int y = 0; y < pb.height(); ++y)
+        for (int x = 0; x < pb.width(); ++x)
+          worst = std::max(worst, std::abs(std::exp(s.field.log_q(x, y)) - exact(x, y)));
+      EXPECT_LT(worst, 1e-8) << c.name << " eps=" << eps;
+    }
+  }
+}
+
+class PaperModeOnSharedMap : public ::testing::TestWithParam<const char*> {};
+
+// Dilated coarse masks: the update norm falls every V-cycle (factor < 1) on every shared
+// Moving AI map. Point injection (the paper's representation) diverges on most of them; that
+// must be detected and reported, never hang or produce NaN silently.
+TEST_P(PaperModeOnSharedMap, DilatedConvergesInjectionIsReported) {
+  const std::string file = movingAi(std::string(GetParam()) + ".map");
+  OccupancyMap map = testing::readMovingAi(file);
+  map.goals = {testing::longestScenarioGoal(file + ".scen")};
+  const Problem pb = makeProblem(map, {});
+
+  SolverOptions dil = paper(Mask::Dilated, 1e-9);
+  dil.multigrid.max_cycles = 12;
+  const Solution s = solve(pb, dil);
+  const std::vector<double>& h = s.report.history;
+  ASSERT_FALSE(h.empty());
+  EXPECT_NE(s.report.reason, StopReason::Diverging);
+  for (std::size_t i = 1; i < h.size(); ++i) {
+    EXPECT_LT(h[i], h[i - 1]) << GetParam() << " cycle " << i;
+  }
+  for (int y = 0; y < pb.height(); y += 7)
+    for (int x = 0; x < pb.width(); x += 7) ASSERT_FALSE(std::isnan(s.field.log_q(x, y)));
+
+  SolverOptions inj = paper(Mask::Injection, 1e-9);
+  inj.multigrid.max_cycles = 12;
+  const Solution t = solve(pb, inj);
+  if (t.report.reason == StopReason::Diverging) {
+    for (int y = 0; y < pb.height(); y += 7)
+      for (int x = 0; x < pb.width(); x += 7) ASSERT_FALSE(std::isnan(t.field.log_q(x, y)));
+  } else if (t.report.converged()) {
+    EXPECT_LE(t.report.residual, 1e-9) << GetParam();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(MovingAi, PaperModeOnSharedMap,
+                         ::testing::Values("arena2", "AR0500SR", "random512-10-0", "8room_000",
+                                           "Berlin_0_512", "maze512-1-0", "Milan_1_1024"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace hbvp
