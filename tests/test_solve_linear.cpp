@@ -153,6 +153,27 @@ TEST(SolveLinear, AgreesWithSparseLuOnRandomMaps) {
   }
 }
 
+TEST(SolveLinear, PaperModeWithLargeCoarsestGridAndStrongPerturbation) {
+  // coarsest_cells = 64: the coarsest level is solved by SOR, on a stencil with eps_k = 1.9.
+  // The paper's omega would grow transiently by > 1e3 there; the level's own omega must not.
+  const OccupancyMap map = randomBlockMap(120, 90, 0.01, 2, 9);
+  for (double eps : {0.5, 1.5}) {
+    const Problem pb = problemOf(map, eps, {0.6, 0.8});
+    SolverOptions o = paper(MultigridOptions::CoarseMask::Dilated, 1e-12);
+    o.multigrid.coarsest_cells = 64;
+    const Solution s = solve(pb, o);
+    ASSERT_EQ(s.report.levels, 2);
+    EXPECT_GT(s.report.per_level.front().iterations, 5);  // a real coarsest solve happened
+    ASSERT_TRUE(s.report.converged()) << "eps=" << eps << " " << toString(s.report.reason);
+    const Grid<double> exact = directSolveQ(pb);
+    double worst = 0.0;
+    for (int y = 0; y < pb.height(); ++y)
+      for (int x = 0; x < pb.width(); ++x)
+        worst = std::max(worst, std::abs(qAt(s.field, x, y) - exact(x, y)));
+    EXPECT_LT(worst, 1e-9) << "eps=" << eps;
+  }
+}
+
 TEST(SolveLinear, DiscreteMaximumPrinciple) {
   const OccupancyMap map = randomBlockMap(45, 31, 0.25, 4, 7);
   for (double eps : {0.0, 1.5}) {

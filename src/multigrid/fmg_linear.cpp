@@ -29,6 +29,8 @@ class LinearFmg {
     rep.criterion = opt_.criterion;
     rep.levels = static_cast<int>(levels_.size());
     rep.per_level.resize(levels_.size());
+    rep.history.reserve(static_cast<std::size_t>(
+        levels_.size() == 1 ? std::min(opt_.max_iterations, 1 << 16) : opt_.multigrid.max_cycles));
     const int N = static_cast<int>(levels_.size()) - 1;  // index of the coarsest level
     for (int k = 0; k <= N; ++k) {
       // per_level is coarsest first.
@@ -67,13 +69,14 @@ class LinearFmg {
   }
   bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0; }
 
-  // Algorithm 1, line 2: "solve exactly the coarsest grid" with SOR (the paper: GS or SOR).
+  // Algorithm 1, line 2: "solve exactly the coarsest grid" with SOR (the paper: GS or SOR),
+  // with omega for the level's own (perturbed) stencil: see stencilSorOmega.
   // When the coarsest level is the only one, it is the solve itself and stops on the criterion.
   StopReason solveCoarsest(SolveReport& rep, bool only_level) {
     const auto t = Clock::now();
     const int N = static_cast<int>(levels_.size()) - 1;
     QLevel& L = levels_[N];
-    const double omega = paperSorOmega(L.w, L.h);
+    const double omega = stencilSorOmega(L);
     const int limit = only_level ? opt_.max_iterations : kCoarsestSweeps;
     StopReason reason = StopReason::IterationLimit;
     double first = 0.0, n = 0.0;

@@ -99,4 +99,11 @@ double paperSorOmega(int m, int n) {
   return 4.0 / (2.0 + std::sqrt(std::max(0.0, 4.0 - c * c)));
 }
 
+double stencilSorOmega(const QLevel& L) {
+  if (!L.uniform || static_cast<long long>(L.w) * L.h <= 1) return 1.0;
+  const double c = 4.0 * (std::sqrt(L.s.left * L.s.right) * std::cos(std::numbers::pi / L.w) +
+                          std::sqrt(L.s.up * L.s.down) * std::cos(std::numbers::pi / L.h));
+  return 4.0 / (2.0 + std::sqrt(std::max(0.0, 4.0 - c * c)));
+}
+
 }  // namespace hbvp::detail

@@ -54,5 +54,11 @@ Field toField(const QLevel& level);
 /// The paper's SOR factor, eq. (3): omega = 4 / (2 + sqrt(4 - c^2)), c = cos(pi/m) + cos(pi/n).
 /// A 1 x 1 grid would give omega = 2 (no convergence); it gets 1.
 double paperSorOmega(int m, int n);
+/// The same formula with c generalised to the stencil of eq. (2): c = 4 (sqrt(w_l w_r)
+/// cos(pi/m) + sqrt(w_u w_d) cos(pi/n)), twice the Jacobi spectral radius bound of the
+/// perturbed operator (the convective stencil is diagonally similar to a symmetric one). Equals
+/// paperSorOmega for eps = 0; smaller for eps > 0, which avoids the transient growth of the
+/// paper's value there. Per-cell directions: 1 (plain GS).
+double stencilSorOmega(const QLevel& level);
 
 }  // namespace hbvp::detail

@@ -13,7 +13,7 @@ Solution runStationary(const Problem& problem, const SolverOptions& options, Ord
   rep.method = options.method;
   rep.criterion = options.criterion;
   rep.levels = 1;
-  rep.history.reserve(static_cast<std::size_t>(std::min(options.max_iterations, 1 << 20)));
+  rep.history.reserve(static_cast<std::size_t>(std::min(options.max_iterations, 1 << 16)));
   const bool by_update = options.criterion == StopCriterion::UpdateMaxNorm;
 
   const auto t0 = Clock::now();
