@@ -51,22 +51,20 @@ TEST(SolveSharedMaps, Arena2CropAgreesWithSparseLu) {
     };
     SolverOptions sor = options(Method::Sor, 1e-12);
     if (eps >= 1.5) sor.sor_omega = 1.3;  // the paper's omega grows transiently there
-    for (const Case& c :
-         {
-      Case{"gs", options(Method::Gs, 1e-12)}, Case{"gs-rb", options(Method::GsRedBlack, 1e-12)},
-          Case{"sor", sor}, Case {
-        "hbvp-dilated", paper(Mask::Dilated, 1e-12)
-      }}
-  }) {
-    const Solution s = solve(pb, c.o);
-    ASSERT_TRUE(s.report.converged()) << c.name << " eps=" << eps;
-    double worst = 0.0;
-    for (int y = 0; y < pb.height(); ++y)
-      for (int x = 0; x < pb.width(); ++x)
-        worst = std::max(worst, std::abs(std::exp(s.field.log_q(x, y)) - exact(x, y)));
-    EXPECT_LT(worst, 1e-8) << c.name << " eps=" << eps;
+    const Case cases[] = {{"gs", options(Method::Gs, 1e-12)},
+                          {"gs-rb", options(Method::GsRedBlack, 1e-12)},
+                          {"sor", sor},
+                          {"hbvp-dilated", paper(Mask::Dilated, 1e-12)}};
+    for (const Case& c : cases) {
+      const Solution s = solve(pb, c.o);
+      ASSERT_TRUE(s.report.converged()) << c.name << " eps=" << eps;
+      double worst = 0.0;
+      for (int y = 0; y < pb.height(); ++y)
+        for (int x = 0; x < pb.width(); ++x)
+          worst = std::max(worst, std::abs(std::exp(s.field.log_q(x, y)) - exact(x, y)));
+      EXPECT_LT(worst, 1e-8) << c.name << " eps=" << eps;
+    }
   }
-}
 }
 
 class PaperModeOnSharedMap : public ::testing::TestWithParam<const char*> {};
