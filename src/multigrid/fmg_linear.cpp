@@ -46,7 +46,7 @@ class LinearFmg {
       rep.reason = fmgLevel(k - 1, rep, t0);
     }
     rep.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
-    if (underflowed_ > 0) {
+    if (underflowed_ > 0 && rep.note.empty()) {
       rep.note = std::to_string(underflowed_) +
                  " reachable free cells hold q = 0 (underflow), so the relative residual is "
                  "undefined there; use the log-space default (paper_mode = false)";
@@ -155,6 +155,12 @@ class LinearFmg {
     if (finest) {
       rep.iterations = j;
       rep.residual = n;
+    }
+    if (!finest && reason != StopReason::Converged && reason != StopReason::IterationLimit) {
+      // The solve ends here, before the finest level: say where, and keep the failing norm.
+      rep.residual = n;
+      rep.note = std::string(toString(reason)) + " on the " + std::to_string(L.w) + "x" +
+                 std::to_string(L.h) + " level of the FMG, before the finest level was reached";
     }
     // An intermediate level that ran out of cycles still hands its best guess on (line 14).
     if (!finest && reason == StopReason::IterationLimit) reason = StopReason::Converged;
