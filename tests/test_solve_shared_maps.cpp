@@ -94,7 +94,9 @@ TEST_P(PaperModeOnSharedMap, DilatedConvergesInjectionIsReported) {
   inj.multigrid.max_cycles = 12;
   const Solution t = solve(pb, inj);
   if (t.report.reason == StopReason::Diverging) {
-    if (t.report.iterations == 0) EXPECT_FALSE(t.report.note.empty()) << GetParam();
+    if (t.report.iterations == 0) {
+      EXPECT_FALSE(t.report.note.empty()) << GetParam();
+    }
     for (int y = 0; y < pb.height(); y += 7)
       for (int x = 0; x < pb.width(); x += 7) ASSERT_FALSE(std::isnan(t.field.log_q(x, y)));
   } else if (t.report.converged()) {
