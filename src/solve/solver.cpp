@@ -21,16 +21,11 @@ std::string num(double v) {
 
 std::string_view toString(Method m) {
   switch (m) {
-    case Method::Hbvp:
-      return "hbvp";
-    case Method::Sor:
-      return "sor";
-    case Method::Gs:
-      return "gs";
-    case Method::GsRedBlack:
-      return "gs-rb";
-    case Method::LogGs:
-      return "loggs";
+    case Method::Hbvp: return "hbvp";
+    case Method::Sor: return "sor";
+    case Method::Gs: return "gs";
+    case Method::GsRedBlack: return "gs-rb";
+    case Method::LogGs: return "loggs";
   }
   return "?";
 }
@@ -49,14 +44,10 @@ std::string_view toString(StopCriterion c) {
 
 std::string_view toString(StopReason r) {
   switch (r) {
-    case StopReason::Converged:
-      return "converged";
-    case StopReason::IterationLimit:
-      return "iteration-limit";
-    case StopReason::TimeLimit:
-      return "time-limit";
-    case StopReason::Diverging:
-      return "diverging";
+    case StopReason::Converged: return "converged";
+    case StopReason::IterationLimit: return "iteration-limit";
+    case StopReason::TimeLimit: return "time-limit";
+    case StopReason::Diverging: return "diverging";
   }
   return "?";
 }
@@ -102,12 +93,9 @@ Solution solve(const Problem& problem, const SolverOptions& options) {
   problem.validate();
   switch (options.method) {
     case Method::Gs:
-    case Method::GsRedBlack:
-      return detail::solveGaussSeidel(problem, options);
-    case Method::Sor:
-      return detail::solveSor(problem, options);
-    case Method::LogGs:
-      return detail::solveLogGs(problem, options);
+    case Method::GsRedBlack: return detail::solveGaussSeidel(problem, options);
+    case Method::Sor: return detail::solveSor(problem, options);
+    case Method::LogGs: return detail::solveLogGs(problem, options);
     case Method::Hbvp:
       return options.multigrid.paper_mode ? detail::solveMultigridLinear(problem, options)
                                           : detail::solveLogMultigrid(problem, options);
@@ -129,8 +117,7 @@ double maxRelativeResidual(const Problem& problem, const Field& field) {
       const Stencil s = problem.stencil(x, y);
       // sum_nb w_nb exp(l_nb - l_c), accumulated without overflow: l_nb - l_c is bounded by
       // the local ratio of neighbours, never by the global range of q.
-      const double sum = s.left * std::exp(at(x - 1, y) - lc) +
-                         s.right * std::exp(at(x + 1, y) - lc) +
+      const double sum = s.left * std::exp(at(x - 1, y) - lc) + s.right * std::exp(at(x + 1, y) - lc) +
                          s.up * std::exp(at(x, y - 1) - lc) + s.down * std::exp(at(x, y + 1) - lc);
       const double r = std::abs(sum - 1.0);
       if (!(r <= worst)) worst = r;  // also propagates NaN
