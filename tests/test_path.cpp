@@ -86,6 +86,63 @@ TEST(Streamline, RandomMapsReachWithoutTouchingObstacles) {
   EXPECT_EQ(reached, total);
 }
 
+/// A converged harmonic field (eq. (2) with eps = 0) on a small map, by SOR in q: the kind of
+/// field the BVP solvers produce, with weak gradients far from the goal and around obstacles.
+Field harmonicField(const Problem& pb) {
+  Grid<double> q(pb.width(), pb.height(), 0.0);
+  for (int y = 0; y < pb.height(); ++y)
+    for (int x = 0; x < pb.width(); ++x)
+      if (pb.nodes(x, y) == Node::Goal) q(x, y) = 1.0;
+  auto at = [&](int x, int y) { return q.contains(x, y) ? q(x, y) : 0.0; };
+  for (int sweep = 0; sweep < 6000; ++sweep) {
+    for (int y = 0; y < pb.height(); ++y) {
+      for (int x = 0; x < pb.width(); ++x) {
+        if (pb.nodes(x, y) != Node::Free) continue;
+        const double gs = 0.25 * (at(x + 1, y) + at(x - 1, y) + at(x, y + 1) + at(x, y - 1));
+        q(x, y) += 1.9 * (gs - q(x, y));
+      }
+    }
+  }
+  Field f{Grid<double>(pb.width(), pb.height())};
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    f.log_q.values()[i] = q.values()[i] > 0.0 ? std::log(q.values()[i]) : kNegInf;
+  }
+  return f;
+}
+
+TEST(Streamline, HarmonicFieldFromEveryFreeCell) {
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    OccupancyMap m = randomMap(36, 24, 0.0, seed);
+    std::mt19937 rng(seed);
+    for (int b = 0; b < 9; ++b) {  // rectangular blocks
+      const int x0 = static_cast<int>(rng() % 30), y0 = static_cast<int>(rng() % 20);
+      for (int y = y0; y < y0 + 1 + static_cast<int>(rng() % 4); ++y)
+        for (int x = x0; x < x0 + 1 + static_cast<int>(rng() % 6); ++x)
+          if (m.cells.contains(x, y)) m.cells(x, y) = Occupancy::Obstacle;
+    }
+    const Problem pb = withGoal(m, {2, 2});
+    const Field f = harmonicField(pb);
+    const ValidityReport v = checkValidity(pb, f);
+    EXPECT_EQ(v.valid_cells, v.reachable_cells) << "seed " << seed;
+    int total = 0, reached = 0;
+    for (int y = 0; y < pb.height(); ++y) {
+      for (int x = 0; x < pb.width(); ++x) {
+        if (pb.nodes(x, y) != Node::Free || std::isinf(f.log_q(x, y))) continue;
+        const StreamlineResult r = traceStreamline(pb, f, {x + 0.3, y - 0.2});
+        ++total;
+        ASSERT_EQ(firstBadSegment(pb, r.points), -1) << "seed " << seed << " " << x << "," << y;
+        if (!r.reached()) {
+          ADD_FAILURE() << "seed " << seed << " start " << x << "," << y << ": " << r.reason;
+          continue;
+        }
+        ++reached;
+        EXPECT_LE(distanceToGoal(pb, r.points.back()), 1.0 + 1e-12);
+      }
+    }
+    EXPECT_EQ(reached, total);
+  }
+}
+
 TEST(Streamline, EdgeCases) {
   OccupancyMap m = randomMap(8, 4, 0.0, 1);
   for (int y = 0; y < 4; ++y) m.cells(4, y) = Occupancy::Obstacle;
