@@ -47,10 +47,11 @@ inline bool segmentMeetsCell(GridPoint a, GridPoint b, int cx, int cy) {
 /// True when the segment touches (even at one corner point) a blocked or outside cell: this is
 /// how "enters an obstacle or cuts a blocked corner" is checked, independently of the library.
 inline bool segmentTouchesBlocked(const Problem& pb, GridPoint a, GridPoint b) {
-  const int x0 = static_cast<int>(std::floor(std::min(a.x, b.x))) - 1;
-  const int x1 = static_cast<int>(std::ceil(std::max(a.x, b.x))) + 1;
-  const int y0 = static_cast<int>(std::floor(std::min(a.y, b.y))) - 1;
-  const int y1 = static_cast<int>(std::ceil(std::max(a.y, b.y))) + 1;
+  // Candidate cells: those whose closed square overlaps the segment's bounding box.
+  const int x0 = static_cast<int>(std::ceil(std::min(a.x, b.x) - 0.5));
+  const int x1 = static_cast<int>(std::floor(std::max(a.x, b.x) + 0.5));
+  const int y0 = static_cast<int>(std::ceil(std::min(a.y, b.y) - 0.5));
+  const int y1 = static_cast<int>(std::floor(std::max(a.y, b.y) + 0.5));
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       if (!passable(pb, x, y) && segmentMeetsCell(a, b, x, y)) return true;
