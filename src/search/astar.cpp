@@ -70,11 +70,12 @@ SearchResult search(const Problem& pb, Cell start, std::int64_t goal_index, cons
 
   const auto s = static_cast<std::int32_t>(pb.nodes.index(start));
   ws.set(s, 0.0, -1);
-  ws.push({h(start.x, start.y), 0.0, s});
+  ws.push({h(start.x, start.y), 0.0f, s});
   std::int32_t found = -1;
   while (!ws.empty()) {
     const HeapEntry e = ws.pop();
-    if (ws.closed(e.cell) || e.g > ws.g(e.cell)) continue;  // stale entry
+    // A cell's first pop carries its optimal g (consistent heuristic); later pops are stale.
+    if (ws.closed(e.cell)) continue;
     ws.close(e.cell);
     ++result.expanded;
     const bool is_goal = goal_index >= 0 ? e.cell == goal_index : nodes[e.cell] == Node::Goal;
@@ -83,16 +84,17 @@ SearchResult search(const Problem& pb, Cell start, std::int64_t goal_index, cons
       break;
     }
     const int x = e.cell % w, y = e.cell / w;
+    const double ge = ws.g(e.cell);
     const unsigned legal = detail::legalMoves(pb, x, y);
     for (int k = 0; k < moves; ++k) {
       if (!(legal & (1u << k))) continue;
       const int nx = x + detail::kMoveDx[k], ny = y + detail::kMoveDy[k];
       const auto ni = static_cast<std::int32_t>(ny * w + nx);
       if (ws.closed(ni)) continue;
-      const double g = e.g + detail::kMoveCost[k];
+      const double g = ge + detail::kMoveCost[k];
       if (g < ws.g(ni)) {
         ws.set(ni, g, e.cell);
-        ws.push({g + h(nx, ny), g, ni});
+        ws.push({g + h(nx, ny), static_cast<float>(g), ni});
       }
     }
   }

@@ -21,7 +21,7 @@ Grid<double> dijkstraField(const Problem& problem, Connectivity conn) {
   for (std::size_t i = 0; i < problem.nodes.size(); ++i) {
     if (problem.nodes.values()[i] != Node::Goal) continue;
     dist.values()[i] = 0.0;
-    heap.push_back({0.0, 0.0, static_cast<std::int32_t>(i)});
+    heap.push_back({0.0, 0.0f, static_cast<std::int32_t>(i)});
   }
   std::make_heap(heap.begin(), heap.end(), after);
   const int moves = conn == Connectivity::Eight ? 8 : 4;
@@ -41,7 +41,7 @@ Grid<double> dijkstraField(const Problem& problem, Connectivity conn) {
       const double g = e.f + detail::kMoveCost[k];
       if (g < d[ni]) {
         d[ni] = g;
-        heap.push_back({g, g, ni});
+        heap.push_back({g, static_cast<float>(g), ni});
         std::push_heap(heap.begin(), heap.end(), after);
       }
     }

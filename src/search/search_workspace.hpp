@@ -9,9 +9,12 @@
 
 namespace hbvp::detail {
 
+/// 16 bytes. Only f decides optimality; g is kept in float for the tie-break alone (the exact g
+/// lives in the workspace), so a rounding there can change which of two equal-f nodes pops
+/// first, never the result.
 struct HeapEntry {
   double f;           // priority: g + h
-  double g;           // cost so far (tie-break: larger g first, i.e. deeper nodes)
+  float g;            // tie-break: larger g first (deeper nodes)
   std::int32_t cell;  // flat index
 };
 
