@@ -162,6 +162,13 @@ TEST(Streamline, EdgeCases) {
   EXPECT_EQ(cut.status, PathStatus::Unreachable);
   EXPECT_FALSE(cut.reason.empty());
   EXPECT_EQ(toString(cut.status), "unreachable");
+  // An underflowed cell (ln q = -inf) next to finite ones is not cut off: it steps out.
+  Field rim = f;
+  rim.log_q(3, 3) = kNegInf;
+  const StreamlineResult out = traceStreamline(pb, rim, {3.2, 2.9});
+  EXPECT_TRUE(out.reached()) << out.reason;
+  EXPECT_EQ(out.points[1], (GridPoint{3.0, 3.0}));
+  EXPECT_EQ(firstBadSegment(pb, out.points), -1);
   // Wrong field size.
   EXPECT_THROW(traceStreamline(pb, Field{Grid<double>(3, 3)}, {1.0, 1.0}), InputError);
 }

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "hbvp/error.hpp"
 #include "hbvp/path.hpp"
@@ -317,10 +318,32 @@ StreamlineResult traceStreamline(const Problem& problem, const Field& field, Gri
   }
   const double l0 = field.log_q[c];
   if (!(l0 > -std::numeric_limits<double>::infinity())) {  // -inf or NaN
-    StreamlineResult r;
-    r.points.push_back(start);
-    r.status = PathStatus::Unreachable;
-    r.reason = "start cell " + cellText(c) + " is cut off from every goal (ln q = -inf)";
+    // A start cell with ln q = -inf next to a finite cell lies in an underflowed rim of the
+    // field, not in a cut-off region: like checkValidity (-ln q = +inf descends to any finite
+    // neighbour), step to the legal neighbour with the highest ln q and trace from there.
+    Cell best{-1, -1};
+    double lbest = -std::numeric_limits<double>::infinity();
+    const unsigned legal = detail::legalMoves(problem, c.x, c.y);
+    for (int k = 0; k < 8; ++k) {
+      if (!(legal & (1u << k))) continue;
+      const int nx = c.x + detail::kMoveDx[k], ny = c.y + detail::kMoveDy[k];
+      if (field.log_q(nx, ny) > lbest) {
+        lbest = field.log_q(nx, ny);
+        best = {nx, ny};
+      }
+    }
+    if (best.x < 0) {
+      StreamlineResult r;
+      r.points.push_back(start);
+      r.status = PathStatus::Unreachable;
+      r.reason = "start cell " + cellText(c) +
+                 " is cut off from every goal (ln q = -inf there and at its neighbours)";
+      return r;
+    }
+    StreamlineResult r = Tracer(problem, field, options).run(centre(best));
+    std::vector<GridPoint> prefix{start};
+    if (start != centre(c)) prefix.push_back(centre(c));
+    r.points.insert(r.points.begin(), prefix.begin(), prefix.end());
     return r;
   }
   return Tracer(problem, field, options).run(start);
