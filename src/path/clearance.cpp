@@ -1,5 +1,6 @@
-// Exact Euclidean distance transform (Felzenszwalb & Huttenlocher, "Distance Transforms of
-// Sampled Functions", 2012): a 1-D lower envelope of parabolas per column, then per row.
+// Exact Euclidean distance transform: per column the 1-D distance to the nearest obstacle
+// (two linear sweeps, as in Meijster et al. 2000), then per row the lower envelope of
+// parabolas of Felzenszwalb & Huttenlocher ("Distance Transforms of Sampled Functions", 2012).
 // The map is padded by one ring of obstacle cells, so outside the map counts as obstacle.
 #include <algorithm>
 #include <cmath>
@@ -62,11 +63,27 @@ Grid<double> clearanceMap(const Problem& problem) {
       f(x + 1, y + 1) = problem.nodes(x, y) == Node::Obstacle ? 0.0 : kFar;
     }
   }
+  // Column pass. The input is binary (0 on obstacles, far elsewhere), so the 1-D transform
+  // along y is the squared distance to the nearest obstacle in the column: two sweeps over
+  // whole rows (contiguous, vectorisable) instead of a per-column envelope (Meijster phase 1).
+  // The padding rows are obstacles, so every distance is finite.
   Grid<double> g(w, h, 0.0);
+  for (int y = 1; y < h; ++y) {
+    const double* fr = f.data() + static_cast<std::ptrdiff_t>(y) * w;
+    const double* up = g.data() + static_cast<std::ptrdiff_t>(y - 1) * w;
+    double* gr = g.data() + static_cast<std::ptrdiff_t>(y) * w;
+    for (int x = 0; x < w; ++x) gr[x] = fr[x] == 0.0 ? 0.0 : up[x] + 1.0;
+  }
+  for (int y = h - 2; y >= 0; --y) {
+    const double* down = g.data() + static_cast<std::ptrdiff_t>(y + 1) * w;
+    double* gr = g.data() + static_cast<std::ptrdiff_t>(y) * w;
+    for (int x = 0; x < w; ++x) gr[x] = std::min(gr[x], down[x] + 1.0);
+  }
+  for (double& d : g.values()) d *= d;
+  // Row pass: exact lower envelope of parabolas (Felzenszwalb-Huttenlocher).
   const int m = std::max(w, h);
   std::vector<int> v(static_cast<std::size_t>(m) + 1);
   std::vector<double> z(static_cast<std::size_t>(m) + 2);
-  for (int x = 0; x < w; ++x) envelope1d(f.data() + x, g.data() + x, h, w, v.data(), z.data());
   for (int y = 0; y < h; ++y) {
     envelope1d(g.data() + static_cast<std::ptrdiff_t>(y) * w,
                f.data() + static_cast<std::ptrdiff_t>(y) * w, w, 1, v.data(), z.data());
