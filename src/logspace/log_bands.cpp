@@ -1,0 +1,137 @@
+#include "logspace/log_bands.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "logspace/log_march.hpp"
+#include "logspace/w_amg.hpp"
+#include "logspace/w_krylov.hpp"
+#include "logspace/w_system.hpp"
+
+namespace hbvp::detail {
+namespace {
+
+constexpr double kAcceptRange = 18.0;  // accept w >= e^-18 relative to the front level
+constexpr double kCutMargin = 5.0;     // and l >= l_cut + 5 (truncation error ~ e^-10)
+constexpr double kInitialExtent = 30.0;
+constexpr int kBandKrylov = 300;
+
+bool hasOpenNeighbour(const PaddedProblem& pp, const std::vector<std::uint8_t>& done,
+                      std::size_t i) {
+  for (int k = 0; k < 4; ++k) {
+    const std::size_t t = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + pp.offset[k]);
+    if (!done[t] && pp.nodes[t] == Node::Free) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t>& goal_order,
+                              BandStats& stats) {
+  std::vector<double> l(pp.size(), kNegInf);
+  std::vector<std::uint8_t> done(pp.size(), 0);
+  std::vector<std::uint32_t> front, band, next_front;
+  for (std::size_t i = 0; i < pp.size(); ++i) {
+    if (pp.nodes[i] == Node::Goal) {
+      l[i] = 0.0;
+      done[i] = 1;
+      front.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  double level = 0.0;
+  double extent = kInitialExtent;
+  const bool debug = std::getenv("HBVP_LOG_DEBUG") != nullptr;
+  while (!front.empty()) {
+    band.clear();
+    marchFrom(pp, l, done, front, level - extent, band);
+    if (band.empty()) break;
+    ++stats.bands;
+    // Band cells are marked done by the march; unmark them (they are unknowns now).
+    double lref = kNegInf;
+    for (std::uint32_t i : band) {
+      done[i] = 0;
+      lref = std::max(lref, l[i]);
+    }
+    WSystem sys(pp, band, l);
+    WAmg amg(sys, pp.width);
+    const std::size_t n = sys.n;
+    std::vector<double> lc(n + 1, lref), d(n + 1, 0.0);
+    lc[n] = kNegInf;
+    KrylovWork work(n + 1);
+    sys.setCoefficients(lc);
+    amg.update();
+    const KrylovResult kr = solveBicgstab(sys, amg, d, work, 0.0, kBandKrylov, 1e-300, 1e-13);
+    stats.krylov_iterations += kr.iterations;
+    // Largest value next to the cut (free cells beyond the band, still at -inf).
+    double lcut = kNegInf;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double w = 1.0 + d[j];
+      lc[j] = w > 0.0 ? lref + std::log(w) : kNegInf;
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      if (hasOpenNeighbour(pp, done, sys.cell[j])) {
+        // neighbours that are band cells are !done too; only count cells outside the band
+        for (int k = 0; k < 4; ++k) {
+          const std::size_t t =
+              static_cast<std::size_t>(static_cast<std::ptrdiff_t>(sys.cell[j]) + pp.offset[k]);
+          if (!done[t] && pp.nodes[t] == Node::Free && l[t] == kNegInf) {
+            lcut = std::max(lcut, lc[j]);
+          }
+        }
+      }
+    }
+    double threshold = std::max(lref - kAcceptRange, lcut + kCutMargin);
+    std::size_t accepted = 0;
+    for (std::size_t j = 0; j < n; ++j) accepted += lc[j] >= threshold;
+    if (accepted == 0 && extent > 1e4) {  // cannot happen on a sane map: accept what we have
+      threshold = kNegInf;
+      for (std::size_t j = 0; j < n; ++j) accepted += lc[j] > kNegInf;
+    }
+    if (debug) {
+      std::fprintf(
+          stderr,
+          "band %d: n %zu lref %.2f lcut %.2f thr %.2f accepted %zu kry %d pred %.2e ext %.0f\n",
+          stats.bands, n, lref, lcut, threshold, accepted, kr.iterations, kr.predicted, extent);
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::uint32_t i = sys.cell[j];
+      if (lc[j] >= threshold && lc[j] > kNegInf) {
+        l[i] = lc[j];
+        done[i] = 1;
+      } else {
+        l[i] = kNegInf;
+      }
+    }
+    if (accepted == 0) {
+      extent *= 2.0;
+      continue;
+    }
+    // Accepted cells in goal-side-first order (the band order is the march order).
+    for (std::uint32_t i : band) {
+      if (done[i]) goal_order.push_back(i);
+    }
+    next_front.clear();
+    for (std::uint32_t i : front) {
+      if (hasOpenNeighbour(pp, done, i)) next_front.push_back(i);
+    }
+    for (std::uint32_t i : band) {
+      if (done[i] && hasOpenNeighbour(pp, done, i)) next_front.push_back(i);
+    }
+    front.swap(next_front);
+    level = threshold;
+    // The march underestimates q in open areas, so a band that is cut off too close behind
+    // its front (the cut, not the accuracy, limited acceptance) needs a larger extent; a band
+    // whose far part was beyond the accurate range wasted work and can be smaller.
+    if (lcut + kCutMargin > lref - kAcceptRange) {
+      extent = std::min(extent * 2.0, 4096.0);
+    } else {
+      extent = std::max(extent / 1.5, kInitialExtent);
+    }
+  }
+  return l;
+}
+
+}  // namespace hbvp::detail

@@ -1,0 +1,101 @@
+#include "logspace/w_system.hpp"
+
+#include <cmath>
+
+namespace hbvp::detail {
+
+WSystem::WSystem(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
+                 const std::vector<double>& fixed)
+    : n(order.size()) {
+  std::vector<std::uint32_t> compact(pp.size(), static_cast<std::uint32_t>(n));
+  cell.resize(n + 1, 0);
+  for (std::size_t pos = 0; pos < n; ++pos) {
+    const std::size_t j = n - 1 - pos;
+    cell[j] = order[pos];
+    compact[order[pos]] = static_cast<std::uint32_t>(j);
+  }
+  for (int k = 0; k < 4; ++k) {
+    nb[k].assign(n + 1, static_cast<std::uint32_t>(n));
+    a[k].assign(n + 1, 0.0);
+    b[k].assign(n + 1, 0.0);
+    fixed_weight[k].assign(n + 1, 0.0);
+    fixed_l[k].assign(n + 1, 0.0);
+  }
+  rhs.assign(n + 1, 0.0);
+  inv_diag.assign(n + 1, 0.0);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t i = cell[j];
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t t = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + pp.offset[k]);
+      if (compact[t] != n) {
+        nb[k][j] = compact[t];
+        a[k][j] = pp.weight[k][i];
+      } else if (pp.nodes[t] != Node::Obstacle && fixed[t] > kNegInf) {
+        fixed_weight[k][j] = pp.weight[k][i];
+        fixed_l[k][j] = fixed[t];
+      }
+    }
+  }
+  // DILU: D_j = 1 - sum_{earlier nb m} A_jm A_mj / D_m, and A_jm A_mj = b_jm b_mj = a_jm a_mj
+  // does not depend on l, so this is done once.
+  constexpr int opposite[4] = {1, 0, 3, 2};
+  for (std::size_t j = 0; j < n; ++j) {
+    double d = 1.0;
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t m = nb[k][j];
+      if (m < j) d -= a[k][j] * a[opposite[k]][m] * inv_diag[m];
+    }
+    inv_diag[j] = 1.0 / d;
+  }
+}
+
+double WSystem::setCoefficients(const std::vector<double>& l) {
+  double worst = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double lj = l[j];
+    double s = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      // Guarded: 0 * inf would be NaN.
+      if (fixed_weight[k][j] > 0.0) s += fixed_weight[k][j] * std::exp(fixed_l[k][j] - lj);
+      const double v = a[k][j] * std::exp(l[nb[k][j]] - lj);  // l[n] = -inf: v = 0
+      b[k][j] = v;
+      s += v;
+    }
+    rhs[j] = s - 1.0;
+    const double r = std::abs(s - 1.0);
+    if (!(r <= worst)) worst = r;
+  }
+  return worst;
+}
+
+void WSystem::multiply(const std::vector<double>& x, std::vector<double>& y) const {
+  for (std::size_t j = 0; j < n; ++j) {
+    y[j] = x[j] - b[0][j] * x[nb[0][j]] - b[1][j] * x[nb[1][j]] - b[2][j] * x[nb[2][j]] -
+           b[3][j] * x[nb[3][j]];
+  }
+  y[n] = 0.0;
+}
+
+void WSystem::precondition(const std::vector<double>& v, std::vector<double>& z) const {
+  // Forward: (D + L) y = v, in numbering order; z holds y. Unvisited entries are 0 (z[n] too).
+  z[n] = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    double s = v[j];
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t m = nb[k][j];
+      if (m < j) s += b[k][j] * z[m];
+    }
+    z[j] = s * inv_diag[j];
+  }
+  // Backward: (I + D^-1 U) z = y.
+  for (std::size_t j = n; j-- > 0;) {
+    double s = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t m = nb[k][j];
+      if (m > j && m < n) s += b[k][j] * z[m];
+    }
+    z[j] += s * inv_diag[j];
+  }
+}
+
+}  // namespace hbvp::detail
