@@ -117,7 +117,9 @@ class Tracer {
   bool direction(GridPoint p, Vec2& d) const {
     Vec2 g;
     if (!s_.gradient(p, g)) return false;
-    const double n = norm(g);
+    // sqrt of the sum of squares, not std::hypot (3x slower here): |grad ln q| is far from
+    // overflow or underflow (it is a difference of finite ln q values over one cell).
+    const double n = std::sqrt(g.x * g.x + g.y * g.y);
     if (!(n > o_.flat_tolerance) || !std::isfinite(n)) return false;
     d = {g.x / n, g.y / n};
     return true;
@@ -150,7 +152,7 @@ class Tracer {
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         if (!pb_.nodes.contains(x, y) || pb_.nodes(x, y) != Node::Goal) continue;
-        if (std::hypot(p.x - x, p.y - y) <= r) return true;
+        if ((p.x - x) * (p.x - x) + (p.y - y) * (p.y - y) <= r * r) return true;
       }
     }
     return false;
@@ -183,6 +185,7 @@ class Tracer {
 
   StreamlineResult run(GridPoint start) const {
     StreamlineResult r;
+    r.points.reserve(256);
     r.points.push_back(start);
     GridPoint p = start;
     if (finishAtGoal(p, r)) return r;
