@@ -51,8 +51,10 @@ TEST(Streamline, StraightLineOnARadialField) {
     for (std::size_t i = 1; i < r.points.size(); ++i)
       len += std::hypot(r.points[i].x - r.points[i - 1].x, r.points[i].y - r.points[i - 1].y);
     const double straight = std::hypot(s.x - g.x, s.y - g.y);
-    EXPECT_GT(len, straight - 1.0 - 1e-9);
-    EXPECT_LT(len, straight - 1.0 + 0.5 + 1e-9);  // overshoot at most one step
+    // The path ends on the goal centre: a straight line, with no detour.
+    EXPECT_NEAR(distanceToGoal(pb, r.points.back()), 0.0, 1e-12);
+    EXPECT_GT(len, straight - 1e-9);
+    EXPECT_LT(len, straight * (1.0 + 1e-3));  // bilinear gradients bend it very slightly
     EXPECT_EQ(firstBadSegment(pb, r.points), -1);
   }
 }

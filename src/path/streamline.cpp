@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -144,18 +145,24 @@ class Tracer {
     return s_.usable(c.x, c.y);
   }
 
-  /// Goal test: within goal_radius of a goal cell centre.
-  bool nearGoal(GridPoint p) const {
+  /// Goal test: the nearest goal cell centre within goal_radius of p, if any.
+  std::optional<GridPoint> nearGoal(GridPoint p) const {
     const double r = o_.goal_radius;
     const int x0 = static_cast<int>(std::ceil(p.x - r)), x1 = static_cast<int>(std::floor(p.x + r));
     const int y0 = static_cast<int>(std::ceil(p.y - r)), y1 = static_cast<int>(std::floor(p.y + r));
+    std::optional<GridPoint> best;
+    double best_d2 = r * r;
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         if (!pb_.nodes.contains(x, y) || pb_.nodes(x, y) != Node::Goal) continue;
-        if ((p.x - x) * (p.x - x) + (p.y - y) * (p.y - y) <= r * r) return true;
+        const double d2 = (p.x - x) * (p.x - x) + (p.y - y) * (p.y - y);
+        if (d2 <= best_d2) {
+          best_d2 = d2;
+          best = GridPoint{static_cast<double>(x), static_cast<double>(y)};
+        }
       }
     }
-    return false;
+    return best;
   }
 
   /// Discrete steepest-ascent move from cell c: the legal 8-neighbour with the highest ln q
@@ -242,7 +249,10 @@ class Tracer {
   /// Reached when within goal_radius of a goal centre; inside a goal cell but farther than
   /// goal_radius (goal_radius < 0.71), the path ends at that cell's centre.
   bool finishAtGoal(GridPoint p, StreamlineResult& r) const {
-    if (nearGoal(p)) {
+    if (const std::optional<GridPoint> g = nearGoal(p)) {
+      // End on the goal cell centre when the last straight piece is legal, so path lengths
+      // compare with cell-to-cell optimal lengths.
+      if (!(*g == p) && detail::segmentFree(pb_, p, *g)) r.points.push_back(*g);
       r.status = PathStatus::Reached;
       return true;
     }
