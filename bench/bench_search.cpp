@@ -12,7 +12,8 @@
 #include <map>
 #include <memory>
 
-#include "../tests/test_path_support.hpp"
+#include "../tests/shared_maps.hpp"
+#include "hbvp/io/map_reader.hpp"
 #include "hbvp/path.hpp"
 #include "hbvp/search.hpp"
 
@@ -22,7 +23,7 @@ using namespace hbvp;
 
 struct Case {
   Problem problem;
-  hbvp::testing::ScenRow longest;
+  hbvp::io::ScenarioRow longest;
   Field descent;  // l = -0.05 * Dijkstra distance
 };
 
@@ -31,10 +32,11 @@ const Case& load(const std::string& name) {
   auto& slot = cache[name];
   if (!slot) {
     slot = std::make_unique<Case>();
-    const OccupancyMap map = hbvp::testing::readMovingAi(hbvp::testing::movingAi(name));
-    const auto rows = hbvp::testing::readScen(hbvp::testing::movingAi(name + ".scen"));
+    const std::string file = hbvp::testing::sharedMapPath(hbvp::testing::sharedMap(name).file);
+    const OccupancyMap map = hbvp::io::readMovingAiMap(file);
+    const auto rows = hbvp::io::readScenario(file + ".scen");
     slot->longest = *std::max_element(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
-      return a.optimal < b.optimal;
+      return a.optimal_length < b.optimal_length;
     });
     const Cell g = slot->longest.goal;
     slot->problem = makeProblem(map, std::span<const Cell>(&g, 1));
@@ -57,7 +59,7 @@ void AStarLongest(benchmark::State& state, std::string name) {
     benchmark::DoNotOptimize(r.length);
   }
   state.counters["length"] = r.length;
-  state.counters["optimal"] = c.longest.optimal;
+  state.counters["optimal"] = c.longest.optimal_length;
   state.counters["expanded"] = static_cast<double>(r.expanded);
 }
 
@@ -92,7 +94,7 @@ void Clearance(benchmark::State& state, std::string name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (const std::string& m : hbvp::testing::movingAiMaps()) {
+  for (const std::string& m : hbvp::testing::sharedMapNames({hbvp::testing::MapKind::MovingAi})) {
     benchmark::RegisterBenchmark(("AStarLongest/" + m).c_str(), AStarLongest, m)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("DijkstraField/" + m).c_str(), DijkstraFull, m)

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <string>
 
+#include "../tests/shared_maps.hpp"
 #include "../tests/solve_support.hpp"
 #include "hbvp/solver.hpp"
 
@@ -105,10 +106,7 @@ void ToTolerance(benchmark::State& state, Method method, Mask mask) {
 // Paper-mode convergence factor per V-cycle on a shared map (goal: the scen file's longest
 // row). Reports the factor of the last cycle and the worst factor after the first cycle.
 void SharedMap(benchmark::State& state, const char* name, Mask mask) {
-  const std::string base = std::string(HBVP_SHARED_DIR) + "/maps/movingai/" + name + ".map";
-  OccupancyMap map = testing::readMovingAi(base);
-  map.goals = {testing::longestScenarioGoal(base + ".scen")};
-  const Problem pb = makeProblem(map, {});
+  const Problem pb = makeProblem(testing::loadSharedMap(name), {});
   SolverOptions o = paperOptions(mask);
   o.tolerance = 1e-10;
   o.multigrid.max_cycles = 30;

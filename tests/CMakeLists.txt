@@ -11,6 +11,9 @@ foreach(src ${HBVP_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE HBVP_SHARED_DIR="${HBVP_SHARED_DIR}"
                                              HBVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              HBVP_CLI_PATH="$<TARGET_FILE:hbvp>")
+  if(HBVP_SANITIZE)
+    target_compile_definitions(${name} PRIVATE HBVP_SANITIZED_BUILD=1)
+  endif()
   add_dependencies(${name} hbvp)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900)

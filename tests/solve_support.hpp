@@ -2,9 +2,7 @@
 // Test and bench support for the linear solvers: a seeded random-obstacle map generator and a
 // minimal Moving AI .map parser (so these tests do not depend on hbvp::io). Header-only.
 #include <cstdint>
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -47,31 +45,6 @@ inline Problem problemOf(const OccupancyMap& m, double eps = 0.0, Vec2 dir = {1.
   return makeProblem(m, {}, o);
 }
 
-/// Minimal Moving AI reader: '.', 'G', 'S' passable, everything else blocked.
-inline OccupancyMap readMovingAi(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  std::string line, key;
-  int w = 0, h = 0;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream ls(line);
-    ls >> key;
-    if (key == "height") ls >> h;
-    if (key == "width") ls >> w;
-    if (key == "map") break;
-  }
-  OccupancyMap m;
-  m.cells = Grid<Occupancy>(w, h, Occupancy::Obstacle);
-  for (int y = 0; y < h && std::getline(in, line); ++y) {
-    for (int x = 0; x < w && x < static_cast<int>(line.size()); ++x) {
-      const char c = line[static_cast<std::size_t>(x)];
-      m.cells(x, y) = (c == '.' || c == 'G' || c == 'S') ? Occupancy::Free : Occupancy::Obstacle;
-    }
-  }
-  return m;
-}
-
 /// The free cell nearest to (x, y) in scan order from there (for placing goals on real maps).
 inline Cell firstFreeFrom(const OccupancyMap& m, int x, int y) {
   for (int k = 0; k < m.width() * m.height(); ++k) {
@@ -80,27 +53,6 @@ inline Cell firstFreeFrom(const OccupancyMap& m, int x, int y) {
     if (m.cells[c] == Occupancy::Free) return c;
   }
   throw std::runtime_error("map has no free cell");
-}
-
-/// Goal of the longest row of a Moving AI scenario file (the convention of the numerics notes).
-inline Cell longestScenarioGoal(const std::string& scen) {
-  std::ifstream in(scen);
-  if (!in) throw std::runtime_error("cannot open " + scen);
-  std::string line;
-  std::getline(in, line);  // "version 1"
-  double best = -1.0;
-  Cell goal;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    int bucket = 0, w = 0, h = 0, sx = 0, sy = 0, gx = 0, gy = 0;
-    std::string map;
-    double len = 0.0;
-    if (ls >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy >> len && len > best) {
-      best = len;
-      goal = {gx, gy};
-    }
-  }
-  return goal;
 }
 
 /// The sub-map [x0, x0 + w) x [y0, y0 + h) of m (no goals).

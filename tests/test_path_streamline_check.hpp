@@ -15,6 +15,14 @@
 
 namespace hbvp::testing {
 
+/// Random starts per map in the streamline property tests. The sanitizer build checks memory
+/// and UB, not statistics, so it traces fewer.
+#ifdef HBVP_SANITIZED_BUILD
+inline constexpr int kRandomStarts = 100;
+#else
+inline constexpr int kRandomStarts = 1000;
+#endif
+
 /// l = -k * (8-connected distance to the nearest goal), -inf where unreachable: a legitimate
 /// descent field with no maxima other than the goals (every cell has a strictly closer
 /// neighbour), used until/besides the BVP solver.

@@ -5,10 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <limits>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -119,77 +117,6 @@ inline OccupancyMap randomMap(int w, int h, double density, std::uint32_t seed) 
   m.cells = Grid<Occupancy>(w, h, Occupancy::Free);
   for (auto& c : m.cells.values()) c = blocked(rng) ? Occupancy::Obstacle : Occupancy::Free;
   return m;
-}
-
-/// A Moving AI .map (octile): '.', 'G', 'S' passable; everything else blocked. CRLF tolerated.
-inline OccupancyMap readMovingAi(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + file);
-  std::string line, key;
-  int w = 0, h = 0;
-  auto chomp = [](std::string& s) {
-    while (!s.empty() && (s.back() == '\r' || s.back() == '\n')) s.pop_back();
-  };
-  while (std::getline(in, line)) {
-    chomp(line);
-    if (line == "map") break;
-    std::istringstream ls(line);
-    ls >> key;
-    if (key == "width") ls >> w;
-    if (key == "height") ls >> h;
-  }
-  OccupancyMap m;
-  m.cells = Grid<Occupancy>(w, h, Occupancy::Obstacle);
-  for (int y = 0; y < h && std::getline(in, line); ++y) {
-    chomp(line);
-    for (int x = 0; x < w && x < static_cast<int>(line.size()); ++x) {
-      const char c = line[static_cast<std::size_t>(x)];
-      m.cells(x, y) = (c == '.' || c == 'G' || c == 'S') ? Occupancy::Free : Occupancy::Obstacle;
-    }
-  }
-  return m;
-}
-
-struct ScenRow {
-  Cell start, goal;
-  double optimal = 0.0;
-};
-
-inline std::vector<ScenRow> readScen(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot open " + file);
-  std::vector<ScenRow> rows;
-  std::string line;
-  std::getline(in, line);  // "version 1"
-  while (std::getline(in, line)) {
-    if (line.empty() || line == "\r") continue;
-    std::istringstream ls(line);
-    std::string map;
-    int bucket, w, h;
-    ScenRow r;
-    ls >> bucket >> map >> w >> h >> r.start.x >> r.start.y >> r.goal.x >> r.goal.y >> r.optimal;
-    if (ls) rows.push_back(r);
-  }
-  return rows;
-}
-
-inline std::string movingAi(const std::string& name) {
-  return std::string(HBVP_SHARED_DIR) + "/maps/movingai/" + name;
-}
-
-inline const std::vector<std::string>& movingAiMaps() {
-  static const std::vector<std::string> maps = {
-      "arena2.map",         "AR0500SR.map",     "maze512-1-0.map", "8room_000.map",
-      "random512-10-0.map", "Berlin_0_512.map", "Milan_1_1024.map"};
-  return maps;
-}
-
-/// The goal of a scen file's longest row (as in shared/notes/numerics.md).
-inline Cell longestRowGoal(const std::vector<ScenRow>& rows) {
-  const auto it =
-      std::max_element(rows.begin(), rows.end(),
-                       [](const ScenRow& a, const ScenRow& b) { return a.optimal < b.optimal; });
-  return it->goal;
 }
 
 }  // namespace hbvp::testing

@@ -2,8 +2,9 @@
 // small maps, an evenly spread sample of rows on the large ones.
 #include <gtest/gtest.h>
 
+#include "hbvp/io/map_reader.hpp"
 #include "hbvp/search.hpp"
-#include "test_path_support.hpp"
+#include "shared_maps.hpp"
 
 namespace hbvp {
 namespace {
@@ -17,9 +18,9 @@ class ScenLengths : public ::testing::TestWithParam<ScenCase> {};
 
 TEST_P(ScenLengths, AStarEqualsOptimalLength) {
   const ScenCase c = GetParam();
-  const OccupancyMap map = testing::readMovingAi(testing::movingAi(c.map));
-  const std::vector<testing::ScenRow> rows =
-      testing::readScen(testing::movingAi(std::string(c.map) + ".scen"));
+  const std::string file = testing::sharedMapPath(std::string("movingai/") + c.map);
+  const OccupancyMap map = io::readMovingAiMap(file);
+  const std::vector<io::ScenarioRow> rows = io::readScenario(file + ".scen");
   ASSERT_FALSE(rows.empty());
   // makeProblem needs a goal; A* to a given goal ignores the problem's own goal cells.
   const Cell any = rows.front().goal;
@@ -28,12 +29,12 @@ TEST_P(ScenLengths, AStarEqualsOptimalLength) {
   const double stride = static_cast<double>(rows.size()) / static_cast<double>(n);
   double worst = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
-    const testing::ScenRow& r = rows[static_cast<std::size_t>(k * stride)];
+    const io::ScenarioRow& r = rows[static_cast<std::size_t>(k * stride)];
     const SearchResult s = astar(pb, r.start, r.goal);
     ASSERT_TRUE(s.found) << c.map << " row " << k;
-    EXPECT_NEAR(s.length, r.optimal, 1e-4)
+    EXPECT_NEAR(s.length, r.optimal_length, 1e-4)
         << c.map << " start (" << r.start.x << "," << r.start.y << ")";
-    worst = std::max(worst, std::abs(s.length - r.optimal));
+    worst = std::max(worst, std::abs(s.length - r.optimal_length));
   }
   RecordProperty("rows_checked", static_cast<int>(n));
   std::printf("%s: %zu rows, max |A* - optimal| = %.3g\n", c.map, n, worst);

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <string>
 
+#include "hbvp/io/map_reader.hpp"
 #include "hbvp/solver.hpp"
+#include "shared_maps.hpp"
 #include "solve_oracle.hpp"
 #include "solve_support.hpp"
 
@@ -13,10 +15,6 @@ namespace hbvp {
 namespace {
 
 using Mask = MultigridOptions::CoarseMask;
-
-std::string movingAi(const std::string& name) {
-  return std::string(HBVP_SHARED_DIR) + "/maps/movingai/" + name;
-}
 
 SolverOptions options(Method m, double tol) {
   SolverOptions o;
@@ -37,7 +35,7 @@ SolverOptions paper(Mask mask, double tol) {
 }
 
 TEST(SolveSharedMaps, Arena2CropAgreesWithSparseLu) {
-  const OccupancyMap full = testing::readMovingAi(movingAi("arena2.map"));
+  const OccupancyMap full = io::readMovingAiMap(testing::sharedMapPath("movingai/arena2.map"));
   ASSERT_EQ(full.width(), 281);
   OccupancyMap crop = testing::crop(full, 100, 60, 64, 64);
   crop.goals = {testing::firstFreeFrom(crop, 32, 32)};
@@ -73,10 +71,7 @@ class PaperModeOnSharedMap : public ::testing::TestWithParam<const char*> {};
 // Moving AI map. Point injection (the paper's representation) diverges on most of them; that
 // must be detected and reported, never hang or produce NaN silently.
 TEST_P(PaperModeOnSharedMap, DilatedConvergesInjectionIsReported) {
-  const std::string file = movingAi(std::string(GetParam()) + ".map");
-  OccupancyMap map = testing::readMovingAi(file);
-  map.goals = {testing::longestScenarioGoal(file + ".scen")};
-  const Problem pb = makeProblem(map, {});
+  const Problem pb = makeProblem(testing::loadSharedMap(GetParam()), {});
 
   SolverOptions dil = paper(Mask::Dilated, 1e-9);
   dil.multigrid.max_cycles = 12;

@@ -7,6 +7,7 @@
 
 #include "hbvp/path.hpp"
 #include "hbvp/search.hpp"
+#include "shared_maps.hpp"
 #include "test_validity_support.hpp"
 
 namespace hbvp {
@@ -39,7 +40,8 @@ Problem crop(const OccupancyMap& m, int x0, int y0, int w, int h) {
 class ValidityMaps : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ValidityMaps, CropsAgreeWithNaiveWalk) {
-  const OccupancyMap map = testing::readMovingAi(testing::movingAi(GetParam()));
+  const OccupancyMap map =
+      io::readMovingAiMap(testing::sharedMapPath(testing::sharedMap(GetParam()).file));
   std::mt19937 rng(7);
   long invalid = 0;
   for (int k = 0; k < 6; ++k) {
@@ -65,9 +67,7 @@ TEST_P(ValidityMaps, CropsAgreeWithNaiveWalk) {
 
 TEST_P(ValidityMaps, DijkstraFieldIsFullyValid) {
   const std::string name = GetParam();
-  const OccupancyMap map = testing::readMovingAi(testing::movingAi(name));
-  const Cell goal = testing::longestRowGoal(testing::readScen(testing::movingAi(name + ".scen")));
-  const Problem pb = makeProblem(map, std::span<const Cell>(&goal, 1));
+  const Problem pb = makeProblem(testing::loadSharedMap(name), {});
   const ValidityReport r = checkValidity(pb, dijkstraField(pb));
   EXPECT_GT(r.reachable_cells, 1000);
   EXPECT_EQ(r.valid_cells, r.reachable_cells);
@@ -76,7 +76,8 @@ TEST_P(ValidityMaps, DijkstraFieldIsFullyValid) {
   EXPECT_EQ(r4.valid_cells, r4.reachable_cells);
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedMaps, ValidityMaps, ::testing::ValuesIn(testing::movingAiMaps()),
+INSTANTIATE_TEST_SUITE_P(SharedMaps, ValidityMaps,
+                         ::testing::ValuesIn(testing::sharedMapNames({testing::MapKind::MovingAi})),
                          [](const auto& info) {
                            std::string s = info.param;
                            for (char& ch : s)
