@@ -5,26 +5,17 @@
 #include <string>
 
 #include "hbvp/error.hpp"
+#include "util/format.hpp"
 
 namespace hbvp {
-namespace {
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-}  // namespace
-
 void PerturbationOptions::validate() const {
   if (!std::isfinite(epsilon) || epsilon < 0.0 || epsilon >= 2.0) {
-    throw InputError("perturbation.epsilon = " + num(epsilon) +
+    throw InputError("perturbation.epsilon = " + detail::formatNumber(epsilon) +
                      ": must lie in [0, 2) so that every stencil weight stays positive");
   }
   if (!std::isfinite(direction.x) || !std::isfinite(direction.y)) {
-    throw InputError("perturbation.direction = (" + num(direction.x) + ", " + num(direction.y) +
-                     "): must be finite");
+    throw InputError("perturbation.direction = (" + detail::formatNumber(direction.x) + ", " +
+                     detail::formatNumber(direction.y) + "): must be finite");
   }
   if (norm(direction) == 0.0) {
     throw InputError("perturbation.direction = (0, 0): must be a non-zero vector");
@@ -34,7 +25,8 @@ void PerturbationOptions::validate() const {
 void Problem::validate() const {
   PerturbationOptions{epsilon, direction}.validate();
   if (std::abs(norm(direction) - 1.0) > 1e-9) {
-    throw InputError("problem.direction: must be a unit vector, |v| = " + num(norm(direction)));
+    throw InputError("problem.direction: must be a unit vector, |v| = " +
+                     detail::formatNumber(norm(direction)));
   }
   if (!uniform()) {
     if (direction_field.width() != width() || direction_field.height() != height()) {
@@ -44,7 +36,7 @@ void Problem::validate() const {
       if (!(std::abs(norm(v) - 1.0) <= 1e-9)) {
         throw InputError(
             "problem.direction_field: every vector must be a unit vector, found |v| = " +
-            num(norm(v)));
+            detail::formatNumber(norm(v)));
       }
     }
   }

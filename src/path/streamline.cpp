@@ -13,15 +13,11 @@
 #include "hbvp/path.hpp"
 #include "search/grid_moves.hpp"
 #include "search/supercover.hpp"
+#include "util/format.hpp"
 
 namespace hbvp {
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 std::string pointText(GridPoint p) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%g, %g)", p.x, p.y);
@@ -290,18 +286,20 @@ std::string_view toString(PathStatus s) {
 
 void StreamlineOptions::validate() const {
   if (!(step > 0.0 && step <= 1.0)) {
-    throw InputError("streamline.step = " + num(step) + ": must lie in (0, 1] cells");
+    throw InputError("streamline.step = " + detail::formatNumber(step) +
+                     ": must lie in (0, 1] cells");
   }
   if (max_steps < 1 || max_steps > 100000000) {
     throw InputError("streamline.max_steps = " + std::to_string(max_steps) +
                      ": must lie in [1, 1e8]");
   }
   if (!(goal_radius > 0.0 && goal_radius <= 100.0)) {
-    throw InputError("streamline.goal_radius = " + num(goal_radius) +
+    throw InputError("streamline.goal_radius = " + detail::formatNumber(goal_radius) +
                      ": must lie in (0, 100] cells");
   }
   if (!(flat_tolerance >= 0.0 && flat_tolerance < 1.0)) {
-    throw InputError("streamline.flat_tolerance = " + num(flat_tolerance) + ": must lie in [0, 1)");
+    throw InputError("streamline.flat_tolerance = " + detail::formatNumber(flat_tolerance) +
+                     ": must lie in [0, 1)");
   }
   if (stall_window < 1) {
     throw InputError("streamline.stall_window = " + std::to_string(stall_window) +

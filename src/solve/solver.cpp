@@ -7,25 +7,21 @@
 
 #include "hbvp/error.hpp"
 #include "solve/methods.hpp"
+#include "util/format.hpp"
 
 namespace hbvp {
-namespace {
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-}  // namespace
-
 std::string_view toString(Method m) {
   switch (m) {
-    case Method::Hbvp: return "hbvp";
-    case Method::Sor: return "sor";
-    case Method::Gs: return "gs";
-    case Method::GsRedBlack: return "gs-rb";
-    case Method::LogGs: return "loggs";
+    case Method::Hbvp:
+      return "hbvp";
+    case Method::Sor:
+      return "sor";
+    case Method::Gs:
+      return "gs";
+    case Method::GsRedBlack:
+      return "gs-rb";
+    case Method::LogGs:
+      return "loggs";
   }
   return "?";
 }
@@ -44,10 +40,14 @@ std::string_view toString(StopCriterion c) {
 
 std::string_view toString(StopReason r) {
   switch (r) {
-    case StopReason::Converged: return "converged";
-    case StopReason::IterationLimit: return "iteration-limit";
-    case StopReason::TimeLimit: return "time-limit";
-    case StopReason::Diverging: return "diverging";
+    case StopReason::Converged:
+      return "converged";
+    case StopReason::IterationLimit:
+      return "iteration-limit";
+    case StopReason::TimeLimit:
+      return "time-limit";
+    case StopReason::Diverging:
+      return "diverging";
   }
   return "?";
 }
@@ -75,15 +75,20 @@ void MultigridOptions::validate() const {
 
 void SolverOptions::validate() const {
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
-    throw InputError("solver.tolerance = " + num(tolerance) + ": must be a finite number > 0");
+    throw InputError("solver.tolerance = " + detail::formatNumber(tolerance) +
+                     ": must be a finite number > 0");
   }
   if (max_iterations < 1) {
     throw InputError("solver.max_iterations = " + std::to_string(max_iterations) +
                      ": must be >= 1");
   }
   if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) {
-    throw InputError("solver.time_limit_s = " + num(time_limit_s) +
+    throw InputError("solver.time_limit_s = " + detail::formatNumber(time_limit_s) +
                      ": must be a finite number >= 0 (0 = no limit)");
+  }
+  if (!(sor_omega >= 0.0 && sor_omega < 2.0)) {
+    throw InputError("solver.sor_omega = " + detail::formatNumber(sor_omega) +
+                     ": must lie in (0, 2), or be 0 for the paper's omega");
   }
   multigrid.validate();
 }
@@ -93,9 +98,12 @@ Solution solve(const Problem& problem, const SolverOptions& options) {
   problem.validate();
   switch (options.method) {
     case Method::Gs:
-    case Method::GsRedBlack: return detail::solveGaussSeidel(problem, options);
-    case Method::Sor: return detail::solveSor(problem, options);
-    case Method::LogGs: return detail::solveLogGs(problem, options);
+    case Method::GsRedBlack:
+      return detail::solveGaussSeidel(problem, options);
+    case Method::Sor:
+      return detail::solveSor(problem, options);
+    case Method::LogGs:
+      return detail::solveLogGs(problem, options);
     case Method::Hbvp:
       return options.multigrid.paper_mode ? detail::solveMultigridLinear(problem, options)
                                           : detail::solveLogMultigrid(problem, options);
@@ -117,7 +125,8 @@ double maxRelativeResidual(const Problem& problem, const Field& field) {
       const Stencil s = problem.stencil(x, y);
       // sum_nb w_nb exp(l_nb - l_c), accumulated without overflow: l_nb - l_c is bounded by
       // the local ratio of neighbours, never by the global range of q.
-      const double sum = s.left * std::exp(at(x - 1, y) - lc) + s.right * std::exp(at(x + 1, y) - lc) +
+      const double sum = s.left * std::exp(at(x - 1, y) - lc) +
+                         s.right * std::exp(at(x + 1, y) - lc) +
                          s.up * std::exp(at(x, y - 1) - lc) + s.down * std::exp(at(x, y + 1) - lc);
       const double r = std::abs(sum - 1.0);
       if (!(r <= worst)) worst = r;  // also propagates NaN
