@@ -5,7 +5,8 @@ file(GLOB HBVP_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/multigrid/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/logspace/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/path/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/search/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/search/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/plan/*.cpp)
 add_library(hbvp_core ${HBVP_CORE_SOURCES})
 add_library(hbvp::core ALIAS hbvp_core)
 target_include_directories(hbvp_core PUBLIC ${PROJECT_SOURCE_DIR}/include

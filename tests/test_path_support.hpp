@@ -1,7 +1,6 @@
 #pragma once
 // Test-only helpers for the path/search/validity tests: an independent segment checker, an
-// independent distance reference, random maps and a tiny Moving AI reader (the library's
-// readers live in hbvp::io; these tests must not depend on them).
+// independent distance reference and random maps.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
