@@ -1,8 +1,10 @@
 // hbvp plan MAP: solve the field once, extract a path from every --start, write outputs.
+#include <cmath>
 #include <cstdio>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "hbvp/anytime.hpp"
 #include "hbvp/error.hpp"
 #include "hbvp/io/writers.hpp"
 
@@ -16,10 +18,47 @@ struct PlanArgs {
   std::string field_out, png_out, csv_out;
   bool arrows = false;
   bool json = false;
+  bool anytime = false;
+  double speed = 1.0;  // cells per ms, for --anytime
 };
+
+// Segment colours per level for --anytime (level 0, the finest, first), as in Fig. 4.
+constexpr std::uint32_t kLevelColours[] = {0xffffff, 0x3080ff, 0x30ff30,
+                                           0xffa000, 0xff30ff, 0x00e0ff};
+
+double polylineLength(const std::vector<GridPoint>& pts) {
+  double len = 0.0;
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    len += std::hypot(pts[i].x - pts[i - 1].x, pts[i].y - pts[i - 1].y);
+  return len;
+}
 
 // Distinct colours for paths, cycling.
 constexpr std::uint32_t kPathColours[] = {0xff3030, 0xffffff, 0x30ff30, 0xffa000, 0x00e0ff};
+
+nlohmann::json stitchedJson(const StitchedPath& sp, const PlannedPath& finest,
+                            const Grid<double>& clearance, std::optional<double> res) {
+  const PathMetrics m = measurePath(sp.points(), clearance, res);
+  nlohmann::json segs = nlohmann::json::array();
+  for (const PathSegment& seg : sp.segments) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (GridPoint q : seg.points) pts.push_back(pointJson(q));
+    segs.push_back({{"level", seg.level},
+                    {"start_ms", seg.start_ms},
+                    {"end_ms", seg.end_ms},
+                    {"length_cells", polylineLength(seg.points)},
+                    {"points", std::move(pts)}});
+  }
+  const double finest_len = finest.metrics.length_cells;
+  return {{"reached", sp.reached},
+          {"reason", sp.reason},
+          {"length_cells", m.length_cells},
+          {"min_clearance_cells", m.min_clearance_cells},
+          {"mean_clearance_cells", m.mean_clearance_cells},
+          {"turning_rad", m.turning_rad},
+          {"length_ratio_to_finest", finest_len > 0 ? m.length_cells / finest_len : 1.0},
+          {"segments", std::move(segs)}};
+}
 
 int runPlan(const PlanArgs& a) {
   std::vector<GridPoint> starts;
@@ -32,7 +71,24 @@ int runPlan(const PlanArgs& a) {
     if (!in.problem.nodes.contains(c)) throw InputError(where + " is outside the map");
     if (in.problem.nodes[c] == Node::Obstacle) throw InputError(where + " is on an obstacle");
   }
-  const Computed computed = computeField(in.problem, a.solve);
+  if (a.anytime && a.solve.isSearch()) {
+    throw InputError("--anytime needs a BVP method (hbvp, sor, gs, gs-rb, loggs)");
+  }
+  StitchOptions stitch;
+  stitch.speed = a.speed;
+  if (a.anytime) stitch.validate();
+  Computed computed;
+  std::vector<LevelField> levels;
+  if (a.anytime) {
+    AnytimeOptions ao;
+    ao.solver = a.solve.solverOptions();
+    levels = solveAnytime(in.problem, ao);
+    computed.field = levels.back().field;
+    computed.solve = toJson(levels.back().report);
+    computed.time_ms = levels.back().ready_ms;
+  } else {
+    computed = computeField(in.problem, a.solve);
+  }
   const Grid<double> clearance = clearanceMap(in.problem);
   const std::optional<double> res =
       in.map.geometry ? std::optional<double>(in.map.geometry->resolution) : std::nullopt;
@@ -41,12 +97,25 @@ int runPlan(const PlanArgs& a) {
     paths.push_back(
         planPath(in.problem, computed.field, clearance, s, a.solve.method == "astar", res));
   }
+  std::vector<StitchedPath> stitched;
+  for (GridPoint s : starts) {
+    if (a.anytime) stitched.push_back(stitchPath(levels, s, stitch));
+  }
 
   if (!a.field_out.empty()) io::writeNpy(a.field_out, computed.field.log_q);
   if (!a.png_out.empty()) {
     std::vector<io::RenderPath> drawn;
-    for (std::size_t i = 0; i < paths.size(); ++i) {
-      drawn.push_back({paths[i].points, kPathColours[i % std::size(kPathColours)]});
+    if (a.anytime) {
+      for (const StitchedPath& sp : stitched) {
+        for (const PathSegment& seg : sp.segments) {
+          const std::size_t c = static_cast<std::size_t>(seg.level) % std::size(kLevelColours);
+          drawn.push_back({seg.points, kLevelColours[c]});
+        }
+      }
+    } else {
+      for (std::size_t i = 0; i < paths.size(); ++i) {
+        drawn.push_back({paths[i].points, kPathColours[i % std::size(kPathColours)]});
+      }
     }
     io::RenderOptions ro;
     ro.arrows = a.arrows;
@@ -60,13 +129,32 @@ int runPlan(const PlanArgs& a) {
 
   bool all_reached = true;
   for (const PlannedPath& p : paths) all_reached = all_reached && p.reached;
+  for (const StitchedPath& sp : stitched) all_reached = all_reached && sp.reached;
   if (a.json) {
     nlohmann::json j = {
         {"map", {{"file", a.map.file}, {"width", in.map.width()}, {"height", in.map.height()}}},
         {"solve", computed.solve}};
     nlohmann::json jp = nlohmann::json::array();
-    for (const PlannedPath& p : paths) jp.push_back(toJson(p, in.map));
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      nlohmann::json pj = toJson(paths[i], in.map);
+      if (a.anytime) pj["stitched"] = stitchedJson(stitched[i], paths[i], clearance, res);
+      jp.push_back(std::move(pj));
+    }
     j["paths"] = std::move(jp);
+    if (a.anytime) {
+      nlohmann::json lj = nlohmann::json::array();
+      for (const LevelField& L : levels) {
+        lj.push_back({{"level", L.level},
+                      {"width", L.problem.width()},
+                      {"height", L.problem.height()},
+                      {"ready_ms", L.ready_ms},
+                      {"converged", L.report.converged()}});
+      }
+      j["levels"] = std::move(lj);
+      j["anytime"] = {{"coarsest_ready_ms", levels.front().ready_ms},
+                      {"finest_ready_ms", levels.back().ready_ms},
+                      {"speed_cells_per_ms", a.speed}};
+    }
     printJson(j);
   } else {
     const nlohmann::json& s = computed.solve;
@@ -85,6 +173,18 @@ int runPlan(const PlanArgs& a) {
       } else {
         std::printf("path from (%g, %g): NOT reached: %s\n", p.start.x, p.start.y,
                     p.reason.c_str());
+      }
+    }
+    if (a.anytime) {
+      std::printf("anytime: %zu levels, coarsest %dx%d ready at %.2f ms, finest at %.2f ms\n",
+                  levels.size(), levels.front().problem.width(), levels.front().problem.height(),
+                  levels.front().ready_ms, levels.back().ready_ms);
+      for (std::size_t i = 0; i < stitched.size(); ++i) {
+        std::printf("stitched path from (%g, %g): %s, %.1f cells in %zu segments (finest %.1f)\n",
+                    paths[i].start.x, paths[i].start.y,
+                    stitched[i].reached ? "reached" : stitched[i].reason.c_str(),
+                    polylineLength(stitched[i].points()), stitched[i].segments.size(),
+                    paths[i].metrics.length_cells);
       }
     }
     for (const std::string* f : {&a.field_out, &a.png_out, &a.csv_out}) {
@@ -108,6 +208,10 @@ void addPlanCommand(CLI::App& parent, Action& run) {
   cmd->add_option("--csv", args->csv_out, "Write the paths as CSV");
   cmd->add_flag("--arrows", args->arrows, "Draw descent arrows in the PNG");
   cmd->add_flag("--json", args->json, "Print a JSON object");
+  cmd->add_flag("--anytime", args->anytime,
+                "Solve coarse-to-fine and stitch each path from the levels as they become ready");
+  cmd->add_option("--speed", args->speed, "Simulated robot speed for --anytime, cells per ms")
+      ->capture_default_str();
   cmd->callback([args, &run] { run = [args] { return runPlan(*args); }; });
 }
 

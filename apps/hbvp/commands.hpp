@@ -12,5 +12,6 @@ void addInfoCommand(CLI::App& parent, Action& run);
 void addPlanCommand(CLI::App& parent, Action& run);
 void addCheckCommand(CLI::App& parent, Action& run);
 void addScenCommand(CLI::App& parent, Action& run);
+void addReplanCommand(CLI::App& parent, Action& run);
 
 }  // namespace hbvp::cli

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   hbvp::cli::addPlanCommand(app, run);
   hbvp::cli::addCheckCommand(app, run);
   hbvp::cli::addScenCommand(app, run);
+  hbvp::cli::addReplanCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -96,6 +96,10 @@ struct Solution {
 
 /// Solves `problem` with `options`. Throws InputError for invalid options or problem.
 Solution solve(const Problem& problem, const SolverOptions& options = {});
+/// Same, warm-started from `initial` (ln q of an earlier solve of a nearby problem, same
+/// size; obstacles, goals and newly opened cells need not be consistent). Used by replanning.
+/// Methods without warm-start support solve cold and say so in SolveReport::note.
+Solution solve(const Problem& problem, const SolverOptions& options, const Field& initial);
 
 /// Max relative residual of eq. (2) of a field, evaluated in log space, over free cells with
 /// finite ln q: max |sum_nb w_nb q_nb / q_c - 1|. Cells with -inf (cut off) are skipped.

@@ -15,5 +15,8 @@ Solution solveMultigridLinear(const Problem& problem, const SolverOptions& optio
 Solution solveLogGs(const Problem& problem, const SolverOptions& options);
 /// The robust default Method::Hbvp (paper_mode == false); logspace/.
 Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options);
+/// The same, warm-started from an earlier field (replanning); logspace/log_warm_start.cpp.
+Solution solveLogMultigridWarm(const Problem& problem, const SolverOptions& options,
+                               const Field& initial);
 
 }  // namespace hbvp::detail

@@ -111,6 +111,23 @@ Solution solve(const Problem& problem, const SolverOptions& options) {
   throw InputError("solver.method: unknown value");
 }
 
+Solution solve(const Problem& problem, const SolverOptions& options, const Field& initial) {
+  options.validate();
+  problem.validate();
+  if (initial.width() != problem.width() || initial.height() != problem.height()) {
+    throw InputError("solve: initial field is " + std::to_string(initial.width()) + "x" +
+                     std::to_string(initial.height()) + ", the problem " +
+                     std::to_string(problem.width()) + "x" + std::to_string(problem.height()));
+  }
+  if (options.method == Method::Hbvp && !options.multigrid.paper_mode) {
+    return detail::solveLogMultigridWarm(problem, options, initial);
+  }
+  Solution s = solve(problem, options);
+  s.report.note += std::string(s.report.note.empty() ? "" : "; ") + "method " +
+                   std::string(toString(options.method)) + " has no warm start: solved cold";
+  return s;
+}
+
 double maxRelativeResidual(const Problem& problem, const Field& field) {
   const Grid<double>& l = field.log_q;
   const int w = problem.width(), h = problem.height();
