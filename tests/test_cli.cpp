@@ -217,5 +217,55 @@ TEST(Cli, ScenRunsRows) {
   EXPECT_NEAR(ja["max_length_ratio"].get<double>(), 1.0, 1e-6);  // A* is optimal
 }
 
+TEST(Cli, AnytimePlanStitchesLevels) {
+  const testing::CliResult r =
+      runCli("plan " + kArena + " --goal 130,100 --start 268,190 --anytime --speed 0.5 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_GE(j["levels"].size(), 3u);
+  double last = -1.0;
+  for (const auto& l : j["levels"]) {
+    EXPECT_GE(l["ready_ms"].get<double>(), last);
+    last = l["ready_ms"].get<double>();
+    EXPECT_TRUE(l["converged"].get<bool>());
+  }
+  EXPECT_EQ(j["levels"].back()["width"], 281);
+  const auto& st = j["paths"][0]["stitched"];
+  EXPECT_TRUE(st["reached"].get<bool>());
+  EXPECT_GE(st["segments"].size(), 2u);
+  EXPECT_EQ(st["segments"].back()["level"], 0);
+  EXPECT_LT(st["length_ratio_to_finest"].get<double>(), 1.2);
+  expectUsageError(runCli("plan " + kArena + " --goal 130,100 --anytime --method astar"),
+                   "--anytime");
+}
+
+TEST(Cli, ReplanSteps) {
+  TempDir tmp;
+  const std::string changes = tmp.file("c.txt",
+                                       "# close the hall's right door, then reopen it\n"
+                                       "obstacle 195,95 200,115\n"
+                                       "free 195,95 200,115; free 130,100; goal 60,104\n");
+  const testing::CliResult r = runCli("replan " + kArena + " --goal 130,100 --changes " + changes +
+                                      " --start 268,190 --verify --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["steps"].size(), 2u);
+  for (const auto& s : j["steps"]) {
+    EXPECT_GT(s["cells_changed"].get<long>(), 0);
+    EXPECT_DOUBLE_EQ(s["valid_fraction"].get<double>(), 1.0);
+    EXPECT_TRUE(s["solve"]["converged"].get<bool>());
+    EXPECT_LE(s["cold"]["max_abs_diff_log_q"].get<double>(), 1e-4);
+    EXPECT_TRUE(s["cold"]["same_cut_off_cells"].get<bool>());
+  }
+  // The first step cuts the start's room off; the second reconnects it.
+  EXPECT_FALSE(j["steps"][0]["paths"][0]["reached"].get<bool>());
+  EXPECT_FALSE(j["steps"][0]["paths"][0]["reason"].get<std::string>().empty());
+  EXPECT_TRUE(j["steps"][1]["paths"][0]["reached"].get<bool>());
+  const std::string bad = tmp.file("bad.txt", "obstacle 1,1\nwall 2,2\n");
+  expectUsageError(runCli("replan " + kArena + " --goal 130,100 --changes " + bad), "bad.txt:2:");
+  const std::string outside = tmp.file("out.txt", "obstacle 500,1\n");
+  expectUsageError(runCli("replan " + kArena + " --goal 130,100 --changes " + outside), "outside");
+}
+
 }  // namespace
 }  // namespace hbvp
