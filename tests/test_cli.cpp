@@ -242,9 +242,9 @@ TEST(Cli, AnytimePlanStitchesLevels) {
 TEST(Cli, ReplanSteps) {
   TempDir tmp;
   const std::string changes = tmp.file("c.txt",
-                                       "# close the hall's right door, then reopen it\n"
-                                       "obstacle 195,95 200,115\n"
-                                       "free 195,95 200,115; free 130,100; goal 60,104\n");
+                                       "# close the passage to the right wing, then reopen it\n"
+                                       "obstacle 233,100 233,110\n"
+                                       "free 233,100 233,110; free 130,100; goal 60,104\n");
   const testing::CliResult r = runCli("replan " + kArena + " --goal 130,100 --changes " + changes +
                                       " --start 268,190 --verify --json");
   ASSERT_EQ(r.code, 0) << r.err;
