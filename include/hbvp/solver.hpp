@@ -86,6 +86,7 @@ struct SolveReport {
   std::vector<double> history;         // stopping norm after each fine iteration/cycle
   /// Free-text caveat, e.g. why a relative residual could not be reached (q underflow).
   std::string note;
+  bool warm_started = false;  // solved from an initial field (replanning), not from scratch
   bool converged() const { return reason == StopReason::Converged; }
 };
 

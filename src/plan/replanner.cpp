@@ -120,7 +120,7 @@ ReplanReport Replanner::resolve(const Problem& next, std::vector<Cell> next_goal
     r.cells_changed += next.nodes.values()[i] != problem_.nodes.values()[i];
   }
   Solution s = solve(next, solver_options_, solution_.field);
-  r.warm = s.report.note.find("cold") == std::string::npos;
+  r.warm = s.report.warm_started;
   r.solve = s.report;
   r.time_ms = edit_ms + s.report.time_ms;
   map_ = std::move(next_map);
