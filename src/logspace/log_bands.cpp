@@ -13,8 +13,10 @@
 namespace hbvp::detail {
 namespace {
 
-constexpr double kAcceptRange = 18.0;  // accept w >= e^-18 relative to the front level
-constexpr double kCutMargin = 5.0;     // and l >= l_cut + 5 (truncation error ~ e^-10)
+constexpr double kAcceptRange = 25.0;   // accept w >= e^-25 relative to the front level
+constexpr double kCutMargin = 8.0;      // and l >= l_cut + 8 (truncation error ~ e^-16)
+constexpr double kPolishTarget = 1e-9;  // relative residual of the second, w-form solve
+constexpr int kPolishKrylov = 60;
 constexpr double kInitialExtent = 30.0;
 constexpr int kBandKrylov = 300;
 
@@ -33,7 +35,7 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
                               BandStats& stats) {
   std::vector<double> l(pp.size(), kNegInf);
   std::vector<std::uint8_t> done(pp.size(), 0);
-  std::vector<std::uint32_t> front, band, next_front;
+  std::vector<std::uint32_t> front, band, next_front, compact;
   for (std::size_t i = 0; i < pp.size(); ++i) {
     if (pp.nodes[i] == Node::Goal) {
       l[i] = 0.0;
@@ -55,7 +57,7 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
       done[i] = 0;
       lref = std::max(lref, l[i]);
     }
-    WSystem sys(pp, band, l);
+    WSystem sys(pp, band, l, compact);
     WAmg amg(sys, pp.width);
     const std::size_t n = sys.n;
     std::vector<double> lc(n + 1, lref), d(n + 1, 0.0);
@@ -63,14 +65,29 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
     KrylovWork work(n + 1);
     sys.setCoefficients(lc);
     amg.update();
-    const KrylovResult kr = solveBicgstab(sys, amg, d, work, 0.0, kBandKrylov, 1e-300, 1e-13);
+    // Stage 1 solves for w itself: (I - B) w = g, g = r + 1 - sum_k b_k.
+    for (std::size_t j = 0; j < n; ++j) {
+      sys.rhs[j] += 1.0 - sys.b[0][j] - sys.b[1][j] - sys.b[2][j] - sys.b[3][j];
+    }
+    const KrylovResult kr = solveBicgstab(sys, amg, d, work, 0.0, kBandKrylov, 1e-300, 1e-13, true);
     stats.krylov_iterations += kr.iterations;
     // Largest value next to the cut (free cells beyond the band, still at -inf).
     double lcut = kNegInf;
+    // Stage 1 fixed the scale; its relative accuracy fades with w (absolute error ~ 1e-13).
+    // Stage 2 solves the w-system at that estimate, which is well scaled: accurate everywhere
+    // in the band (the global polish then only removes the cut perturbations).
     for (std::size_t j = 0; j < n; ++j) {
-      const double w = 1.0 + d[j];
-      lc[j] = w > 0.0 ? lref + std::log(w) : kNegInf;
+      const double w = d[j];
+      lc[j] = w > 1e-30 ? lref + std::log(w) : lref - 69.0;
     }
+    sys.setCoefficients(lc);
+    amg.update();
+    const KrylovResult k2 = solveBicgstab(sys, amg, d, work, kPolishTarget, kPolishKrylov, 0.05);
+    stats.krylov_iterations += k2.iterations;
+    for (std::size_t j = 0; j < n; ++j) lc[j] += std::log(std::max(1.0 + d[j], 0.05));
+    // Only cells that now satisfy eq. (2) to a small relative residual may be accepted
+    // (a cell whose stage-1 value was meaningless may not have been repaired).
+    sys.setCoefficients(lc);
     for (std::size_t j = 0; j < n; ++j) {
       if (hasOpenNeighbour(pp, done, sys.cell[j])) {
         // neighbours that are band cells are !done too; only count cells outside the band
@@ -85,16 +102,21 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
     }
     double threshold = std::max(lref - kAcceptRange, lcut + kCutMargin);
     std::size_t accepted = 0;
+    constexpr double kAcceptResidual = 1e-6;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!(std::abs(sys.rhs[j]) <= kAcceptResidual)) lc[j] = kNegInf;
+    }
     for (std::size_t j = 0; j < n; ++j) accepted += lc[j] >= threshold;
     if (accepted == 0 && extent > 1e4) {  // cannot happen on a sane map: accept what we have
       threshold = kNegInf;
       for (std::size_t j = 0; j < n; ++j) accepted += lc[j] > kNegInf;
     }
     if (debug) {
-      std::fprintf(
-          stderr,
-          "band %d: n %zu lref %.2f lcut %.2f thr %.2f accepted %zu kry %d pred %.2e ext %.0f\n",
-          stats.bands, n, lref, lcut, threshold, accepted, kr.iterations, kr.predicted, extent);
+      std::fprintf(stderr,
+                   "band %d: n %zu lref %.2f lcut %.2f thr %.2f accepted %zu kry %d pred %.2e kry2 "
+                   "%d pred2 %.2e ext %.0f\n",
+                   stats.bands, n, lref, lcut, threshold, accepted, kr.iterations, kr.predicted,
+                   k2.iterations, k2.predicted, extent);
     }
     for (std::size_t j = 0; j < n; ++j) {
       const std::uint32_t i = sys.cell[j];

@@ -33,7 +33,8 @@ Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options)
   BandStats bands;
   std::vector<std::uint32_t> order;
   const std::vector<double> init = bandSweep(pp, order, bands);
-  WSystem sys(pp, order, init);
+  std::vector<std::uint32_t> compact;
+  WSystem sys(pp, order, init, compact);
   WAmg amg(sys, pp.width);
   const std::size_t n = sys.n;
   std::vector<double> l(n + 1, kNegInf);

@@ -9,8 +9,12 @@ namespace hbvp::detail {
 namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-constexpr std::size_t kCoarsestDense = 600;  // dense LU up to this many unknowns
+constexpr std::size_t kCoarsestDense = 128;  // dense LU up to this many unknowns
 constexpr int kMaxLevels = 40;
+// Piecewise-constant prolongation under-corrects smooth errors (the aggregated operator is
+// too weak); scaling the coarse correction is the usual remedy. Measured on umass: Krylov
+// iterations per band 28 -> 15 with 1.5, 18 with 2.0.
+constexpr double kOverCorrection = 1.5;
 
 // Sparsity of a level as seen by the aggregation: rows, columns and the id of each nonzero in
 // the level's own entry numbering (used to map values to the coarse level).
@@ -261,20 +265,20 @@ void WAmg::cycle(std::size_t li) {
     nx.b[nx.agg[i]] += s;
   }
   cycle(li + 1);
-  for (std::size_t i = 0; i < lv.n; ++i) lv.x[i] += nx.x[nx.agg[i]];
+  for (std::size_t i = 0; i < lv.n; ++i) lv.x[i] += kOverCorrection * nx.x[nx.agg[i]];
   smooth(lv, false);
 }
 
 void WAmg::apply(const std::vector<double>& v, std::vector<double>& z) {
   const std::size_t n = fine_.n;
   fine_.precondition(v, z);
-  if (levels_.empty() || std::getenv("HBVP_NO_AMG")) return;
+  if (levels_.empty()) return;
   fine_.multiply(z, res0_);
   Level& l1 = levels_[0];
   std::fill(l1.b.begin(), l1.b.end(), 0.0);
   for (std::size_t j = 0; j < n; ++j) l1.b[l1.agg[j]] += v[j] - res0_[j];
   cycle(0);
-  for (std::size_t j = 0; j < n; ++j) z[j] += l1.x[l1.agg[j]];
+  for (std::size_t j = 0; j < n; ++j) z[j] += kOverCorrection * l1.x[l1.agg[j]];
   // Post-smoothing: z += DILU^-1 (v - A z).
   fine_.multiply(z, res0_);
   for (std::size_t j = 0; j < n; ++j) res0_[j] = v[j] - res0_[j];

@@ -16,10 +16,10 @@ double dot(const std::vector<double>& x, const std::vector<double>& y, std::size
 
 // max_j |res_j| / max(1 + d_j, floor)
 double predicted(const std::vector<double>& res, const std::vector<double>& d, std::size_t n,
-                 double floor) {
+                 double floor, double shift) {
   double worst = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
-    const double v = std::abs(res[j]) / std::max(1.0 + d[j], floor);
+    const double v = std::abs(res[j]) / std::max(shift + d[j], floor);
     if (!(v <= worst)) worst = v;
   }
   return worst;
@@ -28,7 +28,9 @@ double predicted(const std::vector<double>& res, const std::vector<double>& d, s
 }  // namespace
 
 KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d, KrylovWork& w,
-                           double target, int max_iterations, double floor, double rel2) {
+                           double target, int max_iterations, double floor, double rel2,
+                           bool solve_for_w) {
+  const double shift = solve_for_w ? 0.0 : 1.0;
   const std::size_t n = sys.n;
   KrylovResult res;
   std::fill(d.begin(), d.end(), 0.0);
@@ -38,7 +40,7 @@ KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d
   std::fill(w.p.begin(), w.p.end(), 0.0);
   std::fill(w.v.begin(), w.v.end(), 0.0);
   double rho = 1.0, alpha = 1.0, omega = 1.0;
-  res.predicted = predicted(w.r, d, n, floor);
+  res.predicted = predicted(w.r, d, n, floor, shift);
   const double stop2 = rel2 * rel2 * dot(w.r, w.r, n);
   while (res.predicted > target && res.iterations < max_iterations) {
     const double rho_new = dot(w.rhat, w.r, n);
@@ -60,7 +62,7 @@ KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d
     for (std::size_t j = 0; j < n; ++j) w.s[j] = w.r[j] - alpha * w.v[j];
     ++res.iterations;
     for (std::size_t j = 0; j < n; ++j) d[j] += alpha * w.phat[j];
-    const double ps = predicted(w.s, d, n, floor);
+    const double ps = predicted(w.s, d, n, floor, shift);
     if (ps <= target || dot(w.s, w.s, n) <= stop2) {
       res.predicted = ps;
       break;
@@ -78,7 +80,7 @@ KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d
       d[j] += omega * w.shat[j];
       w.r[j] = w.s[j] - omega * w.t[j];
     }
-    res.predicted = predicted(w.r, d, n, floor);
+    res.predicted = predicted(w.r, d, n, floor, shift);
     if (dot(w.r, w.r, n) <= stop2) break;
     if (std::getenv("HBVP_LOG_DEBUG2"))
       std::fprintf(stderr, "  it %d |r|2 %.3e pred %.3e\n", res.iterations,

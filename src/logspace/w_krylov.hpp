@@ -28,6 +28,7 @@ struct KrylovWork {
 /// `amg` is the preconditioner (its update() must have been called for the current b).
 /// Also stops once ||rho||_2 <= rel2 * ||r||_2 (0: never).
 KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d, KrylovWork& work,
-                           double target, int max_iterations, double floor, double rel2 = 0.0);
+                           double target, int max_iterations, double floor, double rel2 = 0.0,
+                           bool solve_for_w = false);
 
 }  // namespace hbvp::detail

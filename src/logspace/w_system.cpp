@@ -1,13 +1,15 @@
 #include "logspace/w_system.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hbvp::detail {
 
 WSystem::WSystem(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
-                 const std::vector<double>& fixed)
+                 const std::vector<double>& fixed, std::vector<std::uint32_t>& compact)
     : n(order.size()) {
-  std::vector<std::uint32_t> compact(pp.size(), static_cast<std::uint32_t>(n));
+  constexpr std::uint32_t kNone = 0xffffffffu;
+  if (compact.size() != pp.size()) compact.assign(pp.size(), kNone);
   cell.resize(n + 1, 0);
   for (std::size_t pos = 0; pos < n; ++pos) {
     const std::size_t j = n - 1 - pos;
@@ -23,11 +25,12 @@ WSystem::WSystem(const PaddedProblem& pp, const std::vector<std::uint32_t>& orde
   }
   rhs.assign(n + 1, 0.0);
   inv_diag.assign(n + 1, 0.0);
+  scratch_.assign(n + 1, 0.0);
   for (std::size_t j = 0; j < n; ++j) {
     const std::size_t i = cell[j];
     for (int k = 0; k < 4; ++k) {
       const std::size_t t = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + pp.offset[k]);
-      if (compact[t] != n) {
+      if (compact[t] != kNone) {
         nb[k][j] = compact[t];
         a[k][j] = pp.weight[k][i];
       } else if (pp.nodes[t] != Node::Obstacle && fixed[t] > kNegInf) {
@@ -36,6 +39,7 @@ WSystem::WSystem(const PaddedProblem& pp, const std::vector<std::uint32_t>& orde
       }
     }
   }
+  for (std::size_t j = 0; j < n; ++j) compact[cell[j]] = kNone;  // leave the scratch clean
   // DILU: D_j = 1 - sum_{earlier nb m} A_jm A_mj / D_m, and A_jm A_mj = b_jm b_mj = a_jm a_mj
   // does not depend on l, so this is done once.
   constexpr int opposite[4] = {1, 0, 3, 2};
@@ -77,24 +81,20 @@ void WSystem::multiply(const std::vector<double>& x, std::vector<double>& y) con
 }
 
 void WSystem::precondition(const std::vector<double>& v, std::vector<double>& z) const {
-  // Forward: (D + L) y = v, in numbering order; z holds y. Unvisited entries are 0 (z[n] too).
-  z[n] = 0.0;
-  for (std::size_t j = 0; j < n; ++j) {
-    double s = v[j];
-    for (int k = 0; k < 4; ++k) {
-      const std::uint32_t m = nb[k][j];
-      if (m < j) s += b[k][j] * z[m];
-    }
-    z[j] = s * inv_diag[j];
+  // Branch-free triangular solves: the scratch y and the output z start at 0, so the entries
+  // not yet computed in each pass contribute nothing (L and U need no separate storage).
+  std::vector<double>& y = scratch_;
+  std::fill(y.begin(), y.end(), 0.0);
+  for (std::size_t j = 0; j < n; ++j) {  // (D + L) y = v
+    y[j] = (v[j] + b[0][j] * y[nb[0][j]] + b[1][j] * y[nb[1][j]] + b[2][j] * y[nb[2][j]] +
+            b[3][j] * y[nb[3][j]]) *
+           inv_diag[j];
   }
-  // Backward: (I + D^-1 U) z = y.
-  for (std::size_t j = n; j-- > 0;) {
-    double s = 0.0;
-    for (int k = 0; k < 4; ++k) {
-      const std::uint32_t m = nb[k][j];
-      if (m > j && m < n) s += b[k][j] * z[m];
-    }
-    z[j] += s * inv_diag[j];
+  std::fill(z.begin(), z.end(), 0.0);
+  for (std::size_t j = n; j-- > 0;) {  // (I + D^-1 U) z = y
+    z[j] = y[j] + (b[0][j] * z[nb[0][j]] + b[1][j] * z[nb[1][j]] + b[2][j] * z[nb[2][j]] +
+                   b[3][j] * z[nb[3][j]]) *
+                      inv_diag[j];
   }
 }
 

@@ -34,9 +34,10 @@ struct WSystem {
 
   /// Unknowns: the cells of `order` (goal side first), numbered farthest first. Every other
   /// neighbour with a finite value in `fixed` (padded ln q; goals hold 0) is a Dirichlet
-  /// condition, the rest count as q = 0.
+  /// condition, the rest count as q = 0. `compact` is scratch of pp.size() entries, all
+  /// 0xffffffff (allocated here if empty) and left so, so that a band costs O(band), not O(map).
   WSystem(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
-          const std::vector<double>& fixed);
+          const std::vector<double>& fixed, std::vector<std::uint32_t>& compact);
 
   /// b and r at l (compact, size n + 1). Returns max |r|.
   double setCoefficients(const std::vector<double>& l);
@@ -44,6 +45,9 @@ struct WSystem {
   void multiply(const std::vector<double>& x, std::vector<double>& y) const;
   /// z = M^-1 v with M = (D + L)(I + D^-1 U), the DILU factorisation of I - B.
   void precondition(const std::vector<double>& v, std::vector<double>& z) const;
+
+ private:
+  mutable std::vector<double> scratch_;  // forward-solve result of precondition()
 };
 
 }  // namespace hbvp::detail
