@@ -71,41 +71,43 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
     }
     const KrylovResult kr = solveBicgstab(sys, amg, d, work, 0.0, kBandKrylov, 1e-300, 1e-13, true);
     stats.krylov_iterations += kr.iterations;
-    // Largest value next to the cut (free cells beyond the band, still at -inf).
-    double lcut = kNegInf;
-    // Stage 1 fixed the scale; its relative accuracy fades with w (absolute error ~ 1e-13).
-    // Stage 2 solves the w-system at that estimate, which is well scaled: accurate everywhere
-    // in the band (the global polish then only removes the cut perturbations).
-    for (std::size_t j = 0; j < n; ++j) {
-      const double w = d[j];
-      lc[j] = w > 1e-30 ? lref + std::log(w) : lref - 69.0;
-    }
+    // Stage 1 fixed the scale; its relative accuracy fades with w (absolute error ~ 1e-13), so
+    // cells below e^-25 count as failed (q = 0, like the cut). Stage 2 solves the w-system at
+    // the stage-1 estimate, which is well scaled: accurate everywhere else in the band.
+    const double wmin = std::exp(-kAcceptRange);
+    for (std::size_t j = 0; j < n; ++j) lc[j] = d[j] >= wmin ? lref + std::log(d[j]) : kNegInf;
     sys.setCoefficients(lc);
     amg.update();
     const KrylovResult k2 = solveBicgstab(sys, amg, d, work, kPolishTarget, kPolishKrylov, 0.05);
     stats.krylov_iterations += k2.iterations;
     for (std::size_t j = 0; j < n; ++j) lc[j] += std::log(std::max(1.0 + d[j], 0.05));
-    // Only cells that now satisfy eq. (2) to a small relative residual may be accepted
-    // (a cell whose stage-1 value was meaningless may not have been repaired).
+    // Cells that do not satisfy eq. (2) to a small relative residual fail too (a meaningless
+    // stage-1 value may not have been repaired).
     sys.setCoefficients(lc);
-    for (std::size_t j = 0; j < n; ++j) {
-      if (hasOpenNeighbour(pp, done, sys.cell[j])) {
-        // neighbours that are band cells are !done too; only count cells outside the band
-        for (int k = 0; k < 4; ++k) {
-          const std::size_t t =
-              static_cast<std::size_t>(static_cast<std::ptrdiff_t>(sys.cell[j]) + pp.offset[k]);
-          if (!done[t] && pp.nodes[t] == Node::Free && l[t] == kNegInf) {
-            lcut = std::max(lcut, lc[j]);
-          }
-        }
-      }
-    }
-    double threshold = std::max(lref - kAcceptRange, lcut + kCutMargin);
-    std::size_t accepted = 0;
     constexpr double kAcceptResidual = 1e-6;
     for (std::size_t j = 0; j < n; ++j) {
       if (!(std::abs(sys.rhs[j]) <= kAcceptResidual)) lc[j] = kNegInf;
     }
+    // Largest good value next to the cut: free cells beyond the band (still -inf in l) or
+    // failed band cells. Accepted cells must lie kCutMargin above it.
+    double lcut_fail = kNegInf, lcut_end = kNegInf;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (lc[j] == kNegInf) continue;
+      for (int k = 0; k < 4; ++k) {
+        const std::uint32_t m = sys.nb[k][j];
+        if (m < n && lc[m] == kNegInf) lcut_fail = std::max(lcut_fail, lc[j]);
+        if (m == n) {
+          const std::size_t t =
+              static_cast<std::size_t>(static_cast<std::ptrdiff_t>(sys.cell[j]) + pp.offset[k]);
+          if (!done[t] && pp.nodes[t] == Node::Free && l[t] == kNegInf) {
+            lcut_end = std::max(lcut_end, lc[j]);
+          }
+        }
+      }
+    }
+    const double lcut = std::max(lcut_fail, lcut_end);
+    double threshold = lcut + kCutMargin;
+    std::size_t accepted = 0;
     for (std::size_t j = 0; j < n; ++j) accepted += lc[j] >= threshold;
     if (accepted == 0 && extent > 1e4) {  // cannot happen on a sane map: accept what we have
       threshold = kNegInf;
@@ -147,7 +149,7 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
     // The march underestimates q in open areas, so a band that is cut off too close behind
     // its front (the cut, not the accuracy, limited acceptance) needs a larger extent; a band
     // whose far part was beyond the accurate range wasted work and can be smaller.
-    if (lcut + kCutMargin > lref - kAcceptRange) {
+    if (lcut_end + kCutMargin > lref - 0.7 * kAcceptRange && lcut_fail == kNegInf) {
       extent = std::min(extent * 2.0, 4096.0);
     } else {
       extent = std::max(extent / 1.5, kInitialExtent);

@@ -57,6 +57,11 @@ double WSystem::setCoefficients(const std::vector<double>& l) {
   double worst = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
     const double lj = l[j];
+    if (lj == kNegInf) {  // a cell treated as q = 0 (failed band cell): identity row
+      for (int k = 0; k < 4; ++k) b[k][j] = 0.0;
+      rhs[j] = 0.0;
+      continue;
+    }
     double s = 0.0;
     for (int k = 0; k < 4; ++k) {
       // Guarded: 0 * inf would be NaN.
