@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "logspace/log_march.hpp"
 #include "logspace/w_amg.hpp"
@@ -32,10 +30,15 @@ bool hasOpenNeighbour(const PaddedProblem& pp, const std::vector<std::uint8_t>& 
 }  // namespace
 
 std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t>& goal_order,
-                              BandStats& stats) {
+                              BandStats& stats, const Stopwatch& clock, double time_limit_ms) {
   std::vector<double> l(pp.size(), kNegInf);
   std::vector<std::uint8_t> done(pp.size(), 0);
   std::vector<std::uint32_t> front, band, next_front, compact;
+  // Reused by every band (vectors keep their capacity, so later bands allocate nothing).
+  WSystem sys;
+  WAmg amg(sys, pp.width);
+  KrylovWork work;
+  std::vector<double> lc, d;
   for (std::size_t i = 0; i < pp.size(); ++i) {
     if (pp.nodes[i] == Node::Goal) {
       l[i] = 0.0;
@@ -45,8 +48,11 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
   }
   double level = 0.0;
   double extent = kInitialExtent;
-  const bool debug = std::getenv("HBVP_LOG_DEBUG") != nullptr;
   while (!front.empty()) {
+    if (time_limit_ms > 0.0 && clock.ms() > time_limit_ms) {
+      stats.timed_out = true;
+      break;
+    }
     band.clear();
     marchFrom(pp, l, done, front, level - extent, band);
     if (band.empty()) break;
@@ -57,12 +63,13 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
       done[i] = 0;
       lref = std::max(lref, l[i]);
     }
-    WSystem sys(pp, band, l, compact);
-    WAmg amg(sys, pp.width);
+    sys.build(pp, band, l, compact);
+    amg.build(pp.width);
     const std::size_t n = sys.n;
-    std::vector<double> lc(n + 1, lref), d(n + 1, 0.0);
+    lc.assign(n + 1, lref);
+    d.assign(n + 1, 0.0);
     lc[n] = kNegInf;
-    KrylovWork work(n + 1);
+    work.resize(n + 1);
     sys.setCoefficients(lc);
     amg.update();
     // Stage 1 solves for w itself: (I - B) w = g, g = r + 1 - sum_k b_k.
@@ -112,13 +119,6 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
     if (accepted == 0 && extent > 1e4) {  // cannot happen on a sane map: accept what we have
       threshold = kNegInf;
       for (std::size_t j = 0; j < n; ++j) accepted += lc[j] > kNegInf;
-    }
-    if (debug) {
-      std::fprintf(stderr,
-                   "band %d: n %zu lref %.2f lcut %.2f thr %.2f accepted %zu kry %d pred %.2e kry2 "
-                   "%d pred2 %.2e ext %.0f\n",
-                   stats.bands, n, lref, lcut, threshold, accepted, kr.iterations, kr.predicted,
-                   k2.iterations, k2.predicted, extent);
     }
     for (std::size_t j = 0; j < n; ++j) {
       const std::uint32_t i = sys.cell[j];

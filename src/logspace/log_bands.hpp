@@ -22,11 +22,12 @@ namespace hbvp::detail {
 struct BandStats {
   int bands = 0;
   int krylov_iterations = 0;
+  bool timed_out = false;  // stopped by the time limit: cells not reached yet hold -inf
 };
 
 /// Returns padded l: 0 at goals, the estimate at every free cell reachable from a goal,
 /// -inf elsewhere. `goal_order` receives the accepted cells, goal side first.
 std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t>& goal_order,
-                              BandStats& stats);
+                              BandStats& stats, const Stopwatch& clock, double time_limit_ms);
 
 }  // namespace hbvp::detail

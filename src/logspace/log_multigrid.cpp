@@ -1,14 +1,15 @@
 // Method::Hbvp (default, paper_mode == false): the log-space solver with multiplicative
 // correction. Outline (docs/numerics.md has the reasoning and the measurements):
-//  1. l <- march from the goals (log_march.hpp): a one-pass estimate, exact in 1-wide corridors.
-//  2. repeat: build the w-system (I - B) d = r at l (w_system.hpp), whose right-hand side r is
-//     the relative residual of eq. (2); solve it by preconditioned BiCGStab; l <- l + ln(1 + d).
-//     The w-system is linear and exact, so one outer step with an accurate inner solve usually
-//     suffices; more are needed only where 1 + d had to be clamped.
+//  1. Band sweep (log_bands.hpp): from the goals outwards, well-scaled linear solves on bands
+//     of cells give l = ln q to ~1e-7 relative residual, whatever the range of q.
+//  2. Polish cycles: build the w-system (I - B) d = r at l over all reachable cells
+//     (w_system.hpp), whose right-hand side r is the relative residual of eq. (2); solve it by
+//     BiCGStab preconditioned with the aggregation multigrid V-cycle (w_amg.hpp);
+//     l <- l + ln(1 + d). The w-system is linear and exact: the new relative residual is the
+//     inner solver's residual divided by 1 + d, so a cycle contracts as far as the inner solve.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <limits>
 
 #include "logspace/log_bands.hpp"
 #include "logspace/log_common.hpp"
@@ -23,16 +24,17 @@ namespace {
 // 1 + d is clamped to at least this before the log: a step may shrink q by at most 20x, so a
 // poor inner solve cannot produce NaN or throw cells to -inf.
 constexpr double kFloor = 0.05;
-constexpr int kMaxKrylovPerOuter = 400;
+constexpr int kMaxKrylovPerCycle = 400;
 
 }  // namespace
 
 Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options) {
   const Stopwatch clock;
+  const double limit_ms = 1e3 * options.time_limit_s;
   const PaddedProblem pp(problem);
   BandStats bands;
   std::vector<std::uint32_t> order;
-  const std::vector<double> init = bandSweep(pp, order, bands);
+  const std::vector<double> init = bandSweep(pp, order, bands, clock, limit_ms);
   std::vector<std::uint32_t> compact;
   WSystem sys(pp, order, init, compact);
   WAmg amg(sys, pp.width);
@@ -48,71 +50,50 @@ Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options)
   rep.levels = amg.levels();
   rep.reason = StopReason::IterationLimit;
   const bool by_residual = options.criterion == StopCriterion::RelativeResidual;
+  // The inner target leaves a factor 2 for the recurrence residual's drift.
   const double target = 0.5 * options.tolerance;
-  const int max_outer = options.multigrid.max_cycles;
-  int outer = 0;
+  int cycles = 0;
   double first = -1.0;
+  double last_update = std::numeric_limits<double>::infinity();
   for (;;) {
     const double res = n == 0 ? 0.0 : sys.setCoefficients(l);
     if (first < 0.0) first = res;
-    if (std::getenv("HBVP_LOG_DEBUG")) {
-      int c1 = 0, c2 = 0, c3 = 0, cneg = 0;
-      for (std::size_t j = 0; j < n; ++j) {
-        double r = sys.rhs[j];
-        c1 += std::abs(r) > 1e-1;
-        c2 += std::abs(r) > 1e-2;
-        c3 += std::abs(r) > 1e-3;
-        cneg += r < -1e-3;
-      }
-      std::fprintf(stderr, "res>0.1 %d >0.01 %d >0.001 %d neg %d of %zu\n", c1, c2, c3, cneg, n);
-    }
     if (by_residual) {
       rep.history.push_back(res);
       rep.residual = res;
-      if (res <= options.tolerance) {
-        rep.reason = StopReason::Converged;
-        break;
-      }
+    }
+    if (bands.timed_out) {
+      rep.reason = StopReason::TimeLimit;
+      break;
+    }
+    if (by_residual ? res <= options.tolerance : last_update <= options.tolerance) {
+      rep.reason = StopReason::Converged;
+      break;
     }
     if (std::isnan(res) || res > 1e6 * std::max(first, 1.0)) {
       rep.reason = StopReason::Diverging;
       break;
     }
-    if (outer >= max_outer || rep.iterations >= options.max_iterations) break;
-    if (options.time_limit_s > 0.0 && clock.ms() > 1e3 * options.time_limit_s) {
+    if (cycles >= options.multigrid.max_cycles || rep.iterations >= options.max_iterations) break;
+    if (limit_ms > 0.0 && clock.ms() > limit_ms) {
       rep.reason = StopReason::TimeLimit;
       break;
     }
-    const int budget = std::min(kMaxKrylovPerOuter, options.max_iterations - rep.iterations);
+    const int budget = std::min(kMaxKrylovPerCycle, options.max_iterations - rep.iterations);
     amg.update();
     const KrylovResult kr = solveBicgstab(sys, amg, d, work, target, budget, kFloor);
     rep.iterations += std::max(kr.iterations, 1);
-    if (std::getenv("HBVP_LOG_DEBUG")) {
-      double dmin = 1e300, dmax = -1e300;
-      for (std::size_t j = 0; j < n; ++j) {
-        dmin = std::min(dmin, d[j]);
-        dmax = std::max(dmax, d[j]);
-      }
-      std::fprintf(
-          stderr,
-          "outer %d res %.3e krylov %d pred %.3e brk %d d in [%.3e, %.3e] levels %d n %zu\n", outer,
-          res, kr.iterations, kr.predicted, kr.breakdown, dmin, dmax, amg.levels(), n);
-    }
-    ++outer;
+    ++cycles;
     double update = 0.0;
     for (std::size_t j = 0; j < n; ++j) {
       const double step = std::log(std::max(1.0 + d[j], kFloor));
       update = std::max(update, std::abs(step));
       l[j] = std::min(l[j] + step, 0.0);  // q < 1 at every free cell
     }
+    last_update = update;
     if (!by_residual) {
       rep.history.push_back(update);
       rep.residual = update;
-      if (update <= options.tolerance) {
-        rep.reason = StopReason::Converged;
-        sys.setCoefficients(l);
-        break;
-      }
     }
   }
   std::vector<double> padded(pp.size(), kNegInf);
@@ -123,8 +104,13 @@ Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options)
   Solution sol{unpadField(pp, padded), {}};
   rep.max_relative_residual = maxRelativeResidualPadded(pp, padded);
   rep.time_ms = clock.ms();
-  rep.per_level.push_back(
-      {problem.width(), problem.height(), rep.iterations, rep.residual, rep.time_ms});
+  // One entry per grid: the aggregation levels have no width x height, so they are reported
+  // as (unknowns x 1); their time is part of the fine level's (the cycles are not split).
+  for (int lv = rep.levels - 1; lv >= 1; --lv) {
+    rep.per_level.push_back({static_cast<int>(amg.unknowns(lv)), 1, rep.iterations, 0.0, 0.0});
+  }
+  rep.per_level.push_back({problem.width(), problem.height(),
+                           rep.iterations + bands.krylov_iterations, rep.residual, rep.time_ms});
   sol.report = std::move(rep);
   return sol;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 
 namespace hbvp::detail {
 namespace {
@@ -27,19 +28,26 @@ struct Pattern {
 
 }  // namespace
 
+struct WAmg::Scratch {
+  std::vector<std::uint32_t> stack, start, members, fillpos, marker, pos;
+  Pattern pattern;
+};
+
 namespace {
 
 // Builds the coarse level of `p`: aggregates, pattern, entry map (sized `entries`).
+
 void buildCoarse(const Pattern& p, std::size_t entries, std::vector<std::uint32_t>& agg,
                  std::vector<std::uint32_t>& rowptr, std::vector<std::uint32_t>& col,
-                 std::vector<std::uint32_t>& entry_map, std::vector<int>& bx,
-                 std::vector<int>& by) {
+                 std::vector<std::uint32_t>& entry_map, std::vector<int>& bx, std::vector<int>& by,
+                 WAmg::Scratch& sc) {
   const std::vector<int>& fx = *p.bx;
   const std::vector<int>& fy = *p.by;
   agg.assign(p.n, kNone);
   bx.clear();
   by.clear();
-  std::vector<std::uint32_t> stack;
+  std::vector<std::uint32_t>& stack = sc.stack;
+  stack.clear();
   std::uint32_t nc = 0;
   for (std::size_t i = 0; i < p.n; ++i) {
     if (agg[i] != kNone) continue;
@@ -61,15 +69,22 @@ void buildCoarse(const Pattern& p, std::size_t entries, std::vector<std::uint32_
     ++nc;
   }
   // Members of each aggregate (counting sort).
-  std::vector<std::uint32_t> start(nc + 1, 0), members(p.n);
+  std::vector<std::uint32_t>& start = sc.start;
+  std::vector<std::uint32_t>& members = sc.members;
+  std::vector<std::uint32_t>& fillpos = sc.fillpos;
+  start.assign(nc + 1, 0);
+  members.resize(p.n);
   for (std::size_t i = 0; i < p.n; ++i) ++start[agg[i] + 1];
   for (std::uint32_t c = 0; c < nc; ++c) start[c + 1] += start[c];
-  std::vector<std::uint32_t> fillpos(start.begin(), start.end() - 1);
+  fillpos.assign(start.begin(), start.end() - 1);
   for (std::size_t i = 0; i < p.n; ++i) members[fillpos[agg[i]]++] = static_cast<std::uint32_t>(i);
   entry_map.assign(entries, kNone);
   rowptr.assign(1, 0);
   col.clear();
-  std::vector<std::uint32_t> marker(nc, kNone), pos(nc, 0);
+  std::vector<std::uint32_t>& marker = sc.marker;
+  std::vector<std::uint32_t>& pos = sc.pos;
+  marker.assign(nc, kNone);
+  pos.assign(nc, 0);
   for (std::uint32_t c = 0; c < nc; ++c) {
     for (std::uint32_t m = start[c]; m < start[c + 1]; ++m) {
       const std::uint32_t i = members[m];
@@ -90,14 +105,29 @@ void buildCoarse(const Pattern& p, std::size_t entries, std::vector<std::uint32_
 }  // namespace
 
 WAmg::WAmg(const WSystem& fine, int padded_width) : fine_(fine) {
+  build(padded_width);
+}
+
+WAmg::~WAmg() = default;
+
+void WAmg::build(int padded_width) {
+  const WSystem& fine = fine_;
   const std::size_t n0 = fine.n;
+  count_ = 0;
   res0_.assign(n0 + 1, 0.0);
   tmp_.assign(n0 + 1, 0.0);
+  if (!scratch_) scratch_ = std::make_unique<Scratch>();
+  levels_.reserve(kMaxLevels);  // never reallocates: the pattern points into levels
   // Level-0 pattern: entry 5j is the diagonal, 5j + 1 + k the neighbour in direction k.
-  std::vector<int> fx(n0), fy(n0);
-  Pattern p;
+  std::vector<int>& fx = fx_;
+  std::vector<int>& fy = fy_;
+  fx.resize(n0);
+  fy.resize(n0);
+  Pattern& p = scratch_->pattern;
   p.n = n0;
   p.rowptr.assign(1, 0);
+  p.col.clear();
+  p.eid.clear();
   for (std::size_t j = 0; j < n0; ++j) {
     fx[j] = static_cast<int>(fine.cell[j] % static_cast<std::uint32_t>(padded_width));
     fy[j] = static_cast<int>(fine.cell[j] / static_cast<std::uint32_t>(padded_width));
@@ -114,9 +144,10 @@ WAmg::WAmg(const WSystem& fine, int padded_width) : fine_(fine) {
   p.by = &fy;
   std::size_t entries = 5 * n0;
   std::size_t nf = n0;
-  while (nf > kCoarsestDense && static_cast<int>(levels_.size()) < kMaxLevels) {
-    Level lv;
-    buildCoarse(p, entries, lv.agg, lv.rowptr, lv.col, lv.entry_map, lv.bx, lv.by);
+  while (nf > kCoarsestDense && static_cast<int>(count_) < kMaxLevels) {
+    if (levels_.size() <= count_) levels_.emplace_back();
+    Level& lv = levels_[count_];
+    buildCoarse(p, entries, lv.agg, lv.rowptr, lv.col, lv.entry_map, lv.bx, lv.by, *scratch_);
     lv.n = lv.bx.size();
     lv.val.assign(lv.col.size(), 0.0);
     lv.diag.assign(lv.n, 0.0);
@@ -124,8 +155,8 @@ WAmg::WAmg(const WSystem& fine, int padded_width) : fine_(fine) {
     lv.b.assign(lv.n, 0.0);
     lv.r.assign(lv.n, 0.0);
     const bool stalled = lv.n * 10 > nf * 9;
-    levels_.push_back(std::move(lv));
-    const Level& c = levels_.back();
+    ++count_;
+    const Level& c = lv;
     nf = c.n;
     if (stalled) break;
     p.n = c.n;
@@ -144,7 +175,7 @@ std::size_t WAmg::unknowns(int level) const {
 }
 
 void WAmg::update() {
-  if (levels_.empty()) return;
+  if (count_ == 0) return;
   Level& l1 = levels_[0];
   std::fill(l1.val.begin(), l1.val.end(), 0.0);
   for (std::size_t j = 0; j < fine_.n; ++j) {
@@ -154,7 +185,7 @@ void WAmg::update() {
       if (e != kNone) l1.val[e] -= fine_.b[k][j];
     }
   }
-  for (std::size_t li = 1; li < levels_.size(); ++li) {
+  for (std::size_t li = 1; li < count_; ++li) {
     const Level& f = levels_[li - 1];
     Level& c = levels_[li];
     std::fill(c.val.begin(), c.val.end(), 0.0);
@@ -163,7 +194,8 @@ void WAmg::update() {
   // Far from the solution the rows of I - B do not sum to >= 0 (r > 0), and summing them over
   // an aggregate can make a coarse diagonal vanish. Lumping keeps every coarse operator weakly
   // diagonally dominant (an M-matrix); near the solution the change vanishes with r.
-  for (Level& lv : levels_) {
+  for (std::size_t li = 0; li < count_; ++li) {
+    Level& lv = levels_[li];
     for (std::size_t i = 0; i < lv.n; ++i) {
       double off = 0.0;
       std::uint32_t dpos = lv.rowptr[i];
@@ -182,7 +214,7 @@ void WAmg::update() {
 }
 
 void WAmg::factorCoarsest() {
-  const Level& lv = levels_.back();
+  const Level& lv = levels_[count_ - 1];
   if (lv.n > kCoarsestDense) return;
   const std::size_t m = lv.n;
   lu_.assign(m * m, 0.0);
@@ -249,7 +281,7 @@ void WAmg::smooth(Level& lv, bool forward) {
 
 void WAmg::cycle(std::size_t li) {
   Level& lv = levels_[li];
-  if (li + 1 == levels_.size()) {
+  if (li + 1 == count_) {
     solveCoarsest(lv);
     return;
   }
@@ -272,7 +304,7 @@ void WAmg::cycle(std::size_t li) {
 void WAmg::apply(const std::vector<double>& v, std::vector<double>& z) {
   const std::size_t n = fine_.n;
   fine_.precondition(v, z);
-  if (levels_.empty()) return;
+  if (count_ == 0) return;
   fine_.multiply(z, res0_);
   Level& l1 = levels_[0];
   std::fill(l1.b.begin(), l1.b.end(), 0.0);

@@ -8,6 +8,7 @@
 // the DILU solve of WSystem (exact on tree-shaped corridors), coarse smoothers symmetric
 // Gauss-Seidel, the coarsest level a dense LU.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "logspace/w_system.hpp"
@@ -18,11 +19,15 @@ class WAmg {
  public:
   /// Builds the aggregates and coarse sparsity patterns (once per solve).
   WAmg(const WSystem& fine, int padded_width);
+  ~WAmg();
+  /// Rebuilds for the current state of `fine` (reusing all storage).
+  void build(int padded_width);
+  struct Scratch;
   /// Recomputes the Galerkin coarse operators from the fine coefficients b (each outer step).
   void update();
   /// z = V-cycle(v): the preconditioner. z[n] is set to 0.
   void apply(const std::vector<double>& v, std::vector<double>& z);
-  int levels() const { return static_cast<int>(levels_.size()) + 1; }
+  int levels() const { return static_cast<int>(count_) + 1; }
   std::size_t unknowns(int level) const;
 
  private:
@@ -41,7 +46,10 @@ class WAmg {
   void solveCoarsest(Level& lv);
 
   const WSystem& fine_;
-  std::vector<Level> levels_;
+  std::vector<Level> levels_;  // a pool: the first count_ are in use
+  std::size_t count_ = 0;
+  std::unique_ptr<Scratch> scratch_;
+  std::vector<int> fx_, fy_;
   std::vector<double> res0_, tmp_;  // fine-level scratch
   std::vector<double> lu_;          // dense LU of the coarsest level
   std::vector<std::size_t> piv_;

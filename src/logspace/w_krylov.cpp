@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace hbvp::detail {
 namespace {
@@ -82,9 +80,6 @@ KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d
     }
     res.predicted = predicted(w.r, d, n, floor, shift);
     if (dot(w.r, w.r, n) <= stop2) break;
-    if (std::getenv("HBVP_LOG_DEBUG2"))
-      std::fprintf(stderr, "  it %d |r|2 %.3e pred %.3e\n", res.iterations,
-                   std::sqrt(dot(w.r, w.r, n)), res.predicted);
     if (omega == 0.0) {
       res.breakdown = true;
       break;

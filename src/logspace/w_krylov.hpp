@@ -18,8 +18,11 @@ struct KrylovResult {
 /// Scratch vectors, allocated once per solve (n + 1 entries each).
 struct KrylovWork {
   std::vector<double> r, rhat, p, v, s, t, phat, shat;
-  explicit KrylovWork(std::size_t size)
-      : r(size), rhat(size), p(size), v(size), s(size), t(size), phat(size), shat(size) {}
+  KrylovWork() = default;
+  explicit KrylovWork(std::size_t size) { resize(size); }
+  void resize(std::size_t size) {
+    for (auto* x : {&r, &rhat, &p, &v, &s, &t, &phat, &shat}) x->assign(size, 0.0);
+  }
 };
 
 /// Solves (I - B) d = sys.rhs from d = 0 until the predicted relative residual is <= target,

@@ -5,12 +5,12 @@
 
 namespace hbvp::detail {
 
-WSystem::WSystem(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
-                 const std::vector<double>& fixed, std::vector<std::uint32_t>& compact)
-    : n(order.size()) {
+void WSystem::build(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
+                    const std::vector<double>& fixed, std::vector<std::uint32_t>& compact) {
+  n = order.size();
   constexpr std::uint32_t kNone = 0xffffffffu;
   if (compact.size() != pp.size()) compact.assign(pp.size(), kNone);
-  cell.resize(n + 1, 0);
+  cell.assign(n + 1, 0);
   for (std::size_t pos = 0; pos < n; ++pos) {
     const std::size_t j = n - 1 - pos;
     cell[j] = order[pos];
