@@ -1,0 +1,81 @@
+// Every shared map: time, valid fraction and max relative residual of the default solver
+// (hbvp, log space) against loggs, sor and gs. One core. Run e.g.
+//   build/bench/bench_logspace --benchmark_repetitions=3 --benchmark_report_aggregates_only
+// (median over repetitions). loggs, sor and gs run under a time limit (HBVP_BENCH_LIMIT_S,
+// default 5 s): at the limit their field is what they reached, which the counters show.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "../tests/test_logspace_util.hpp"
+#include "hbvp/error.hpp"
+#include "hbvp/solver.hpp"
+
+namespace {
+
+using namespace hbvp;
+
+double limitSeconds() {
+  const char* v = std::getenv("HBVP_BENCH_LIMIT_S");
+  return v ? std::atof(v) : 5.0;
+}
+
+const OccupancyMap& mapNamed(const testutil::SharedMap& sm) {
+  static std::map<std::string, std::unique_ptr<OccupancyMap>> cache;
+  auto& slot = cache[sm.name];
+  if (!slot) {
+    slot = std::make_unique<OccupancyMap>(
+        testutil::readShared(std::string(HBVP_SHARED_DIR) + "/maps", sm.path));
+  }
+  return *slot;
+}
+
+void solveMap(benchmark::State& state, testutil::SharedMap sm, Method method, double eps) {
+  ProblemOptions po;
+  po.perturbation.epsilon = eps;
+  po.perturbation.direction = {1.0, 0.0};
+  const Problem pb = makeProblem(mapNamed(sm), {}, po);
+  SolverOptions so;
+  so.method = method;
+  if (method != Method::Hbvp) so.time_limit_s = limitSeconds();
+  Solution sol;
+  try {
+    for (auto _ : state) {
+      sol = solve(pb, so);
+      benchmark::DoNotOptimize(sol.field.log_q.data());
+    }
+  } catch (const Error& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  state.counters["solve_ms"] = sol.report.time_ms;
+  state.counters["valid"] = testutil::validFraction(pb, sol.field);
+  state.counters["max_rel_res"] = maxRelativeResidual(pb, sol.field);
+  state.counters["converged"] = sol.report.converged() ? 1.0 : 0.0;
+  state.counters["iterations"] = sol.report.iterations;
+  state.counters["levels"] = sol.report.levels;
+}
+
+const bool registered = [] {
+  for (const testutil::SharedMap& sm : testutil::sharedMaps()) {
+    for (const Method m : {Method::Hbvp, Method::LogGs, Method::Sor, Method::Gs}) {
+      benchmark::RegisterBenchmark((sm.name + "/" + std::string(toString(m)) + "/eps0").c_str(),
+                                   solveMap, sm, m, 0.0)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(1)
+          ->UseRealTime();
+    }
+    benchmark::RegisterBenchmark((sm.name + "/hbvp/eps1").c_str(), solveMap, sm, Method::Hbvp, 1.0)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->UseRealTime();
+  }
+  return true;
+}();
+
+}  // namespace
+
+BENCHMARK_MAIN();
