@@ -212,20 +212,21 @@ TEST(LogSpace, ReportIsFilledAndEveryCycleContracts) {
   const OccupancyMap m = randomMap(120, 90, 0.15, 9);
   const Problem pb = problemFor(m, {60, 45}, 1.0, {1, 0});
   SolverOptions so;
-  so.tolerance = 1e-8;
+  so.tolerance = 1e-11;  // beyond the band sweep's accuracy: polish cycles must run
   const Solution s = solve(pb, so);
   const SolveReport& r = s.report;
   EXPECT_EQ(r.method, Method::Hbvp);
   EXPECT_EQ(r.criterion, StopCriterion::RelativeResidual);
   EXPECT_EQ(r.reason, StopReason::Converged);
   EXPECT_GE(r.levels, 2);
-  EXPECT_LE(r.residual, 1e-8);
-  EXPECT_LE(r.max_relative_residual, 1e-8);
+  EXPECT_LE(r.residual, 1e-11);
+  EXPECT_LE(r.max_relative_residual, 1e-11);
   EXPECT_NEAR(r.max_relative_residual, maxRelativeResidual(pb, s.field), 1e-12);
   EXPECT_GT(r.time_ms, 0.0);
   ASSERT_FALSE(r.per_level.empty());
-  ASSERT_FALSE(r.history.empty());
-  EXPECT_LE(r.history.back(), 1e-8);
+  ASSERT_GE(r.history.size(), 2u);
+  EXPECT_GE(r.iterations, 1);
+  EXPECT_LE(r.history.back(), 1e-11);
   for (std::size_t i = 1; i < r.history.size(); ++i) {
     EXPECT_LT(r.history[i], r.history[i - 1]) << "cycle " << i;  // factor < 1 every cycle
   }

@@ -77,7 +77,7 @@ Solution solveLogGs(const Problem& problem, const SolverOptions& options) {
         rep.reason = StopReason::Converged;
         break;
       }
-      if (!std::isfinite(norm) && std::isnan(norm)) {
+      if (std::isnan(norm)) {
         rep.reason = StopReason::Diverging;
         break;
       }

@@ -67,21 +67,4 @@ void marchFrom(const PaddedProblem& pp, std::vector<double>& l, std::vector<std:
   }
 }
 
-MarchResult marchFromGoals(const PaddedProblem& pp) {
-  MarchResult res;
-  res.l.assign(pp.size(), kNegInf);
-  std::vector<std::uint8_t> done(pp.size(), 0);
-  std::vector<std::uint32_t> seeds;
-  for (std::size_t i = 0; i < pp.size(); ++i) {
-    if (pp.nodes[i] == Node::Goal) {
-      res.l[i] = 0.0;
-      done[i] = 1;
-      seeds.push_back(static_cast<std::uint32_t>(i));
-    }
-  }
-  res.order.reserve(pp.size() / 2);
-  marchFrom(pp, res.l, done, seeds, kNegInf, res.order);
-  return res;
-}
-
 }  // namespace hbvp::detail
