@@ -149,8 +149,10 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
     // The march underestimates q in open areas, so a band that is cut off too close behind
     // its front (the cut, not the accuracy, limited acceptance) needs a larger extent; a band
     // whose far part was beyond the accurate range wasted work and can be smaller.
-    if (lcut_end + kCutMargin > lref - 0.7 * kAcceptRange && lcut_fail == kNegInf) {
-      extent = std::min(extent * 2.0, 4096.0);
+    if (lcut_end >= lcut_fail) {
+      if (lcut_end + kCutMargin > lref - 0.7 * kAcceptRange) {
+        extent = std::min(extent * 2.0, 4096.0);
+      }
     } else {
       extent = std::max(extent / 1.5, kInitialExtent);
     }
