@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "logspace/log_march.hpp"
 #include "logspace/w_amg.hpp"
@@ -13,8 +11,10 @@
 namespace hbvp::detail {
 namespace {
 
-constexpr double kAcceptRange = 18.0;  // accept w >= e^-18 relative to the front level
-constexpr double kCutMargin = 5.0;     // and l >= l_cut + 5 (truncation error ~ e^-10)
+constexpr double kAcceptRange = 25.0;   // accept w >= e^-25 relative to the front level
+constexpr double kCutMargin = 8.0;      // and l >= l_cut + 8 (truncation error ~ e^-16)
+constexpr double kPolishTarget = 1e-9;  // relative residual of the second, w-form solve
+constexpr int kPolishKrylov = 60;
 constexpr double kInitialExtent = 30.0;
 constexpr int kBandKrylov = 300;
 
@@ -30,10 +30,15 @@ bool hasOpenNeighbour(const PaddedProblem& pp, const std::vector<std::uint8_t>& 
 }  // namespace
 
 std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t>& goal_order,
-                              BandStats& stats) {
+                              BandStats& stats, const Stopwatch& clock, double time_limit_ms) {
   std::vector<double> l(pp.size(), kNegInf);
   std::vector<std::uint8_t> done(pp.size(), 0);
-  std::vector<std::uint32_t> front, band, next_front;
+  std::vector<std::uint32_t> front, band, next_front, compact;
+  // Reused by every band (vectors keep their capacity, so later bands allocate nothing).
+  WSystem sys;
+  WAmg amg(sys, pp.width);
+  KrylovWork work;
+  std::vector<double> lc, d;
   for (std::size_t i = 0; i < pp.size(); ++i) {
     if (pp.nodes[i] == Node::Goal) {
       l[i] = 0.0;
@@ -43,8 +48,11 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
   }
   double level = 0.0;
   double extent = kInitialExtent;
-  const bool debug = std::getenv("HBVP_LOG_DEBUG") != nullptr;
   while (!front.empty()) {
+    if (time_limit_ms > 0.0 && clock.ms() > time_limit_ms) {
+      stats.timed_out = true;
+      break;
+    }
     band.clear();
     marchFrom(pp, l, done, front, level - extent, band);
     if (band.empty()) break;
@@ -55,46 +63,62 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
       done[i] = 0;
       lref = std::max(lref, l[i]);
     }
-    WSystem sys(pp, band, l);
-    WAmg amg(sys, pp.width);
+    sys.build(pp, band, l, compact);
+    amg.build(pp.width);
     const std::size_t n = sys.n;
-    std::vector<double> lc(n + 1, lref), d(n + 1, 0.0);
+    lc.assign(n + 1, lref);
+    d.assign(n + 1, 0.0);
     lc[n] = kNegInf;
-    KrylovWork work(n + 1);
+    work.resize(n + 1);
     sys.setCoefficients(lc);
     amg.update();
-    const KrylovResult kr = solveBicgstab(sys, amg, d, work, 0.0, kBandKrylov, 1e-300, 1e-13);
-    stats.krylov_iterations += kr.iterations;
-    // Largest value next to the cut (free cells beyond the band, still at -inf).
-    double lcut = kNegInf;
+    // Stage 1 solves for w itself: (I - B) w = g, g = r + 1 - sum_k b_k.
     for (std::size_t j = 0; j < n; ++j) {
-      const double w = 1.0 + d[j];
-      lc[j] = w > 0.0 ? lref + std::log(w) : kNegInf;
+      sys.rhs[j] += 1.0 - sys.b[0][j] - sys.b[1][j] - sys.b[2][j] - sys.b[3][j];
     }
+    const KrylovResult kr = solveBicgstab(sys, amg, d, work, 0.0, kBandKrylov, 1e-300, 1e-13, true);
+    stats.krylov_iterations += kr.iterations;
+    // Stage 1 fixed the scale; its relative accuracy fades with w (absolute error ~ 1e-13), so
+    // cells below e^-25 count as failed (q = 0, like the cut). Stage 2 solves the w-system at
+    // the stage-1 estimate, which is well scaled: accurate everywhere else in the band.
+    const double wmin = std::exp(-kAcceptRange);
+    for (std::size_t j = 0; j < n; ++j) lc[j] = d[j] >= wmin ? lref + std::log(d[j]) : kNegInf;
+    sys.setCoefficients(lc);
+    amg.update();
+    const KrylovResult k2 = solveBicgstab(sys, amg, d, work, kPolishTarget, kPolishKrylov, 0.05);
+    stats.krylov_iterations += k2.iterations;
+    for (std::size_t j = 0; j < n; ++j) lc[j] += std::log(std::max(1.0 + d[j], 0.05));
+    // Cells that do not satisfy eq. (2) to a small relative residual fail too (a meaningless
+    // stage-1 value may not have been repaired).
+    sys.setCoefficients(lc);
+    constexpr double kAcceptResidual = 1e-6;
     for (std::size_t j = 0; j < n; ++j) {
-      if (hasOpenNeighbour(pp, done, sys.cell[j])) {
-        // neighbours that are band cells are !done too; only count cells outside the band
-        for (int k = 0; k < 4; ++k) {
+      if (!(std::abs(sys.rhs[j]) <= kAcceptResidual)) lc[j] = kNegInf;
+    }
+    // Largest good value next to the cut: free cells beyond the band (still -inf in l) or
+    // failed band cells. Accepted cells must lie kCutMargin above it.
+    double lcut_fail = kNegInf, lcut_end = kNegInf;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (lc[j] == kNegInf) continue;
+      for (int k = 0; k < 4; ++k) {
+        const std::uint32_t m = sys.nb[k][j];
+        if (m < n && lc[m] == kNegInf) lcut_fail = std::max(lcut_fail, lc[j]);
+        if (m == n) {
           const std::size_t t =
               static_cast<std::size_t>(static_cast<std::ptrdiff_t>(sys.cell[j]) + pp.offset[k]);
           if (!done[t] && pp.nodes[t] == Node::Free && l[t] == kNegInf) {
-            lcut = std::max(lcut, lc[j]);
+            lcut_end = std::max(lcut_end, lc[j]);
           }
         }
       }
     }
-    double threshold = std::max(lref - kAcceptRange, lcut + kCutMargin);
+    const double lcut = std::max(lcut_fail, lcut_end);
+    double threshold = lcut + kCutMargin;
     std::size_t accepted = 0;
     for (std::size_t j = 0; j < n; ++j) accepted += lc[j] >= threshold;
     if (accepted == 0 && extent > 1e4) {  // cannot happen on a sane map: accept what we have
       threshold = kNegInf;
       for (std::size_t j = 0; j < n; ++j) accepted += lc[j] > kNegInf;
-    }
-    if (debug) {
-      std::fprintf(
-          stderr,
-          "band %d: n %zu lref %.2f lcut %.2f thr %.2f accepted %zu kry %d pred %.2e ext %.0f\n",
-          stats.bands, n, lref, lcut, threshold, accepted, kr.iterations, kr.predicted, extent);
     }
     for (std::size_t j = 0; j < n; ++j) {
       const std::uint32_t i = sys.cell[j];
@@ -125,8 +149,10 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
     // The march underestimates q in open areas, so a band that is cut off too close behind
     // its front (the cut, not the accuracy, limited acceptance) needs a larger extent; a band
     // whose far part was beyond the accurate range wasted work and can be smaller.
-    if (lcut + kCutMargin > lref - kAcceptRange) {
-      extent = std::min(extent * 2.0, 4096.0);
+    if (lcut_end >= lcut_fail) {
+      if (lcut_end + kCutMargin > lref - 0.7 * kAcceptRange) {
+        extent = std::min(extent * 2.0, 4096.0);
+      }
     } else {
       extent = std::max(extent / 1.5, kInitialExtent);
     }
