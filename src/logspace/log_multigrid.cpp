@@ -7,10 +7,15 @@
 //     BiCGStab preconditioned with the aggregation multigrid V-cycle (w_amg.hpp);
 //     l <- l + ln(1 + d). The w-system is linear and exact: the new relative residual is the
 //     inner solver's residual divided by 1 + d, so a cycle contracts as far as the inner solve.
+// A warm start (replanning) skips step 1: l comes from the previous field, and the polish
+// cycles alone converge when the edit changed l only locally; otherwise it falls back to the
+// cold path.
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
+#include "hbvp/reachability.hpp"
 #include "logspace/log_bands.hpp"
 #include "logspace/log_common.hpp"
 #include "logspace/w_amg.hpp"
@@ -25,16 +30,17 @@ namespace {
 // poor inner solve cannot produce NaN or throw cells to -inf.
 constexpr double kFloor = 0.05;
 constexpr int kMaxKrylovPerCycle = 400;
+// Warm starts whose polish has not converged after this many cycles re-solve cold: the edit
+// moved l by more than a few cycles can follow (each may shrink q by at most 1 / kFloor).
+constexpr int kMaxWarmCycles = 12;
 
-}  // namespace
-
-Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options) {
-  const Stopwatch clock;
+/// Step 2 from the padded estimate `init` on the cells of `order` (goal side first): polish
+/// cycles until the stopping rule holds, then the field and its report.
+Solution polish(const Problem& problem, const PaddedProblem& pp,
+                const std::vector<std::uint32_t>& order, const std::vector<double>& init,
+                const SolverOptions& options, const Stopwatch& clock, const BandStats& bands,
+                int max_cycles) {
   const double limit_ms = 1e3 * options.time_limit_s;
-  const PaddedProblem pp(problem);
-  BandStats bands;
-  std::vector<std::uint32_t> order;
-  const std::vector<double> init = bandSweep(pp, order, bands, clock, limit_ms);
   std::vector<std::uint32_t> compact;
   WSystem sys(pp, order, init, compact);
   WAmg amg(sys, pp.width);
@@ -74,7 +80,7 @@ Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options)
       rep.reason = StopReason::Diverging;
       break;
     }
-    if (cycles >= options.multigrid.max_cycles || rep.iterations >= options.max_iterations) break;
+    if (cycles >= max_cycles || rep.iterations >= options.max_iterations) break;
     if (limit_ms > 0.0 && clock.ms() > limit_ms) {
       rep.reason = StopReason::TimeLimit;
       break;
@@ -113,6 +119,92 @@ Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options)
                            rep.iterations + bands.krylov_iterations, rep.residual, rep.time_ms});
   sol.report = std::move(rep);
   return sol;
+}
+
+}  // namespace
+
+Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options) {
+  const Stopwatch clock;
+  const PaddedProblem pp(problem);
+  BandStats bands;
+  std::vector<std::uint32_t> order;
+  const std::vector<double> init = bandSweep(pp, order, bands, clock, 1e3 * options.time_limit_s);
+  return polish(problem, pp, order, init, options, clock, bands, options.multigrid.max_cycles);
+}
+
+Solution solveLogMultigridWarm(const Problem& problem, const SolverOptions& options,
+                               const Field& initial) {
+  const Stopwatch clock;
+  const PaddedProblem pp(problem);
+  // The estimate: the previous ln q on every free cell now reachable from a goal. Cells with
+  // no previous value (opened or newly connected by the edit) get one from their estimated
+  // neighbours, breadth first: l_c = ln sum_known a_nb e^(l_nb), a one-sided Gauss-Seidel
+  // step that the polish corrects when the new region is small. A large one solves cold.
+  const Grid<std::uint8_t> reach = reachableFromGoals(problem);
+  std::vector<double> init(pp.size(), kNegInf);
+  std::vector<std::uint32_t> order, holes;
+  for (int y = 0; y < problem.height(); ++y) {
+    for (int x = 0; x < problem.width(); ++x) {
+      const std::size_t i = pp.index(x, y);
+      if (problem.nodes(x, y) == Node::Goal) {
+        init[i] = 0.0;
+      } else if (problem.nodes(x, y) == Node::Free && reach(x, y)) {
+        const double l0 = initial.log_q(x, y);
+        (std::isfinite(l0) ? order : holes).push_back(static_cast<std::uint32_t>(i));
+        if (std::isfinite(l0)) init[i] = std::min(l0, 0.0);
+      }
+    }
+  }
+  if (holes.size() * 4 > order.size() + holes.size()) {
+    Solution cold = solveLogMultigrid(problem, options);
+    cold.report.note = "warm start: over a quarter of the reachable cells are new, solved cold";
+    return cold;
+  }
+  // Breadth first from the estimated cells, so a long new corridor costs O(its length).
+  std::vector<std::uint8_t> queued(pp.size(), 0);
+  std::vector<std::uint32_t> queue;
+  for (std::uint32_t i : holes) queued[i] = 2;  // 2: a hole not queued yet
+  for (std::uint32_t i : holes) {
+    for (int k = 0; k < 4; ++k) {
+      if (std::isfinite(init[i + pp.offset[k]]) && queued[i] == 2) {
+        queued[i] = 1;
+        queue.push_back(i);
+      }
+    }
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t i = queue[head];
+    double m = kNegInf;
+    for (int k = 0; k < 4; ++k) m = std::max(m, init[i + pp.offset[k]]);
+    double sum = 0.0;
+    for (int k = 0; k < 4; ++k) sum += pp.weight[k][i] * std::exp(init[i + pp.offset[k]] - m);
+    init[i] = std::min(m + std::log(sum), 0.0);
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t j = static_cast<std::size_t>(i + pp.offset[k]);
+      if (queued[j] == 2) {
+        queued[j] = 1;
+        queue.push_back(static_cast<std::uint32_t>(j));
+      }
+    }
+  }
+  for (std::uint32_t i : holes) {
+    if (std::isfinite(init[i])) order.push_back(i);
+  }
+  // Goal side first, as the band sweep orders its cells (the DILU smoother relies on it).
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return init[a] > init[b]; });
+  const BandStats none;
+  Solution warm = polish(problem, pp, order, init, options, clock, none,
+                         std::min(options.multigrid.max_cycles, kMaxWarmCycles));
+  if (warm.report.converged() || warm.report.reason == StopReason::TimeLimit) {
+    warm.report.warm_started = true;
+    return warm;
+  }
+  Solution cold = solveLogMultigrid(problem, options);
+  cold.report.note =
+      "warm start did not converge in " + std::to_string(kMaxWarmCycles) + " cycles: solved cold";
+  cold.report.time_ms += warm.report.time_ms;
+  return cold;
 }
 
 }  // namespace hbvp::detail
