@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "../tests/shared_maps.hpp"
 #include "../tests/test_logspace_util.hpp"
 #include "hbvp/error.hpp"
 #include "hbvp/solver.hpp"
@@ -23,17 +24,14 @@ double limitSeconds() {
   return v ? std::atof(v) : 5.0;
 }
 
-const OccupancyMap& mapNamed(const testutil::SharedMap& sm) {
+const OccupancyMap& mapNamed(const testing::SharedMap& sm) {
   static std::map<std::string, std::unique_ptr<OccupancyMap>> cache;
   auto& slot = cache[sm.name];
-  if (!slot) {
-    slot = std::make_unique<OccupancyMap>(
-        testutil::readShared(std::string(HBVP_SHARED_DIR) + "/maps", sm.path));
-  }
+  if (!slot) slot = std::make_unique<OccupancyMap>(testing::loadSharedMap(sm));
   return *slot;
 }
 
-void solveMap(benchmark::State& state, testutil::SharedMap sm, Method method, double eps) {
+void solveMap(benchmark::State& state, testing::SharedMap sm, Method method, double eps) {
   ProblemOptions po;
   po.perturbation.epsilon = eps;
   po.perturbation.direction = {1.0, 0.0};
@@ -60,7 +58,7 @@ void solveMap(benchmark::State& state, testutil::SharedMap sm, Method method, do
 }
 
 const bool registered = [] {
-  for (const testutil::SharedMap& sm : testutil::sharedMaps()) {
+  for (const testing::SharedMap& sm : testing::sharedMaps()) {
     for (const Method m : {Method::Hbvp, Method::LogGs, Method::Sor, Method::Gs}) {
       benchmark::RegisterBenchmark((sm.name + "/" + std::string(toString(m)) + "/eps0").c_str(),
                                    solveMap, sm, m, 0.0)

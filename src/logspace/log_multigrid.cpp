@@ -30,16 +30,19 @@ namespace {
 // poor inner solve cannot produce NaN or throw cells to -inf.
 constexpr double kFloor = 0.05;
 constexpr int kMaxKrylovPerCycle = 400;
+// A warm start is worth it only while it is much cheaper than the cold path: it gets a few
+// short cycles and must be near the tolerance after three, else the cold path takes over.
+constexpr int kWarmKrylovPerCycle = 60;
 // Warm starts whose polish has not converged after this many cycles re-solve cold: the edit
 // moved l by more than a few cycles can follow (each may shrink q by at most 1 / kFloor).
-constexpr int kMaxWarmCycles = 12;
+constexpr int kMaxWarmCycles = 6;
 
 /// Step 2 from the padded estimate `init` on the cells of `order` (goal side first): polish
 /// cycles until the stopping rule holds, then the field and its report.
 Solution polish(const Problem& problem, const PaddedProblem& pp,
                 const std::vector<std::uint32_t>& order, const std::vector<double>& init,
                 const SolverOptions& options, const Stopwatch& clock, const BandStats& bands,
-                int max_cycles) {
+                int max_cycles, int krylov_per_cycle, bool give_up_when_slow) {
   const double limit_ms = 1e3 * options.time_limit_s;
   std::vector<std::uint32_t> compact;
   WSystem sys(pp, order, init, compact);
@@ -85,7 +88,10 @@ Solution polish(const Problem& problem, const PaddedProblem& pp,
       rep.reason = StopReason::TimeLimit;
       break;
     }
-    const int budget = std::min(kMaxKrylovPerCycle, options.max_iterations - rep.iterations);
+    if (give_up_when_slow && cycles >= 3 && res > 1e3 * options.tolerance) {
+      break;  // too far from converging for a warm start (IterationLimit: the caller goes cold)
+    }
+    const int budget = std::min(krylov_per_cycle, options.max_iterations - rep.iterations);
     amg.update();
     const KrylovResult kr = solveBicgstab(sys, amg, d, work, target, budget, kFloor);
     rep.iterations += std::max(kr.iterations, 1);
@@ -129,7 +135,8 @@ Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options)
   BandStats bands;
   std::vector<std::uint32_t> order;
   const std::vector<double> init = bandSweep(pp, order, bands, clock, 1e3 * options.time_limit_s);
-  return polish(problem, pp, order, init, options, clock, bands, options.multigrid.max_cycles);
+  return polish(problem, pp, order, init, options, clock, bands, options.multigrid.max_cycles,
+                kMaxKrylovPerCycle, false);
 }
 
 Solution solveLogMultigridWarm(const Problem& problem, const SolverOptions& options,
@@ -194,15 +201,16 @@ Solution solveLogMultigridWarm(const Problem& problem, const SolverOptions& opti
   std::sort(order.begin(), order.end(),
             [&](std::uint32_t a, std::uint32_t b) { return init[a] > init[b]; });
   const BandStats none;
-  Solution warm = polish(problem, pp, order, init, options, clock, none,
-                         std::min(options.multigrid.max_cycles, kMaxWarmCycles));
+  Solution warm =
+      polish(problem, pp, order, init, options, clock, none,
+             std::min(options.multigrid.max_cycles, kMaxWarmCycles), kWarmKrylovPerCycle, true);
   if (warm.report.converged() || warm.report.reason == StopReason::TimeLimit) {
     warm.report.warm_started = true;
     return warm;
   }
   Solution cold = solveLogMultigrid(problem, options);
   cold.report.note =
-      "warm start did not converge in " + std::to_string(kMaxWarmCycles) + " cycles: solved cold";
+      "warm start did not converge quickly (the edit moved ln q too far): solved cold";
   cold.report.time_ms += warm.report.time_ms;
   return cold;
 }
