@@ -144,23 +144,21 @@ BENCHMARK_CAPTURE(ToTolerance, gs_red_black, Method::GsRedBlack, Mask::Dilated)
     ->Apply(sizes)
     ->Iterations(1);
 
-#define HBVP_SHARED_MAP(id, file)                                     \
-  BENCHMARK_CAPTURE(SharedMap, id##_injection, file, Mask::Injection) \
-      ->UseManualTime()                                               \
-      ->Unit(benchmark::kMillisecond)                                 \
-      ->Iterations(1);                                                \
-  BENCHMARK_CAPTURE(SharedMap, id##_dilated, file, Mask::Dilated)     \
-      ->UseManualTime()                                               \
-      ->Unit(benchmark::kMillisecond)                                 \
-      ->Iterations(1)
-
-HBVP_SHARED_MAP(arena2, "arena2");
-HBVP_SHARED_MAP(AR0500SR, "AR0500SR");
-HBVP_SHARED_MAP(random512_10_0, "random512-10-0");
-HBVP_SHARED_MAP(room8_000, "8room_000");
-HBVP_SHARED_MAP(Berlin_0_512, "Berlin_0_512");
-HBVP_SHARED_MAP(maze512_1_0, "maze512-1-0");
-HBVP_SHARED_MAP(Milan_1_1024, "Milan_1_1024");
+// Every shared map, with both coarse-mask representations.
+const bool kSharedMapsRegistered = [] {
+  for (const testing::SharedMap& m : testing::sharedMaps()) {
+    for (const auto& [tag, mask] :
+         {std::pair{"injection", Mask::Injection}, std::pair{"dilated", Mask::Dilated}}) {
+      benchmark::RegisterBenchmark(
+          ("SharedMap/" + m.name + "/" + tag).c_str(),
+          [name = m.name, mask = mask](benchmark::State& st) { SharedMap(st, name.c_str(), mask); })
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(1);
+    }
+  }
+  return true;
+}();
 
 }  // namespace
 
