@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "hbvp/environment.hpp"
@@ -272,6 +273,8 @@ int main(int argc, char** argv) try {
     rep.convergence.push_back(convergence(n, "hbvp default (robust)", def));
   }
   rep.load_end = loadavg();
+  rep.cores = std::max(1u, std::thread::hardware_concurrency());
+  rep.loaded = std::max(std::stod(rep.load_start), std::stod(rep.load_end)) > rep.cores;
   rep.total_s = msSince(t_all) * 1e-3;
 
   nlohmann::json j;
@@ -282,6 +285,8 @@ int main(int argc, char** argv) try {
   j["map_budget_s"] = rep.map_budget_s;
   j["loadavg_start"] = rep.load_start;
   j["loadavg_end"] = rep.load_end;
+  j["cores"] = rep.cores;
+  j["loaded"] = rep.loaded;
   j["generator"] = {{"obstacle_fraction", 0.2},
                     {"min_block", 2},
                     {"max_block", "max(3, n/12)"},
@@ -295,7 +300,8 @@ int main(int argc, char** argv) try {
                            {"length_ratio_to_finest", l.length_ratio_to_finest},
                            {"max_deviation_cells", l.max_deviation},
                            {"solve_ms", l.solve_ms},
-                           {"solve_reason", l.solve_reason}});
+                           {"solve_reason", l.solve_reason},
+                           {"in_fine_obstacle_fraction", l.in_obstacle}});
   }
   j["stream"] = {{"elements", rep.stream.elements},
                  {"copy_gbs", rep.stream.copy_gbs},

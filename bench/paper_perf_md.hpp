@@ -2,6 +2,7 @@
 // docs/performance.md and the gnuplot input (time vs cells) of bench_paper.
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -113,21 +114,32 @@ inline void writePlot(const std::filesystem::path& work, const std::filesystem::
   std::ofstream gp(work / "bench_times.gp");
   gp << "set terminal pngcairo size 1100,750 font ',11'\n"
      << "set output '" << png.string() << "'\n"
-     << "set logscale xy\nset grid\nset key left top\n"
+     << "set logscale xy\nset grid\nset key left top\nset format xy '10^{%L}'\n"
      << "set xlabel 'cells (n x n)'\nset ylabel 'time (ms)'\n"
      << "set title 'Paper-like environments: median time per method (" << r.cpu << ")'\n"
      << "plot ";
+  // One colour per method; the paper's points take the colour of the matching method.
+  const std::map<std::string, std::string> colour = {
+      {"hbvp_paper", "#7b2cbf"},    {"hbvp_paper_dilated", "#b07cd8"},
+      {"sor", "#2a9d8f"},           {"gs", "#e76f51"},
+      {"astar_longest", "#e9c46a"}, {"dijkstra", "#264653"},
+      {"hbvp_default", "#d00000"},  {"loggs", "#6c757d"}};
   bool first = true;
   for (const MethodSpec& s : methodSpecs()) {
     const std::filesystem::path dat = work / ("times_" + s.id + ".dat");
     std::ofstream d(dat);
+    int points = 0;
     for (int n : r.sizes) {
       const Cell3 c = aggregate(r.measurements, "paper", s.id, n);
-      if (!c.overBudget() && std::isfinite(c.median_ms))
+      if (!c.overBudget() && std::isfinite(c.median_ms)) {
         d << static_cast<double>(n) * n << " " << c.median_ms << "\n";
+        ++points;
+      }
     }
+    if (points == 0) continue;
     gp << (first ? "" : ", \\\n     ") << "'" << dat.string()
-       << "' using 1:2 with linespoints lw 2 title '" << s.label << "'";
+       << "' using 1:2 with linespoints lw 2 lc rgb '" << colour.at(s.id) << "' title '" << s.label
+       << "'";
     first = false;
   }
   std::ofstream p(work / "times_paper.dat");
@@ -137,9 +149,10 @@ inline void writePlot(const std::filesystem::path& work, const std::filesystem::
   }
   const std::string pd = (work / "times_paper.dat").string();
   const char* names[4] = {"paper HBVP", "paper SOR", "paper GS", "paper A*"};
+  const char* ids[4] = {"hbvp_paper", "sor", "gs", "astar_longest"};
   for (int i = 0; i < 4; ++i) {
     gp << ", \\\n     '" << pd << "' using 1:" << i + 2 << " with points pt " << 4 + 2 * i
-       << " ps 1.5 title '" << names[i] << " (2011)'";
+       << " ps 1.5 lc rgb '" << colour.at(ids[i]) << "' title '" << names[i] << " (2011, Table I)'";
   }
   gp << "\n";
 }

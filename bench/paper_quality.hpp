@@ -93,6 +93,7 @@ struct LevelPath {
   double max_deviation = 0.0;           // cells of the finest level, from the finest level's path
   double solve_ms = 0.0;
   std::string solve_reason;
+  double in_obstacle = 0.0;  // fraction of the level path's points inside fine obstacle cells
 };
 
 inline double maxDeviation(const std::vector<GridPoint>& a, const std::vector<GridPoint>& b) {
@@ -150,6 +151,9 @@ inline std::vector<LevelPath> resolutionStudy(const std::filesystem::path& image
     out[k].length_ratio_to_finest =
         fine_len > 0 ? measurePath(scaled[k], fine_clear).length_cells / fine_len : 0.0;
     out[k].max_deviation = maxDeviation(scaled[k], scaled[0]);
+    int inside = 0;
+    for (const GridPoint p : scaled[k]) inside += fine_pb.at(cellOf(p)) == Node::Obstacle;
+    out[k].in_obstacle = scaled[k].empty() ? 0.0 : static_cast<double>(inside) / scaled[k].size();
   }
   // Colours as Fig. 4 (coarse to fine); black is taken by obstacles, so the finest is white.
   const std::uint32_t colours[4] = {0xffffff, 0x3399ff, 0x00dd00, 0xff8800};

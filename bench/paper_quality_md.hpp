@@ -85,14 +85,16 @@ inline void writePathQualityMd(std::ostream& o, const Report& r) {
        "the default solver and traced from the cell nearest the (scaled) start of the longest "
        "query. The solver has no per-level observer yet, so these downsampled maps stand in for "
        "the levels of the hierarchy. Length and deviation are in cells of the 129-cell map; "
-       "deviation = the largest distance from a point of the level's path to the finest path.\n\n"
+       "deviation = the largest distance from a point of the level's path to the finest path; "
+       "in fine obstacles: the share of the level path's points that fall in obstacle cells of "
+       "the 129-cell map (a coarse map cannot see small gaps and thin blocks).\n\n"
     << "| environment | level | solve | solve ms | path | length / finest | max deviation "
-       "(cells) |\n"
-    << "|---|---|---|---|---|---|---|\n";
+       "(cells) | in fine obstacles |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
   for (const LevelPath& l : r.levels) {
     o << "| " << l.env << " | " << l.size << "² | " << l.solve_reason << " | " << ms(l.solve_ms)
       << " | " << l.status << " | " << fmt("%.3f", l.length_ratio_to_finest) << " | "
-      << fmt("%.1f", l.max_deviation) << " |\n";
+      << fmt("%.1f", l.max_deviation) << " | " << pct(100.0 * l.in_obstacle) << " |\n";
   }
   o << "\nFig. 3 (rows: environments; columns: 17, 33, 65, 129 cells; white: the streamline):\n\n";
   for (const std::string env : {"seed1", "seed2", "seed3"}) {

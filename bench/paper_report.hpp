@@ -37,6 +37,10 @@ inline void header(std::ostream& o, const Report& r) {
     << ". Total run time " << fmt("%.0f", r.total_s) << " s.\n"
     << "- Absolute times depend on the machine (and on its load); the ratios between methods are "
        "what carries over to another machine.\n";
+  if (r.loaded) {
+    o << "- **Measured on a loaded machine** (load average above the " << r.cores
+      << " cores): other jobs shared the CPU, so absolute times are inflated and noisy.\n";
+  }
   if (r.quick) o << "- **Quick run** (--quick): fewer environments, sizes and repetitions.\n";
   o << "\n";
 }
@@ -118,6 +122,44 @@ inline void writeBenchmarksMd(const std::filesystem::path& file, const Report& r
       << " | " << timeCell(aggregate(M, "paper", "sor", n), B, true) << " | "
       << timeCell(g, B, true) << " | " << timeCell(a, B, false) << " | " << timeCell(k, B, false)
       << " | " << factor(d, a) << " | " << factor(d, k) << " | " << percent(d, g, B) << " |\n";
+  }
+  o << "\n### Targets of issue 6 (reported, not asserted)\n\n"
+    << "| target | cells | HBVP paper (injected) | hbvp default |\n|---|---|---|---|\n";
+  auto verdict = [](bool measured, bool met) {
+    return measured ? (met ? std::string(" (met)") : std::string(" (not met)")) : std::string();
+  };
+  for (int n : r.sizes) {
+    if (n < 65) continue;
+    const Cell3 g = aggregate(M, "paper", "gs", n);
+    o << "| HBVP/GS <= 1% | " << n << "² |";
+    for (const char* id : {"hbvp_paper", "hbvp_default"}) {
+      const Cell3 h = aggregate(M, "paper", id, n);
+      const std::string p = percent(h, g, B);
+      const double bound = g.overBudget() ? B * 1e3 : g.median_ms;
+      o << " " << p << verdict(!p.empty(), h.median_ms <= 0.01 * bound) << " |";
+    }
+    o << "\n";
+  }
+  for (int n : r.sizes) {
+    if (n != 513) continue;
+    o << "| HBVP <= 4 ms | 513² |";
+    for (const char* id : {"hbvp_paper", "hbvp_default"}) {
+      const Cell3 h = aggregate(M, "paper", id, n);
+      o << " " << timeCell(h, B, true) << verdict(std::isfinite(h.median_ms), h.median_ms <= 4.0)
+        << " |";
+    }
+    o << "\n";
+  }
+  for (int n : r.sizes) {
+    if (n < 257) continue;
+    const Cell3 a = aggregate(M, "paper", "astar_longest", n);
+    o << "| HBVP field / A* longest query < 1 | " << n << "² |";
+    for (const char* id : {"hbvp_paper", "hbvp_default"}) {
+      const Cell3 h = aggregate(M, "paper", id, n);
+      const std::string f = factor(h, a);
+      o << " " << f << verdict(!f.empty(), h.median_ms < a.median_ms) << " |";
+    }
+    o << "\n";
   }
   o << "\n### Accuracy at the stop\n\n"
     << "The update-norm criterion of the paper stops a slowly converging method early: a GS "

@@ -17,6 +17,8 @@ struct Report {
   bool quick = false;
   double budget_s = 2.0, map_budget_s = 2.0, total_s = 0.0;
   int envs = 10;
+  unsigned cores = 1;
+  bool loaded = false;  // load average above the core count during the run
   std::string cpu, date, load_start, load_end;
   std::vector<int> sizes;
   std::vector<Measurement> measurements;
