@@ -40,18 +40,46 @@ inline std::vector<Cell> visitedCells(const std::vector<GridPoint>& points) {
   return cells;
 }
 
+/// The polyline with every segment cut into pieces of at most `step` cells.
+inline std::vector<GridPoint> densify(const std::vector<GridPoint>& pts, double step = 0.25) {
+  std::vector<GridPoint> out;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (i > 0) {
+      const GridPoint a = pts[i - 1], b = pts[i];
+      const int k = static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / step));
+      for (int j = 1; j < k; ++j) {
+        const double t = static_cast<double>(j) / k;
+        out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+      }
+    }
+    out.push_back(pts[i]);
+  }
+  return out;
+}
+
+/// measurePath samples clearance at the vertices only; a smoothed path has few vertices and
+/// long segments, so clearance is taken on the densified polyline (every 0.25 cell, which
+/// also makes the mean an arc-length mean). Length, turning and curvature use the vertices.
+inline PathMetrics measure(const std::vector<GridPoint>& pts, const Grid<double>& clearance) {
+  PathMetrics m = measurePath(pts, clearance);
+  const PathMetrics d = measurePath(densify(pts), clearance);
+  m.min_clearance_cells = d.min_clearance_cells;
+  m.mean_clearance_cells = d.mean_clearance_cells;
+  return m;
+}
+
 inline void addRows(std::vector<PathRow>& rows, const PathRow& base,
                     const std::vector<GridPoint>& raw, const std::vector<Cell>& cells,
                     const Problem& pb, const Grid<double>& clearance, double optimal) {
   PathRow r = base;
-  r.metrics = measurePath(raw, clearance);
+  r.metrics = measure(raw, clearance);
   r.length_ratio = optimal > 0 ? r.metrics.length_cells / optimal : 0.0;
   rows.push_back(r);
   if (!r.reached) return;
   PathRow s = base;
   s.kind += "+los";
   const std::vector<GridPoint> smooth = smoothLineOfSight(pb, cells);
-  s.metrics = measurePath(smooth, clearance);
+  s.metrics = measure(smooth, clearance);
   s.length_ratio = optimal > 0 ? s.metrics.length_cells / optimal : 0.0;
   rows.push_back(s);
 }
