@@ -3,7 +3,7 @@
 // main); scripts/bench.sh builds and runs it, then renders the plot with gnuplot.
 //
 //   bench_paper --docs DIR --work DIR [--quick] [--budget S] [--map-budget S] [--envs N]
-//               [--max-size N] [--no-maps]
+//               [--max-size N] [--no-maps] [--paper-limit S]
 //
 // Writes DIR/benchmarks.md, DIR/performance.md, DIR/data/benchmarks.json,
 // DIR/images/path_quality_*.png, and WORK/bench_times.dat + WORK/bench_times.gp (the plot).
@@ -41,6 +41,7 @@ struct Args {
   bool quick = false, maps = true;
   double budget_s = 2.0, map_budget_s = -1.0;
   int envs = 10, max_size = 2049;
+  double paper_limit_s = 0.0;  // > 0: past this, each further size gets one environment
 };
 
 Args parse(int argc, char** argv) {
@@ -67,6 +68,8 @@ Args parse(int argc, char** argv) {
       a.envs = std::stoi(value());
     else if (k == "--max-size")
       a.max_size = std::stoi(value());
+    else if (k == "--paper-limit")
+      a.paper_limit_s = std::stod(value());
     else
       throw InputError("bench_paper: unknown option '" + k + "'");
   }
@@ -218,7 +221,11 @@ int main(int argc, char** argv) try {
     cfg.reps = repsFor(std::int64_t{n} * n, args.quick);
     std::map<std::string, int> over;
     const auto t_size = Clock::now();
+    int run = 0;
     for (int e = 0; e < args.envs; ++e) {
+      // Time guard (--paper-limit): keep at least one environment per size.
+      if (e > 0 && args.paper_limit_s > 0 && msSince(t_all) * 1e-3 > args.paper_limit_s) break;
+      ++run;
       EnvironmentOptions eo;
       eo.width = eo.height = n;
       eo.seed = static_cast<std::uint64_t>(1000 * n + e);
@@ -233,6 +240,7 @@ int main(int argc, char** argv) try {
       }
       for (Measurement& m : cr.measurements) rep.measurements.push_back(std::move(m));
     }
+    rep.envs_run[n] = run;
     std::fprintf(stderr, "bench_paper: %d^2 done in %.1f s\n", n, msSince(t_size) * 1e-3);
   }
 

@@ -45,6 +45,15 @@ inline void header(std::ostream& o, const Report& r) {
   o << "\n";
 }
 
+/// Sizes where the --paper-limit time guard ran fewer environments.
+inline std::string cutNote(const Report& r) {
+  std::string s;
+  for (const auto& [n, k] : r.envs_run) {
+    if (k < r.envs) s += (s.empty() ? "" : ", ") + std::to_string(n) + "²: " + std::to_string(k);
+  }
+  return s.empty() ? s : " (time guard `--paper-limit`, environments run: " + s + ")";
+}
+
 inline void writeBenchmarksMd(const std::filesystem::path& file, const Report& r) {
   std::ofstream o(file);
   const auto& M = r.measurements;
@@ -55,7 +64,8 @@ inline void writeBenchmarksMd(const std::filesystem::path& file, const Report& r
     << "- **Environments** (paper-like, Sec. IV: \"arbitrary obstacles and goal "
        "configurations\"): `hbvp::randomEnvironment` with `obstacle_fraction = 0.2`, "
        "`min_block = 2`, `max_block = max(3, n / 12)` (the defaults), seed `1000 n + i`, "
-    << r.envs << " per size n. Random rectangular blocks until 20% of the cells are covered; "
+    << r.envs << " per size n" << cutNote(r)
+    << ". Random rectangular blocks until 20% of the cells are covered; "
     << "one goal cell, uniform over the largest 4-connected free region.\n"
     << "- **Times** are wall clock around one library call (`hbvp::solve`, `hbvp::astar`, "
        "`hbvp::dijkstraField`), so the solvers' times include building the hierarchy, as the "

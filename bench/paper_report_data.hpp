@@ -1,5 +1,6 @@
 #pragma once
 // Everything one bench_paper run measured, handed to the report writers.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@ struct Report {
   bool loaded = false;  // load average above the core count during the run
   std::string cpu, date, load_start, load_end;
   std::vector<int> sizes;
+  std::map<int, int> envs_run;  // environments actually run per size (time guard)
   std::vector<Measurement> measurements;
   std::vector<PathRow> paths;
   std::vector<MapInfo> maps;

@@ -4,7 +4,8 @@
 #   scripts/bench.sh            full run: 10 environments per size, 9^2 .. 2049^2, every shared map
 #   scripts/bench.sh --quick    smoke test: 3 environments, up to 257^2, short budgets
 # Any further options go to bench_paper (--budget S, --map-budget S, --envs N, --max-size N,
-# --no-maps); see bench/bench_paper.cpp.
+# --no-maps, --paper-limit S: past S seconds of the paper suite, one environment per further
+# size); see bench/bench_paper.cpp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
