@@ -22,7 +22,9 @@ inline void bottleneck(std::ostream& o, const Report& r, const ConvergenceRow& c
     << fmt("%.3g", c.time_ms / fmg_floor_ms) << "x the FMG floor of " << ms(fmg_floor_ms)
     << " ms). ";
   if (c.fine_iterations <= 0 || c.fine_level_ms <= 0) {
-    o << "No per-cycle data.\n";
+    o << (c.reason == "diverging"
+              ? "It diverged before its fine-level cycles. Bottleneck: the convergence factor.\n"
+              : "No per-cycle data.\n");
     return;
   }
   const double per_cycle = c.fine_level_ms / c.fine_iterations;
@@ -99,6 +101,9 @@ inline void writePerformanceMd(const std::filesystem::path& file, const Report& 
       << fmt("%.3g", c.last_factor) << " | " << ms(c.fine_level_ms) << " |\n";
   }
   o << "\n## Bottleneck\n\n"
+    << "Judged at the largest size measured: at 257² a level's arrays (about 0.5 MB each) stay "
+       "in cache, while at 1025² each array is 8 MB and a level holds about seven of them, so "
+       "a cycle streams from DRAM. "
     << "Time = (cycles) x (time per cycle). Against the FMG floor, the first factor is the "
        "convergence factor's share and the second splits into bandwidth (a cycle near the "
        "triad bandwidth) or latency / in-core work (a cycle far below it). Measured:\n\n";
