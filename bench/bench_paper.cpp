@@ -108,6 +108,10 @@ struct SharedMap {
 std::vector<SharedMap> loadSharedMaps() {
   const fs::path root = fs::path(HBVP_SHARED_DIR) / "maps";
   std::vector<SharedMap> out;
+  if (!fs::is_directory(root)) {
+    std::fprintf(stderr, "bench_paper: no shared maps at %s; skipping them\n", root.c_str());
+    return out;
+  }
   std::vector<fs::path> files;
   for (const char* dir : {"movingai", "epic"}) {
     for (const auto& e : fs::directory_iterator(root / dir)) files.push_back(e.path());
