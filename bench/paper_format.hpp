@@ -31,6 +31,8 @@ struct Cell3 {
   double median_ms = std::numeric_limits<double>::quiet_NaN();
   int runs = 0, over = 0, converged = 0, diverging = 0, errors = 0;
   std::string first_error;
+  bool solver = false;  // runs carry a StopReason (not A* / Dijkstra)
+  bool mostlyConverged() const { return 2 * converged > runs - errors; }
   bool overBudget() const { return runs > 0 && 2 * over > runs; }
 };
 
@@ -47,6 +49,8 @@ inline Cell3 aggregate(const std::vector<Measurement>& all, const std::string& s
       if (c.first_error.empty()) c.first_error = m.error;
       continue;
     }
+    c.solver = c.solver || m.reason == "converged" || m.reason == "diverging" ||
+               m.reason == "iteration-limit" || m.reason == "time-limit";
     c.over += m.over_budget;
     c.converged += m.reason == "converged";
     c.diverging += m.reason == "diverging";
@@ -82,16 +86,18 @@ inline std::string pct(double v) {
 /// ratio a/b as a percentage, "< x%" when b only has a lower bound (over budget).
 inline std::string percent(const Cell3& a, const Cell3& b, double budget_s) {
   if (!std::isfinite(a.median_ms) || a.overBudget() || b.runs == 0 || b.errors == b.runs) return "";
-  if (b.overBudget()) return "< " + pct(100.0 * a.median_ms / (budget_s * 1e3));
+  const std::string nc = a.solver && !a.mostlyConverged() ? " (not conv.)" : "";
+  if (b.overBudget()) return "< " + pct(100.0 * a.median_ms / (budget_s * 1e3)) + nc;
   if (!std::isfinite(b.median_ms)) return "";
-  return pct(100.0 * a.median_ms / b.median_ms);
+  return pct(100.0 * a.median_ms / b.median_ms) + nc;
 }
 
 inline std::string factor(const Cell3& a, const Cell3& b) {
   if (!std::isfinite(a.median_ms) || !std::isfinite(b.median_ms) || a.overBudget() ||
       b.median_ms <= 0)
     return "";
-  return fmt("%.3g", a.median_ms / b.median_ms) + "x";
+  const std::string nc = a.solver && !a.mostlyConverged() ? " (not conv.)" : "";
+  return fmt("%.3g", a.median_ms / b.median_ms) + "x" + nc;
 }
 
 inline std::string readFirstLine(const std::string& file, const std::string& key) {

@@ -175,7 +175,11 @@ inline void writeBenchmarksMd(const std::filesystem::path& file, const Report& r
     << "The update-norm criterion of the paper stops a slowly converging method early: a GS "
        "sweep that changes p by less than 1e-3 can be far from the solution. Median over the "
        "environments of `SolveReport::max_relative_residual` (max over free reachable cells of "
-       "|sum w q_nb / q_c - 1|, eq. 2 in log space) when each method stopped:\n\n"
+       "|sum w q_nb / q_c - 1|, eq. 2 in log space) when each method stopped. Where GS or SOR "
+       "stop with a residual of order 1 or more, their field is not a solution, and the "
+       "ratios HBVP/GS and HBVP/SOR above compare against an early stop, not a converged "
+       "GS; a ratio marked \"(not conv.)\" has HBVP itself stopping without convergence in most "
+       "environments:\n\n"
     << "| cells | HBVP paper (injected) | HBVP paper (dilated) | hbvp default | log-space GS | "
        "SOR | GS |\n|---|---|---|---|---|---|---|\n";
   for (int n : r.sizes) {
