@@ -187,11 +187,18 @@ inline void writeBenchmarksMd(const std::filesystem::path& file, const Report& r
     for (const char* id :
          {"hbvp_paper", "hbvp_paper_dilated", "hbvp_default", "loggs", "sor", "gs"}) {
       std::vector<double> v;
+      std::size_t diverged = 0;
       for (const Measurement& m : M) {
-        if (m.suite == "paper" && m.size == n && m.method == id && m.error.empty() && !m.skipped)
+        if (m.suite == "paper" && m.size == n && m.method == id && m.error.empty() && !m.skipped) {
           v.push_back(m.max_rel_residual);
+          diverged += m.reason == "diverging";
+        }
       }
-      o << " " << (v.empty() ? std::string("") : fmt("%.2g", median(v))) << " |";
+      o << " "
+        << (v.empty()                 ? std::string("")
+            : 2 * diverged > v.size() ? std::string("diverged")
+                                      : fmt("%.2g", median(v)))
+        << " |";
     }
     o << "\n";
   }
