@@ -4,9 +4,6 @@
 #include <cmath>
 
 #include "logspace/log_march.hpp"
-#include "logspace/w_amg.hpp"
-#include "logspace/w_krylov.hpp"
-#include "logspace/w_system.hpp"
 
 namespace hbvp::detail {
 namespace {
@@ -29,16 +26,17 @@ bool hasOpenNeighbour(const PaddedProblem& pp, const std::vector<std::uint8_t>& 
 
 }  // namespace
 
-std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t>& goal_order,
-                              BandStats& stats, const Stopwatch& clock, double time_limit_ms) {
+std::vector<double> bandSweep(const PaddedProblem& pp, LogWorkspace& ws,
+                              std::vector<std::uint32_t>& goal_order, BandStats& stats,
+                              const Stopwatch& clock, double time_limit_ms) {
   std::vector<double> l(pp.size(), kNegInf);
   std::vector<std::uint8_t> done(pp.size(), 0);
-  std::vector<std::uint32_t> front, band, next_front, compact;
-  // Reused by every band (vectors keep their capacity, so later bands allocate nothing).
-  WSystem sys;
-  WAmg amg(sys, pp.width);
-  KrylovWork work;
-  std::vector<double> lc, d;
+  std::vector<std::uint32_t> front, band, next_front;
+  WSystem& sys = ws.sys;
+  WAmg& amg = ws.amg;
+  std::vector<double>& d = ws.d;
+  std::vector<double> lc;
+  lc.reserve(sys.cell.capacity());
   for (std::size_t i = 0; i < pp.size(); ++i) {
     if (pp.nodes[i] == Node::Goal) {
       l[i] = 0.0;
@@ -63,20 +61,17 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
       done[i] = 0;
       lref = std::max(lref, l[i]);
     }
-    sys.build(pp, band, l, compact);
-    amg.build(pp.width);
+    ws.build(pp, band, l);
     const std::size_t n = sys.n;
     lc.assign(n + 1, lref);
-    d.assign(n + 1, 0.0);
     lc[n] = kNegInf;
-    work.resize(n + 1);
     sys.setCoefficients(lc);
     amg.update();
     // Stage 1 solves for w itself: (I - B) w = g, g = r + 1 - sum_k b_k.
     for (std::size_t j = 0; j < n; ++j) {
       sys.rhs[j] += 1.0 - sys.b[0][j] - sys.b[1][j] - sys.b[2][j] - sys.b[3][j];
     }
-    const KrylovResult kr = solveBicgstab(sys, amg, d, work, 0.0, kBandKrylov, 1e-300, 1e-13, true);
+    const KrylovResult kr = solveBicgstab(sys, amg, d, ws.work, 0.0, kBandKrylov, 1e-300, 1e-13, true);
     stats.krylov_iterations += kr.iterations;
     // Stage 1 fixed the scale; its relative accuracy fades with w (absolute error ~ 1e-13), so
     // cells below e^-25 count as failed (q = 0, like the cut). Stage 2 solves the w-system at
@@ -85,7 +80,7 @@ std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t
     for (std::size_t j = 0; j < n; ++j) lc[j] = d[j] >= wmin ? lref + std::log(d[j]) : kNegInf;
     sys.setCoefficients(lc);
     amg.update();
-    const KrylovResult k2 = solveBicgstab(sys, amg, d, work, kPolishTarget, kPolishKrylov, 0.05);
+    const KrylovResult k2 = solveBicgstab(sys, amg, d, ws.work, kPolishTarget, kPolishKrylov, 0.05);
     stats.krylov_iterations += k2.iterations;
     for (std::size_t j = 0; j < n; ++j) lc[j] += std::log(std::max(1.0 + d[j], 0.05));
     // Cells that do not satisfy eq. (2) to a small relative residual fail too (a meaningless

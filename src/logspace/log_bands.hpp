@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "logspace/log_common.hpp"
+#include "logspace/log_workspace.hpp"
 
 namespace hbvp::detail {
 
@@ -26,8 +27,10 @@ struct BandStats {
 };
 
 /// Returns padded l: 0 at goals, the estimate at every free cell reachable from a goal,
-/// -inf elsewhere. `goal_order` receives the accepted cells, goal side first.
-std::vector<double> bandSweep(const PaddedProblem& pp, std::vector<std::uint32_t>& goal_order,
-                              BandStats& stats, const Stopwatch& clock, double time_limit_ms);
+/// -inf elsewhere. `goal_order` receives the accepted cells, goal side first. The band
+/// systems are built in `ws`.
+std::vector<double> bandSweep(const PaddedProblem& pp, LogWorkspace& ws,
+                              std::vector<std::uint32_t>& goal_order, BandStats& stats,
+                              const Stopwatch& clock, double time_limit_ms);
 
 }  // namespace hbvp::detail

@@ -18,9 +18,7 @@
 #include "hbvp/reachability.hpp"
 #include "logspace/log_bands.hpp"
 #include "logspace/log_common.hpp"
-#include "logspace/w_amg.hpp"
-#include "logspace/w_krylov.hpp"
-#include "logspace/w_system.hpp"
+#include "logspace/log_workspace.hpp"
 #include "solve/methods.hpp"
 
 namespace hbvp::detail {
@@ -39,19 +37,18 @@ constexpr int kMaxWarmCycles = 6;
 
 /// Step 2 from the padded estimate `init` on the cells of `order` (goal side first): polish
 /// cycles until the stopping rule holds, then the field and its report.
-Solution polish(const Problem& problem, const PaddedProblem& pp,
+Solution polish(const Problem& problem, const PaddedProblem& pp, LogWorkspace& ws,
                 const std::vector<std::uint32_t>& order, const std::vector<double>& init,
                 const SolverOptions& options, const Stopwatch& clock, const BandStats& bands,
                 int max_cycles, int krylov_per_cycle, bool give_up_when_slow) {
   const double limit_ms = 1e3 * options.time_limit_s;
-  std::vector<std::uint32_t> compact;
-  WSystem sys(pp, order, init, compact);
-  WAmg amg(sys, pp.width);
+  ws.build(pp, order, init);
+  WSystem& sys = ws.sys;
+  WAmg& amg = ws.amg;
+  std::vector<double>& d = ws.d;
   const std::size_t n = sys.n;
   std::vector<double> l(n + 1, kNegInf);
   for (std::size_t j = 0; j < n; ++j) l[j] = init[sys.cell[j]];
-  KrylovWork work(n + 1);
-  std::vector<double> d(n + 1, 0.0);
 
   SolveReport rep;
   rep.method = Method::Hbvp;
@@ -93,7 +90,7 @@ Solution polish(const Problem& problem, const PaddedProblem& pp,
     }
     const int budget = std::min(krylov_per_cycle, options.max_iterations - rep.iterations);
     amg.update();
-    const KrylovResult kr = solveBicgstab(sys, amg, d, work, target, budget, kFloor);
+    const KrylovResult kr = solveBicgstab(sys, amg, d, ws.work, target, budget, kFloor);
     rep.iterations += std::max(kr.iterations, 1);
     ++cycles;
     double update = 0.0;
@@ -132,10 +129,12 @@ Solution polish(const Problem& problem, const PaddedProblem& pp,
 Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options) {
   const Stopwatch clock;
   const PaddedProblem pp(problem);
+  LogWorkspace ws(pp, countFree(pp));
   BandStats bands;
   std::vector<std::uint32_t> order;
-  const std::vector<double> init = bandSweep(pp, order, bands, clock, 1e3 * options.time_limit_s);
-  return polish(problem, pp, order, init, options, clock, bands, options.multigrid.max_cycles,
+  const std::vector<double> init =
+      bandSweep(pp, ws, order, bands, clock, 1e3 * options.time_limit_s);
+  return polish(problem, pp, ws, order, init, options, clock, bands, options.multigrid.max_cycles,
                 kMaxKrylovPerCycle, false);
 }
 
@@ -201,8 +200,9 @@ Solution solveLogMultigridWarm(const Problem& problem, const SolverOptions& opti
   std::sort(order.begin(), order.end(),
             [&](std::uint32_t a, std::uint32_t b) { return init[a] > init[b]; });
   const BandStats none;
+  LogWorkspace ws(pp, order.size());
   Solution warm =
-      polish(problem, pp, order, init, options, clock, none,
+      polish(problem, pp, ws, order, init, options, clock, none,
              std::min(options.multigrid.max_cycles, kMaxWarmCycles), kWarmKrylovPerCycle, true);
   if (warm.report.converged() || warm.report.reason == StopReason::TimeLimit) {
     warm.report.warm_started = true;

@@ -170,6 +170,38 @@ void WAmg::build(int padded_width) {
   }
 }
 
+void WAmg::reserve(std::size_t size) {
+  if (!scratch_) scratch_ = std::make_unique<Scratch>();
+  Scratch& sc = *scratch_;
+  for (auto* v : {&res0_, &tmp_}) v->reserve(size);
+  fx_.reserve(size);
+  fy_.reserve(size);
+  sc.pattern.rowptr.reserve(size + 1);
+  sc.pattern.col.reserve(5 * size);
+  sc.pattern.eid.reserve(5 * size);
+  for (auto* v : {&sc.stack, &sc.start, &sc.members, &sc.fillpos, &sc.marker, &sc.pos}) {
+    v->reserve(size + 1);
+  }
+  // An estimate (the vectors grow if it is short): aggregates at least halve the unknowns on
+  // corridors and quarter them in open areas; a coarse row has at most 9 entries.
+  levels_.reserve(kMaxLevels);
+  std::size_t nf = size, entries_f = 5 * size;
+  for (int li = 0; li < kMaxLevels && nf > kCoarsestDense; ++li) {
+    if (levels_.size() <= static_cast<std::size_t>(li)) levels_.emplace_back();
+    Level& lv = levels_[static_cast<std::size_t>(li)];
+    const std::size_t nc = nf / 2 + 1;
+    lv.agg.reserve(nf);
+    lv.entry_map.reserve(entries_f);
+    lv.rowptr.reserve(nc + 1);
+    lv.col.reserve(9 * nc);
+    lv.val.reserve(9 * nc);
+    for (auto* v : {&lv.bx, &lv.by}) v->reserve(nc);
+    for (auto* v : {&lv.diag, &lv.x, &lv.b, &lv.r}) v->reserve(nc);
+    nf = nc;
+    entries_f = 9 * nc;
+  }
+}
+
 std::size_t WAmg::unknowns(int level) const {
   return level == 0 ? fine_.n : levels_[static_cast<std::size_t>(level - 1)].n;
 }

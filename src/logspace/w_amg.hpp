@@ -22,6 +22,9 @@ class WAmg {
   ~WAmg();
   /// Rebuilds for the current state of `fine` (reusing all storage).
   void build(int padded_width);
+  /// Capacity for fine systems of up to `size` (n + 1) unknowns and their coarse levels, so
+  /// that later builds allocate nothing.
+  void reserve(std::size_t size);
   struct Scratch;
   /// Recomputes the Galerkin coarse operators from the fine coefficients b (each outer step).
   void update();

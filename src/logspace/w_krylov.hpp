@@ -20,6 +20,9 @@ struct KrylovWork {
   std::vector<double> r, rhat, p, v, s, t, phat, shat;
   KrylovWork() = default;
   explicit KrylovWork(std::size_t size) { resize(size); }
+  void reserve(std::size_t size) {
+    for (auto* x : {&r, &rhat, &p, &v, &s, &t, &phat, &shat}) x->reserve(size);
+  }
   void resize(std::size_t size) {
     for (auto* x : {&r, &rhat, &p, &v, &s, &t, &phat, &shat}) x->assign(size, 0.0);
   }

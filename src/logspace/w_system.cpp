@@ -53,6 +53,15 @@ void WSystem::build(const PaddedProblem& pp, const std::vector<std::uint32_t>& o
   }
 }
 
+void WSystem::reserve(std::size_t size) {
+  cell.reserve(size);
+  for (int k = 0; k < 4; ++k) {
+    nb[k].reserve(size);
+    for (auto* v : {&a[k], &b[k], &fixed_weight[k], &fixed_l[k]}) v->reserve(size);
+  }
+  for (auto* v : {&rhs, &inv_diag, &scratch_}) v->reserve(size);
+}
+
 double WSystem::setCoefficients(const std::vector<double>& l) {
   double worst = 0.0;
   for (std::size_t j = 0; j < n; ++j) {

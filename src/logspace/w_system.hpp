@@ -36,14 +36,12 @@ struct WSystem {
   /// neighbour with a finite value in `fixed` (padded ln q; goals hold 0) is a Dirichlet
   /// condition, the rest count as q = 0. `compact` is scratch of pp.size() entries, all
   /// 0xffffffff (allocated here if empty) and left so, so that a band costs O(band), not O(map).
-  WSystem() = default;
-  WSystem(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
-          const std::vector<double>& fixed, std::vector<std::uint32_t>& compact) {
-    build(pp, order, fixed, compact);
-  }
-  /// Rebuilds in place (keeps the vectors' capacity: no allocation once warmed up).
+  /// Builds in place (keeps the vectors' capacity: no allocation once reserved).
   void build(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
              const std::vector<double>& fixed, std::vector<std::uint32_t>& compact);
+
+  /// Capacity for `size` entries per vector (n + 1), so that later builds allocate nothing.
+  void reserve(std::size_t size);
 
   /// b and r at l (compact, size n + 1). Returns max |r|.
   double setCoefficients(const std::vector<double>& l);

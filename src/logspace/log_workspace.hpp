@@ -1,0 +1,53 @@
+#pragma once
+// Storage shared by every linear solve of one log-space solve: the band sweep's bands and the
+// polish cycles reuse one w-system, one AMG hierarchy and one set of Krylov vectors.
+//
+// Why: each band (and the polish) rebuilds these for a different set of unknowns. Rebuilt in
+// fresh vectors, every band paid for new pages (measured on umass, 218 x 700: 24k minor page
+// faults, a quarter of the solve time on this VM); reserved once for every free cell, the
+// builds only overwrite memory that is already mapped.
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "logspace/log_common.hpp"
+#include "logspace/w_amg.hpp"
+#include "logspace/w_krylov.hpp"
+#include "logspace/w_system.hpp"
+
+namespace hbvp::detail {
+
+struct LogWorkspace {
+  WSystem sys;
+  WAmg amg;
+  KrylovWork work;
+  std::vector<double> d;                // the Krylov solution, n + 1 entries
+  std::vector<std::uint32_t> compact;   // WSystem::build scratch, pp.size() entries
+
+  /// Reserves for systems of up to `max_unknowns` unknowns (more still works: vectors grow).
+  LogWorkspace(const PaddedProblem& pp, std::size_t max_unknowns) : amg(sys, pp.width) {
+    sys.reserve(max_unknowns + 1);
+    amg.reserve(max_unknowns + 1);
+    work.reserve(max_unknowns + 1);
+    d.reserve(max_unknowns + 1);
+  }
+  LogWorkspace(const LogWorkspace&) = delete;  // amg refers to sys
+  LogWorkspace& operator=(const LogWorkspace&) = delete;
+
+  /// Builds the system for `order` (goal side first) at the fixed values `fixed`, its AMG
+  /// hierarchy and Krylov vectors of the new size.
+  void build(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
+             const std::vector<double>& fixed) {
+    sys.build(pp, order, fixed, compact);
+    amg.build(pp.width);
+    work.resize(sys.n + 1);
+    d.assign(sys.n + 1, 0.0);
+  }
+};
+
+/// Free cells of the problem: an upper bound on the unknowns of any of its systems.
+inline std::size_t countFree(const PaddedProblem& pp) {
+  return static_cast<std::size_t>(std::count(pp.nodes.begin(), pp.nodes.end(), Node::Free));
+}
+
+}  // namespace hbvp::detail
