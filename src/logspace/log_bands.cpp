@@ -71,7 +71,8 @@ std::vector<double> bandSweep(const PaddedProblem& pp, LogWorkspace& ws,
     for (std::size_t j = 0; j < n; ++j) {
       sys.rhs[j] += 1.0 - sys.b[0][j] - sys.b[1][j] - sys.b[2][j] - sys.b[3][j];
     }
-    const KrylovResult kr = solveBicgstab(sys, amg, d, ws.work, 0.0, kBandKrylov, 1e-300, 1e-13, true);
+    const KrylovResult kr =
+        solveBicgstab(sys, amg, d, ws.work, 0.0, kBandKrylov, 1e-300, 1e-13, true);
     stats.krylov_iterations += kr.iterations;
     // Stage 1 fixed the scale; its relative accuracy fades with w (absolute error ~ 1e-13), so
     // cells below e^-25 count as failed (q = 0, like the cut). Stage 2 solves the w-system at

@@ -21,8 +21,8 @@ struct LogWorkspace {
   WSystem sys;
   WAmg amg;
   KrylovWork work;
-  std::vector<double> d;                // the Krylov solution, n + 1 entries
-  std::vector<std::uint32_t> compact;   // WSystem::build scratch, pp.size() entries
+  std::vector<double> d;               // the Krylov solution, n + 1 entries
+  std::vector<std::uint32_t> compact;  // WSystem::build scratch, pp.size() entries
 
   /// Reserves for systems of up to `max_unknowns` unknowns (more still works: vectors grow).
   LogWorkspace(const PaddedProblem& pp, std::size_t max_unknowns) : amg(sys, pp.width) {
