@@ -23,7 +23,9 @@ struct GridPoint {
   friend constexpr bool operator==(const GridPoint&, const GridPoint&) = default;
 };
 
-inline GridPoint centre(Cell c) { return {static_cast<double>(c.x), static_cast<double>(c.y)}; }
+inline GridPoint centre(Cell c) {
+  return {static_cast<double>(c.x), static_cast<double>(c.y)};
+}
 /// The cell whose square contains p (cell centres are at integer coordinates).
 inline Cell cellOf(GridPoint p) {
   return {static_cast<int>(std::floor(p.x + 0.5)), static_cast<int>(std::floor(p.y + 0.5))};
@@ -49,6 +51,8 @@ struct Vec2 {
   friend constexpr bool operator==(const Vec2&, const Vec2&) = default;
 };
 
-inline double norm(Vec2 v) { return std::hypot(v.x, v.y); }
+inline double norm(Vec2 v) {
+  return std::hypot(v.x, v.y);
+}
 
 }  // namespace hbvp

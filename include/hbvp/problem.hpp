@@ -38,8 +38,8 @@ constexpr Stencil stencilFor(double eps, Vec2 v) {
 
 /// The eps * v perturbation of eq. (1).
 struct PerturbationOptions {
-  double epsilon = 0.0;        // strength, must lie in [0, 2)
-  Vec2 direction{1.0, 0.0};    // v; normalised to |v| = 1 by makeProblem, must not be zero
+  double epsilon = 0.0;      // strength, must lie in [0, 2)
+  Vec2 direction{1.0, 0.0};  // v; normalised to |v| = 1 by makeProblem, must not be zero
   /// Throws InputError naming the field, the value and the rule broken.
   void validate() const;
 };

@@ -31,9 +31,9 @@ std::string_view toString(StopReason r);
 
 /// Options of the multigrid (HBVP) solver, Algorithms 1-2.
 struct MultigridOptions {
-  int pre_smooth = 3;    // alpha_1: relaxations before restriction
-  int post_smooth = 4;   // alpha_2: relaxations after correction
-  int max_cycles = 50;   // upper bound on eta, the V-cycles per level (stop earlier on tolerance)
+  int pre_smooth = 3;   // alpha_1: relaxations before restriction
+  int post_smooth = 4;  // alpha_2: relaxations after correction
+  int max_cycles = 50;  // upper bound on eta, the V-cycles per level (stop earlier on tolerance)
   int coarsest_cells = 64;  // stop coarsening when a level has at most this many cells per side
   /// true: follow Algorithms 1-2 line by line (point-injected coarse masks, fixed eta), for
   /// reproducing the paper; false: the robust default (see docs/solvers.md).
@@ -77,11 +77,11 @@ struct SolveReport {
   Method method = Method::Hbvp;
   StopCriterion criterion = StopCriterion::RelativeResidual;
   StopReason reason = StopReason::IterationLimit;
-  int levels = 1;                // grids in the hierarchy (1 for GS/SOR)
-  int iterations = 0;            // fine-level sweeps or V-cycles
-  double residual = 0.0;         // final value of the stopping norm
+  int levels = 1;                      // grids in the hierarchy (1 for GS/SOR)
+  int iterations = 0;                  // fine-level sweeps or V-cycles
+  double residual = 0.0;               // final value of the stopping norm
   double max_relative_residual = 0.0;  // max |sum w q_nb - q_c| / q_c over free reachable cells
-  double time_ms = 0.0;          // the solve alone, no I/O
+  double time_ms = 0.0;                // the solve alone, no I/O
   std::vector<LevelReport> per_level;  // coarsest first
   std::vector<double> history;         // stopping norm after each fine iteration/cycle
   /// Free-text caveat, e.g. why a relative residual could not be reached (q underflow).
