@@ -190,6 +190,9 @@ nlohmann::json toJson(const SolveReport& r) {
           {"time_ms", r.time_ms},
           {"converged", r.converged()},
           {"reason", std::string(toString(r.reason))},
+          {"linear_path", r.linear_path},
+          {"warm_started", r.warm_started},
+          {"note", r.note},
           {"per_level", levels}};
 }
 

@@ -163,6 +163,12 @@ int runPlan(const PlanArgs& a) {
                 s["method"].get<std::string>().c_str(), s["levels"].get<int>(),
                 s["iterations"].get<int>(), s["residual"].get<double>(), computed.time_ms,
                 s["reason"].get<std::string>().c_str());
+    if (a.solve.method == "hbvp" && !a.solve.paper && s.contains("linear_path")) {
+      std::printf("solve path: %s\n", s["linear_path"].get<bool>() ? "q-space FMG" : "log space");
+    }
+    if (const std::string note = s.value("note", std::string()); !note.empty()) {
+      std::printf("note: %s\n", note.c_str());
+    }
     for (const PlannedPath& p : paths) {
       if (p.reached) {
         std::printf(

@@ -48,6 +48,11 @@ struct MultigridOptions {
   /// ordering; red-black vectorises, lexicographic is the classic sweep.
   enum class Smoother { RedBlack, Lexicographic };
   Smoother smoother = Smoother::RedBlack;
+  /// Default mode only (criterion RelativeResidual): first try the q-space FMG (dilated
+  /// coarse masks, red-black smoothing) and keep its field when every reachable cell meets
+  /// the tolerance; it gives up within a few cycles when cells underflow (q < 1e-308) or the
+  /// tail of q converges too slowly, and the log-space solver runs. false: log space only.
+  bool linear_first = true;
   void validate() const;  // throws InputError naming field, value and rule
 };
 
@@ -87,6 +92,9 @@ struct SolveReport {
   /// Free-text caveat, e.g. why a relative residual could not be reached (q underflow).
   std::string note;
   bool warm_started = false;  // solved from an initial field (replanning), not from scratch
+  /// Default Method::Hbvp: the field is the q-space FMG's (MultigridOptions::linear_first),
+  /// not the log-space solver's.
+  bool linear_path = false;
   bool converged() const { return reason == StopReason::Converged; }
 };
 

@@ -1,5 +1,6 @@
 // The paper's HBVP in q-space (Method::Hbvp with multigrid.paper_mode = true): Algorithm 1
 // (FMG) and Algorithm 2 (V-cycle), line by line, on the hierarchy of multigrid/hierarchy.hpp.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -8,16 +9,25 @@
 #include "solve/methods.hpp"
 #include "solve/relax.hpp"
 #include "solve/stationary.hpp"
+#include "util/format.hpp"
 
 namespace hbvp::detail {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The default solver's q-space attempt: hierarchy down to the paper's 9 cells per side, and
+// a budget of cycles per level (measured to convergence: 26 to 180 on the shared maps).
+constexpr int kAttemptCoarsestCells = 9;
+constexpr int kAttemptCycles = 200;
+constexpr int kAttemptCoarseCycles = 20;
+
 class LinearFmg {
  public:
-  LinearFmg(const Problem& pb, const SolverOptions& opt)
-      : opt_(opt), levels_(buildHierarchy(pb, opt.multigrid)) {
+  /// `attempt`: the default solver's first try (solveLinearAttempt): every level gives up as
+  /// soon as the relative residual cannot be reached in its cycle budget (see giveUp).
+  LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt)
+      : opt_(opt), levels_(buildHierarchy(pb, opt.multigrid)), attempt_(attempt) {
     order_ = opt.multigrid.smoother == MultigridOptions::Smoother::Lexicographic
                  ? Order::Lexicographic
                  : Order::RedBlack;
@@ -40,8 +50,8 @@ class LinearFmg {
     const auto t0 = Clock::now();
     rep.reason = solveCoarsest(rep, N == 0);
     // Algorithm 1, lines 4-15: from the coarsest level to the finest.
-    for (int k = N;
-         k >= 1 && rep.reason != StopReason::Diverging && rep.reason != StopReason::TimeLimit;
+    for (int k = N; k >= 1 && rep.reason != StopReason::Diverging &&
+                    rep.reason != StopReason::TimeLimit && !gave_up_;
          --k) {
       rep.reason = fmgLevel(k - 1, rep, t0);
     }
@@ -68,6 +78,25 @@ class LinearFmg {
     return rr.max;
   }
   bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0; }
+
+  // Attempt mode, finest level, after cycle j with stopping norm n; `recent` holds the norms
+  // and `lost` the underflowed counts of the last kWindow + 1 cycles, oldest first. True when
+  // the tolerance is out of reach, so that a failed attempt costs a few cycles:
+  // - cells at q = 0 whose number has stopped falling fast: q underflows there for real (a
+  //   region q has not reached yet shrinks by more each cycle);
+  // - a norm that fell by less than 10% over the whole window: stagnation (nav2_warehouse
+  //   plateaus for about 20 cycles and then converges).
+  // Slow but steady convergence is not cut short: the max-norm of the relative residual is
+  // set by the tail of q, whose factor improves late (a prediction from the first 32 cycles
+  // gave up on willow_garage, nav2_warehouse and Milan, which converge in 86-112 cycles).
+  static constexpr int kWindow = 32;
+  bool giveUp(int j, double n, const double* recent, const long long* lost) const {
+    if (!attempt_) return false;
+    if (underflowed_ > 0) {
+      return j >= 3 && 10 * (lost[kWindow - 2] - underflowed_) < lost[kWindow - 2];
+    }
+    return j > kWindow && lost[0] == 0 && !(n < 0.9 * recent[0]);
+  }
 
   // Algorithm 1, line 2: "solve exactly the coarsest grid" with SOR (the paper: GS or SOR),
   // with omega for the level's own (perturbed) stencil: see stencilSorOmega.
@@ -120,8 +149,13 @@ class LinearFmg {
     StopReason reason = StopReason::IterationLimit;
     double first = 0.0, n = 0.0;
     int j = 0;
-    L.prev = L.u;      // same size: copies, never allocates
-    while (j < eta) {  // line 6
+    // Attempt mode: the last norms and underflow counts (giveUp); the intermediate levels
+    // only prepare the finest one's start and get a few cycles.
+    double recent[kWindow + 1] = {};
+    long long lost[kWindow + 1] = {};
+    const int cycles = attempt_ && !finest ? std::min(eta, kAttemptCoarseCycles) : eta;
+    L.prev = L.u;         // same size: copies, never allocates
+    while (j < cycles) {  // line 6
       ++j;
       for (int a = 0; a < mg.pre_smooth; ++a) relax<false, false>(L, order_);  // line 7
       residual(L);
@@ -142,6 +176,14 @@ class LinearFmg {
         reason = StopReason::Converged;
         break;
       }
+      std::copy(recent + 1, recent + kWindow + 1, recent);
+      std::copy(lost + 1, lost + kWindow + 1, lost);
+      recent[kWindow] = n;
+      lost[kWindow] = underflowed_;
+      if (finest && giveUp(j, n, recent, lost)) {
+        gave_up_ = true;
+        break;
+      }
       if (opt_.time_limit_s > 0.0 &&
           std::chrono::duration<double>(Clock::now() - t0).count() >= opt_.time_limit_s) {
         reason = StopReason::TimeLimit;
@@ -155,6 +197,16 @@ class LinearFmg {
     if (finest) {
       rep.iterations = j;
       rep.residual = n;
+    }
+    if (gave_up_) {
+      rep.residual = n;
+      rep.note =
+          "q-space FMG gave up on the " + std::to_string(L.w) + "x" + std::to_string(L.h) +
+          " level after " + std::to_string(j) + " cycles (" +
+          (underflowed_ > 0 ? std::to_string(underflowed_) + " cells underflow to q = 0"
+                            : "relative residual " + formatNumber(n) + " converging too slowly") +
+          ")";
+      return reason;
     }
     if (!finest && reason != StopReason::Converged && reason != StopReason::IterationLimit) {
       // The solve ends here, before the finest level: say where, and keep the failing norm.
@@ -190,13 +242,31 @@ class LinearFmg {
   std::vector<QLevel> levels_;
   Order order_ = Order::RedBlack;
   long long underflowed_ = 0;
+  bool attempt_ = false;
+  bool gave_up_ = false;
 };
 
 }  // namespace
 
 Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options) {
-  LinearFmg fmg(problem, options);  // allocates every level and scratch array
+  LinearFmg fmg(problem, options, false);  // allocates every level and scratch array
   return fmg.run(problem);
+}
+
+Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options) {
+  SolverOptions o = options;
+  o.multigrid.paper_mode = true;
+  o.multigrid.coarse_mask = MultigridOptions::CoarseMask::Dilated;  // injection diverges
+  o.multigrid.smoother = MultigridOptions::Smoother::RedBlack;
+  o.multigrid.coarsest_cells = kAttemptCoarsestCells;
+  o.multigrid.max_cycles = kAttemptCycles;
+  o.criterion = StopCriterion::RelativeResidual;
+  // Half the tolerance: the field's residual is re-evaluated from ln q, which may round up.
+  o.tolerance = 0.5 * options.tolerance;
+  LinearFmg fmg(problem, o, true);
+  Solution s = fmg.run(problem);
+  s.report.method = Method::Hbvp;
+  return s;
 }
 
 }  // namespace hbvp::detail

@@ -11,6 +11,9 @@ Solution solveGaussSeidel(const Problem& problem, const SolverOptions& options);
 Solution solveSor(const Problem& problem, const SolverOptions& options);
 /// Linear (q-space) FMG / V-cycles, Algorithms 1-2, paper mode and Galerkin mode; multigrid/.
 Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options);
+/// The default solver's first try: the q-space FMG with dilated coarse masks to half the
+/// relative-residual tolerance, giving up early (with a note) when it cannot get there.
+Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options);
 /// Method::LogGs; logspace/.
 Solution solveLogGs(const Problem& problem, const SolverOptions& options);
 /// The robust default Method::Hbvp (paper_mode == false); logspace/.

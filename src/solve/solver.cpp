@@ -93,6 +93,43 @@ void SolverOptions::validate() const {
   multigrid.validate();
 }
 
+namespace {
+
+// The default Method::Hbvp: the q-space FMG where it reaches the tolerance (open maps, where q
+// stays far above underflow: measured 3-6x faster than log space), else the log-space solver.
+// Either way the field meets the same stopping rule; the report says which one made it.
+Solution solveDefault(const Problem& problem, const SolverOptions& options) {
+  if (!options.multigrid.linear_first || options.criterion != StopCriterion::RelativeResidual) {
+    return detail::solveLogMultigrid(problem, options);
+  }
+  Solution fast = detail::solveLinearAttempt(problem, options);
+  if (fast.report.converged() && fast.report.max_relative_residual <= options.tolerance) {
+    fast.report.linear_path = true;
+    return fast;
+  }
+  SolverOptions rest = options;
+  if (options.time_limit_s > 0.0) {
+    rest.time_limit_s = options.time_limit_s - 1e-3 * fast.report.time_ms;
+    if (rest.time_limit_s <= 0.0) {
+      fast.report.reason = StopReason::TimeLimit;
+      return fast;
+    }
+  }
+  Solution slow = detail::solveLogMultigrid(problem, rest);
+  const std::string why = fast.report.note.empty()
+                              ? "q-space FMG stopped (" +
+                                    std::string(toString(fast.report.reason)) +
+                                    ", relative residual " +
+                                    detail::formatNumber(fast.report.max_relative_residual) + ")"
+                              : fast.report.note;
+  slow.report.note =
+      why + ": solved in log space" + (slow.report.note.empty() ? "" : "; " + slow.report.note);
+  slow.report.time_ms += fast.report.time_ms;
+  return slow;
+}
+
+}  // namespace
+
 Solution solve(const Problem& problem, const SolverOptions& options) {
   options.validate();
   problem.validate();
@@ -106,7 +143,7 @@ Solution solve(const Problem& problem, const SolverOptions& options) {
       return detail::solveLogGs(problem, options);
     case Method::Hbvp:
       return options.multigrid.paper_mode ? detail::solveMultigridLinear(problem, options)
-                                          : detail::solveLogMultigrid(problem, options);
+                                          : solveDefault(problem, options);
   }
   throw InputError("solver.method: unknown value");
 }
