@@ -8,8 +8,8 @@
 //     l <- l + ln(1 + d). The w-system is linear and exact: the new relative residual is the
 //     inner solver's residual divided by 1 + d, so a cycle contracts as far as the inner solve.
 // A warm start (replanning) skips step 1: l comes from the previous field, and the polish
-// cycles alone converge when the edit changed l only locally; otherwise it falls back to the
-// cold path.
+// cycles alone converge when the edit changed l only locally; otherwise the caller solves
+// cold (the default solver, solver.cpp).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -138,8 +138,8 @@ Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options)
                 kMaxKrylovPerCycle, false);
 }
 
-Solution solveLogMultigridWarm(const Problem& problem, const SolverOptions& options,
-                               const Field& initial) {
+WarmAttempt solveLogMultigridWarm(const Problem& problem, const SolverOptions& options,
+                                  const Field& initial) {
   const Stopwatch clock;
   const PaddedProblem pp(problem);
   // The estimate: the previous ln q on every free cell now reachable from a goal. Cells with
@@ -162,9 +162,7 @@ Solution solveLogMultigridWarm(const Problem& problem, const SolverOptions& opti
     }
   }
   if (holes.size() * 4 > order.size() + holes.size()) {
-    Solution cold = solveLogMultigrid(problem, options);
-    cold.report.note = "warm start: over a quarter of the reachable cells are new, solved cold";
-    return cold;
+    return {std::nullopt, "warm start: over a quarter of the reachable cells are new", clock.ms()};
   }
   // Breadth first from the estimated cells, so a long new corridor costs O(its length).
   std::vector<std::uint8_t> queued(pp.size(), 0);
@@ -206,13 +204,10 @@ Solution solveLogMultigridWarm(const Problem& problem, const SolverOptions& opti
              std::min(options.multigrid.max_cycles, kMaxWarmCycles), kWarmKrylovPerCycle, true);
   if (warm.report.converged() || warm.report.reason == StopReason::TimeLimit) {
     warm.report.warm_started = true;
-    return warm;
+    return {std::move(warm), {}, 0.0};
   }
-  Solution cold = solveLogMultigrid(problem, options);
-  cold.report.note =
-      "warm start did not converge quickly (the edit moved ln q too far): solved cold";
-  cold.report.time_ms += warm.report.time_ms;
-  return cold;
+  return {std::nullopt, "warm start did not converge quickly (the edit moved ln q too far)",
+          warm.report.time_ms};
 }
 
 }  // namespace hbvp::detail

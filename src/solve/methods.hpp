@@ -1,6 +1,9 @@
 #pragma once
 // Internal entry points of each solver family; solve() in solver.cpp dispatches to them.
 // Each receives validated options and a validated problem.
+#include <optional>
+#include <string>
+
 #include "hbvp/solver.hpp"
 
 namespace hbvp::detail {
@@ -18,8 +21,15 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
 Solution solveLogGs(const Problem& problem, const SolverOptions& options);
 /// The robust default Method::Hbvp (paper_mode == false); logspace/.
 Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options);
-/// The same, warm-started from an earlier field (replanning); logspace/log_warm_start.cpp.
-Solution solveLogMultigridWarm(const Problem& problem, const SolverOptions& options,
-                               const Field& initial);
+/// The same, warm-started from an earlier field (replanning); logspace/log_multigrid.cpp.
+/// No solution when the warm start is not worth it (too many new cells, or its polish did not
+/// converge quickly); `why` says which, and the caller solves cold.
+struct WarmAttempt {
+  std::optional<Solution> solution;
+  std::string why;
+  double spent_ms = 0.0;  // time of the failed attempt
+};
+WarmAttempt solveLogMultigridWarm(const Problem& problem, const SolverOptions& options,
+                                  const Field& initial);
 
 }  // namespace hbvp::detail

@@ -1,5 +1,6 @@
 #include "hbvp/solver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -157,7 +158,18 @@ Solution solve(const Problem& problem, const SolverOptions& options, const Field
                      std::to_string(problem.width()) + "x" + std::to_string(problem.height()));
   }
   if (options.method == Method::Hbvp && !options.multigrid.paper_mode) {
-    return detail::solveLogMultigridWarm(problem, options, initial);
+    detail::WarmAttempt warm = detail::solveLogMultigridWarm(problem, options, initial);
+    if (warm.solution) return std::move(*warm.solution);
+    // Cold, by the default's own choice of path (q-space FMG first on open maps).
+    SolverOptions rest = options;
+    if (options.time_limit_s > 0.0) {
+      rest.time_limit_s = std::max(options.time_limit_s - 1e-3 * warm.spent_ms, 1e-3);
+    }
+    Solution cold = solveDefault(problem, rest);
+    cold.report.note = warm.why + ": solved cold" +
+                       (cold.report.note.empty() ? "" : "; " + cold.report.note);
+    cold.report.time_ms += warm.spent_ms;
+    return cold;
   }
   Solution s = solve(problem, options);
   s.report.note += std::string(s.report.note.empty() ? "" : "; ") + "method " +
