@@ -116,6 +116,45 @@ TEST(DefaultSolver, PerturbedFieldsAreCompleteOnEitherPath) {
   }
 }
 
+TEST(DefaultSolver, WarmStartKeepsThePathOfTheColdSolve) {
+  // Open map: the previous field is within double's range, so V-cycles in q-space from it.
+  EnvironmentOptions eo;
+  eo.width = eo.height = 129;
+  eo.seed = 129000;
+  OccupancyMap m = randomEnvironment(eo);
+  const Problem before = makeProblem(m, {});
+  const Solution first = solve(before);
+  ASSERT_TRUE(first.report.linear_path);
+  int changed = 0;  // a 5x5 obstacle on free cells near the centre
+  for (int y = 60; y < 65; ++y)
+    for (int x = 60; x < 65; ++x)
+      if (m.cells[{x, y}] == Occupancy::Free) {
+        m.cells[{x, y}] = Occupancy::Obstacle;
+        ++changed;
+      }
+  ASSERT_GT(changed, 0);
+  const Problem after = makeProblem(m, {});
+  const Solution warm = solve(after, {}, first.field);
+  EXPECT_TRUE(warm.report.warm_started) << warm.report.note;
+  EXPECT_TRUE(warm.report.linear_path);
+  expectComplete(after, warm);
+  const Solution cold = solve(after);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < after.nodes.size(); ++i) {
+    const double a = warm.field.log_q.values()[i], b = cold.field.log_q.values()[i];
+    if (std::isfinite(a)) worst = std::max(worst, std::abs(a - b));
+  }
+  EXPECT_LT(worst, 1e-3);
+
+  // Maze: the previous field lies below double's range, so the warm start stays in log space.
+  const Problem maze = serpentine(30);
+  const Solution m0 = solve(maze);
+  const Solution m1 = solve(maze, {}, m0.field);
+  EXPECT_FALSE(m1.report.linear_path);
+  EXPECT_TRUE(m1.report.warm_started) << m1.report.note;
+  expectComplete(maze, m1);
+}
+
 TEST(DefaultSolver, TimeLimitStopsTheAttempt) {
   const Problem pb = environment(257, 0.0);
   SolverOptions so;

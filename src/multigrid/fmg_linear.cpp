@@ -33,7 +33,8 @@ class LinearFmg {
                  : Order::RedBlack;
   }
 
-  Solution run(const Problem& pb) {
+  /// Algorithm 1 from scratch, or (initial != nullptr) V-cycles from an earlier field.
+  Solution run(const Problem& pb, const Field* initial = nullptr) {
     SolveReport rep;
     rep.method = opt_.method;
     rep.criterion = opt_.criterion;
@@ -48,12 +49,25 @@ class LinearFmg {
       rep.per_level[N - k].height = levels_[k].h;
     }
     const auto t0 = Clock::now();
-    rep.reason = solveCoarsest(rep, N == 0);
-    // Algorithm 1, lines 4-15: from the coarsest level to the finest.
-    for (int k = N; k >= 1 && rep.reason != StopReason::Diverging &&
-                    rep.reason != StopReason::TimeLimit && !gave_up_;
-         --k) {
-      rep.reason = fmgLevel(k - 1, rep, t0);
+    if (initial != nullptr && N >= 1) {
+      // Warm start (replanning): V-cycles on the finest level from the previous q; obstacles
+      // and goals keep their Dirichlet values, cells without a previous value start at 0.
+      QLevel& F = levels_[0];
+      for (int y = 0; y < F.h; ++y) {
+        for (int x = 0; x < F.w; ++x) {
+          const std::size_t i = F.at(x + 1, y + 1);
+          if (F.mask[i] != 0.0) F.u[i] = std::exp(std::min(initial->log_q(x, y), 0.0));
+        }
+      }
+      rep.reason = fmgLevel(0, rep, t0, false);
+    } else {
+      rep.reason = solveCoarsest(rep, N == 0);
+      // Algorithm 1, lines 4-15: from the coarsest level to the finest.
+      for (int k = N; k >= 1 && rep.reason != StopReason::Diverging &&
+                      rep.reason != StopReason::TimeLimit && !gave_up_;
+           --k) {
+        rep.reason = fmgLevel(k - 1, rep, t0, true);
+      }
     }
     rep.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
     if (underflowed_ > 0 && rep.note.empty()) {
@@ -138,13 +152,14 @@ class LinearFmg {
   }
 
   // Algorithm 1, lines 5-13, for solution level `k` (its coarse partner is k + 1).
-  StopReason fmgLevel(int k, SolveReport& rep, Clock::time_point t0) {
+  // `from_coarse`: start from the prolonged coarse solution (false: from L.u as it is).
+  StopReason fmgLevel(int k, SolveReport& rep, Clock::time_point t0, bool from_coarse) {
     const auto t = Clock::now();
     QLevel& L = levels_[k];
     QLevel& C = levels_[k + 1];
     const MultigridOptions& mg = opt_.multigrid;
     const bool finest = k == 0;
-    prolongSolution(C, L);  // line 5
+    if (from_coarse) prolongSolution(C, L);  // line 5
     const int eta = finest ? std::min(mg.max_cycles, opt_.max_iterations) : mg.max_cycles;
     StopReason reason = StopReason::IterationLimit;
     double first = 0.0, n = 0.0;
@@ -253,7 +268,8 @@ Solution solveMultigridLinear(const Problem& problem, const SolverOptions& optio
   return fmg.run(problem);
 }
 
-Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options) {
+Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
+                            const Field* initial) {
   SolverOptions o = options;
   o.multigrid.paper_mode = true;
   o.multigrid.coarse_mask = MultigridOptions::CoarseMask::Dilated;  // injection diverges
@@ -264,7 +280,7 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   // Half the tolerance: the field's residual is re-evaluated from ln q, which may round up.
   o.tolerance = 0.5 * options.tolerance;
   LinearFmg fmg(problem, o, true);
-  Solution s = fmg.run(problem);
+  Solution s = fmg.run(problem, initial);
   s.report.method = Method::Hbvp;
   return s;
 }

@@ -96,6 +96,15 @@ void SolverOptions::validate() const {
 
 namespace {
 
+// True when every finite ln q of `f` is far above double's underflow (ln 1e-300 = -690.8):
+// then q itself is representable and a q-space solve can start from it.
+bool withinDoubleRange(const Field& f) {
+  for (const double l : f.log_q.values()) {
+    if (std::isfinite(l) && l < -690.0) return false;
+  }
+  return true;
+}
+
 // The default Method::Hbvp: the q-space FMG where it reaches the tolerance (open maps, where q
 // stays far above underflow: measured 3-6x faster than log space), else the log-space solver.
 // Either way the field meets the same stopping rule; the report says which one made it.
@@ -158,16 +167,32 @@ Solution solve(const Problem& problem, const SolverOptions& options, const Field
                      std::to_string(problem.width()) + "x" + std::to_string(problem.height()));
   }
   if (options.method == Method::Hbvp && !options.multigrid.paper_mode) {
-    detail::WarmAttempt warm = detail::solveLogMultigridWarm(problem, options, initial);
-    if (warm.solution) return std::move(*warm.solution);
+    detail::WarmAttempt warm;
+    if (options.multigrid.linear_first && options.criterion == StopCriterion::RelativeResidual &&
+        withinDoubleRange(initial)) {
+      // The previous field is representable as q: V-cycles from it, as the cold solve would
+      // have taken the q-space path too. (A log-space warm start costs about as much as a
+      // cold log-space solve on open maps, where the q-space path is 5-10x faster.)
+      Solution lin = detail::solveLinearAttempt(problem, options, &initial);
+      if (lin.report.converged() && lin.report.max_relative_residual <= options.tolerance) {
+        lin.report.linear_path = true;
+        lin.report.warm_started = true;
+        return lin;
+      }
+      warm.why = "warm q-space V-cycles did not converge (" + lin.report.note + ")";
+      warm.spent_ms = lin.report.time_ms;
+    } else {
+      warm = detail::solveLogMultigridWarm(problem, options, initial);
+      if (warm.solution) return std::move(*warm.solution);
+    }
     // Cold, by the default's own choice of path (q-space FMG first on open maps).
     SolverOptions rest = options;
     if (options.time_limit_s > 0.0) {
       rest.time_limit_s = std::max(options.time_limit_s - 1e-3 * warm.spent_ms, 1e-3);
     }
     Solution cold = solveDefault(problem, rest);
-    cold.report.note = warm.why + ": solved cold" +
-                       (cold.report.note.empty() ? "" : "; " + cold.report.note);
+    cold.report.note =
+        warm.why + ": solved cold" + (cold.report.note.empty() ? "" : "; " + cold.report.note);
     cold.report.time_ms += warm.spent_ms;
     return cold;
   }
