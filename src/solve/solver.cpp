@@ -105,6 +105,28 @@ bool withinDoubleRange(const Field& f) {
   return true;
 }
 
+// A q-space attempt's field is kept only when it meets the stopping rule the log-space path
+// would have met.
+bool meetsTolerance(const Solution& s, const SolverOptions& options) {
+  return s.report.converged() && s.report.max_relative_residual <= options.tolerance;
+}
+
+// `options` with `spent_ms` taken off a time limit (none stays none); at least 1 ms is left.
+SolverOptions withTimeSpent(const SolverOptions& options, double spent_ms) {
+  SolverOptions rest = options;
+  if (options.time_limit_s > 0.0) {
+    rest.time_limit_s = std::max(options.time_limit_s - 1e-3 * spent_ms, 1e-3);
+  }
+  return rest;
+}
+
+// Why a q-space attempt was not kept.
+std::string whyNotKept(const SolveReport& r) {
+  if (!r.note.empty()) return r.note;
+  return "q-space FMG stopped (" + std::string(toString(r.reason)) + ", relative residual " +
+         detail::formatNumber(r.max_relative_residual) + ")";
+}
+
 // The default Method::Hbvp: the q-space FMG where it reaches the tolerance (open maps, where q
 // stays far above underflow: measured 3-6x faster than log space), else the log-space solver.
 // Either way the field meets the same stopping rule; the report says which one made it.
@@ -113,27 +135,14 @@ Solution solveDefault(const Problem& problem, const SolverOptions& options) {
     return detail::solveLogMultigrid(problem, options);
   }
   Solution fast = detail::solveLinearAttempt(problem, options);
-  if (fast.report.converged() && fast.report.max_relative_residual <= options.tolerance) {
+  if (meetsTolerance(fast, options)) {
     fast.report.linear_path = true;
     return fast;
   }
-  SolverOptions rest = options;
-  if (options.time_limit_s > 0.0) {
-    rest.time_limit_s = options.time_limit_s - 1e-3 * fast.report.time_ms;
-    if (rest.time_limit_s <= 0.0) {
-      fast.report.reason = StopReason::TimeLimit;
-      return fast;
-    }
-  }
-  Solution slow = detail::solveLogMultigrid(problem, rest);
-  const std::string why = fast.report.note.empty()
-                              ? "q-space FMG stopped (" +
-                                    std::string(toString(fast.report.reason)) +
-                                    ", relative residual " +
-                                    detail::formatNumber(fast.report.max_relative_residual) + ")"
-                              : fast.report.note;
-  slow.report.note =
-      why + ": solved in log space" + (slow.report.note.empty() ? "" : "; " + slow.report.note);
+  if (fast.report.reason == StopReason::TimeLimit) return fast;  // no time left for log space
+  Solution slow = detail::solveLogMultigrid(problem, withTimeSpent(options, fast.report.time_ms));
+  slow.report.note = whyNotKept(fast.report) + ": solved in log space" +
+                     (slow.report.note.empty() ? "" : "; " + slow.report.note);
   slow.report.time_ms += fast.report.time_ms;
   return slow;
 }
@@ -174,23 +183,19 @@ Solution solve(const Problem& problem, const SolverOptions& options, const Field
       // have taken the q-space path too. (A log-space warm start costs about as much as a
       // cold log-space solve on open maps, where the q-space path is 5-10x faster.)
       Solution lin = detail::solveLinearAttempt(problem, options, &initial);
-      if (lin.report.converged() && lin.report.max_relative_residual <= options.tolerance) {
+      if (meetsTolerance(lin, options)) {
         lin.report.linear_path = true;
         lin.report.warm_started = true;
         return lin;
       }
-      warm.why = "warm q-space V-cycles did not converge (" + lin.report.note + ")";
+      warm.why = "warm start: " + whyNotKept(lin.report);
       warm.spent_ms = lin.report.time_ms;
     } else {
       warm = detail::solveLogMultigridWarm(problem, options, initial);
       if (warm.solution) return std::move(*warm.solution);
     }
     // Cold, by the default's own choice of path (q-space FMG first on open maps).
-    SolverOptions rest = options;
-    if (options.time_limit_s > 0.0) {
-      rest.time_limit_s = std::max(options.time_limit_s - 1e-3 * warm.spent_ms, 1e-3);
-    }
-    Solution cold = solveDefault(problem, rest);
+    Solution cold = solveDefault(problem, withTimeSpent(options, warm.spent_ms));
     cold.report.note =
         warm.why + ": solved cold" + (cold.report.note.empty() ? "" : "; " + cold.report.note);
     cold.report.time_ms += warm.spent_ms;
