@@ -24,8 +24,9 @@ constexpr int kAttemptCoarseCycles = 20;
 
 class LinearFmg {
  public:
-  /// `attempt`: the default solver's first try (solveLinearAttempt): every level gives up as
-  /// soon as the relative residual cannot be reached in its cycle budget (see giveUp).
+  /// `attempt`: the default solver's first try (solveLinearAttempt): intermediate levels get
+  /// at most kAttemptCoarseCycles, and the finest level gives up as soon as the tolerance is
+  /// out of reach (giveUp).
   LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt)
       : opt_(opt), levels_(buildHierarchy(pb, opt.multigrid)), attempt_(attempt) {
     order_ = opt.multigrid.smoother == MultigridOptions::Smoother::Lexicographic

@@ -194,7 +194,9 @@ Solution solve(const Problem& problem, const SolverOptions& options, const Field
       warm = detail::solveLogMultigridWarm(problem, options, initial);
       if (warm.solution) return std::move(*warm.solution);
     }
-    // Cold, by the default's own choice of path (q-space FMG first on open maps).
+    // Cold, by the default's own choice of path. After failed warm V-cycles the cold FMG is
+    // still worth its few cycles: a far-moved goal or a re-routed corridor leaves the old
+    // field a poor start, not the problem out of q-space's reach.
     Solution cold = solveDefault(problem, withTimeSpent(options, warm.spent_ms));
     cold.report.note =
         warm.why + ": solved cold" + (cold.report.note.empty() ? "" : "; " + cold.report.note);
