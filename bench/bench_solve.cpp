@@ -138,7 +138,9 @@ void sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK_CAPTURE(Sweep, gs_lex, Method::Gs)->Apply(sizes);
 BENCHMARK_CAPTURE(Sweep, gs_red_black, Method::GsRedBlack)->Apply(sizes);
 BENCHMARK_CAPTURE(VCycle, dilated, Mask::Dilated)->Apply(sizes);
+BENCHMARK_CAPTURE(VCycle, galerkin, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_dilated, Method::Hbvp, Mask::Dilated)->Apply(sizes);
+BENCHMARK_CAPTURE(ToTolerance, hbvp_galerkin, Method::Hbvp, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::Hbvp, Mask::Injection)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, gs_red_black, Method::GsRedBlack, Mask::Dilated)
     ->Apply(sizes)
@@ -148,7 +150,8 @@ BENCHMARK_CAPTURE(ToTolerance, gs_red_black, Method::GsRedBlack, Mask::Dilated)
 const bool kSharedMapsRegistered = [] {
   for (const testing::SharedMap& m : testing::sharedMaps()) {
     for (const auto& [tag, mask] :
-         {std::pair{"injection", Mask::Injection}, std::pair{"dilated", Mask::Dilated}}) {
+         {std::pair{"injection", Mask::Injection}, std::pair{"dilated", Mask::Dilated},
+          std::pair{"galerkin", Mask::Galerkin}}) {
       benchmark::RegisterBenchmark(
           ("SharedMap/" + m.name + "/" + tag).c_str(),
           [name = m.name, mask = mask](benchmark::State& st) { SharedMap(st, name.c_str(), mask); })

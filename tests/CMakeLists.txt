@@ -6,7 +6,8 @@ file(GLOB HBVP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*
 foreach(src ${HBVP_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # src/ too: a few tests check internal components (test_galerkin).
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE hbvp::core hbvp::io GTest::gtest_main Eigen3::Eigen)
   target_compile_definitions(${name} PRIVATE HBVP_SHARED_DIR="${HBVP_SHARED_DIR}"
                                              HBVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -49,7 +49,8 @@ std::vector<Named> allLinear(double tol = 1e-13) {
           {"gs-rb", tight(Method::GsRedBlack, tol)},
           {"sor", tight(Method::Sor, tol)},
           {"hbvp-paper-injection", paper(MultigridOptions::CoarseMask::Injection, tol)},
-          {"hbvp-paper-dilated", paper(MultigridOptions::CoarseMask::Dilated, tol)}};
+          {"hbvp-paper-dilated", paper(MultigridOptions::CoarseMask::Dilated, tol)},
+          {"hbvp-galerkin", paper(MultigridOptions::CoarseMask::Galerkin, tol)}};
 }
 
 // Rectangle: column 0 is the goal, columns 1..n are free, h rows; the map border is an

@@ -52,7 +52,8 @@ TEST(SolveSharedMaps, Arena2CropAgreesWithSparseLu) {
     const Case cases[] = {{"gs", options(Method::Gs, 1e-12)},
                           {"gs-rb", options(Method::GsRedBlack, 1e-12)},
                           {"sor", sor},
-                          {"hbvp-dilated", paper(Mask::Dilated, 1e-12)}};
+                          {"hbvp-dilated", paper(Mask::Dilated, 1e-12)},
+                          {"hbvp-galerkin", paper(Mask::Galerkin, 1e-12)}};
     for (const Case& c : cases) {
       const Solution s = solve(pb, c.o);
       ASSERT_TRUE(s.report.converged()) << c.name << " eps=" << eps;

@@ -41,8 +41,9 @@ struct MultigridOptions {
   /// Paper mode only: how coarse levels see obstacles. Injection (the paper): a coarse node
   /// copies the fine node it sits on. Dilated: a coarse node is an obstacle if any fine node
   /// under its full-weighting footprint is. Either way a coarse node is a goal if any fine
-  /// node under the footprint is.
-  enum class CoarseMask { Injection, Dilated };
+  /// node under the footprint is. Galerkin: no coarse mask; coarse operators R A P with
+  /// operator-dependent interpolation (docs/numerics.md), coarsest level solved by banded LU.
+  enum class CoarseMask { Injection, Dilated, Galerkin };
   CoarseMask coarse_mask = CoarseMask::Injection;
   /// Paper mode only: Gauss-Seidel ordering of the smoother. The paper says "GS" without an
   /// ordering; red-black vectorises, lexicographic is the classic sweep.

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 
+#include "multigrid/galerkin.hpp"
 #include "multigrid/hierarchy.hpp"
 #include "solve/methods.hpp"
 #include "solve/relax.hpp"
@@ -16,9 +18,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The default solver's q-space attempt: hierarchy down to the paper's 9 cells per side, and
-// a budget of cycles per level (measured to convergence: 26 to 180 on the shared maps).
-constexpr int kAttemptCoarsestCells = 9;
+// The default solver's q-space attempt: Galerkin levels down to 8 cells per side (solved by
+// banded LU), and a budget of fine cycles (measured to convergence: 5 to 52 on the shared
+// maps, against 26 to 194 with dilated masks).
+constexpr int kAttemptCoarsestCells = 8;
 constexpr int kAttemptCycles = 200;
 constexpr int kAttemptCoarseCycles = 20;
 
@@ -28,26 +31,39 @@ class LinearFmg {
   /// at most kAttemptCoarseCycles, and the finest level gives up as soon as the tolerance is
   /// out of reach (giveUp).
   LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt)
-      : opt_(opt), levels_(buildHierarchy(pb, opt.multigrid)), attempt_(attempt) {
+      : opt_(opt), attempt_(attempt) {
+    const MultigridOptions& mg = opt.multigrid;
+    if (mg.coarse_mask == MultigridOptions::CoarseMask::Galerkin) {
+      levels_.push_back(makeFineLevel(pb));
+      galerkin_.emplace(levels_[0], mg.coarsest_cells, mg.pre_smooth, mg.post_smooth);
+    } else {
+      levels_ = buildHierarchy(pb, mg);
+    }
     order_ = opt.multigrid.smoother == MultigridOptions::Smoother::Lexicographic
                  ? Order::Lexicographic
                  : Order::RedBlack;
   }
+
+  /// Attempt mode: the finest level gave up because its residual stopped falling (not
+  /// because q underflows).
+  bool stagnated() const { return gave_up_ && !gave_up_underflow_; }
 
   /// Algorithm 1 from scratch, or (initial != nullptr) V-cycles from an earlier field.
   Solution run(const Problem& pb, const Field* initial = nullptr) {
     SolveReport rep;
     rep.method = opt_.method;
     rep.criterion = opt_.criterion;
-    rep.levels = static_cast<int>(levels_.size());
-    rep.per_level.resize(levels_.size());
-    rep.history.reserve(static_cast<std::size_t>(
-        levels_.size() == 1 ? std::min(opt_.max_iterations, 1 << 16) : opt_.multigrid.max_cycles));
-    const int N = static_cast<int>(levels_.size()) - 1;  // index of the coarsest level
+    const int N = levelCount() - 1;  // index of the coarsest level
+    rep.levels = N + 1;
+    rep.per_level.resize(static_cast<std::size_t>(N + 1));
+    rep.history.reserve(static_cast<std::size_t>(N == 0 ? std::min(opt_.max_iterations, 1 << 16)
+                                                        : opt_.multigrid.max_cycles));
     for (int k = 0; k <= N; ++k) {
       // per_level is coarsest first.
-      rep.per_level[N - k].width = levels_[k].w;
-      rep.per_level[N - k].height = levels_[k].h;
+      const bool q = k < static_cast<int>(levels_.size());
+      const std::size_t g = static_cast<std::size_t>(k - 1);
+      rep.per_level[N - k].width = q ? levels_[k].w : galerkin_->level(g).w;
+      rep.per_level[N - k].height = q ? levels_[k].h : galerkin_->level(g).h;
     }
     const auto t0 = Clock::now();
     if (initial != nullptr && N >= 1) {
@@ -59,6 +75,17 @@ class LinearFmg {
           const std::size_t i = F.at(x + 1, y + 1);
           if (F.mask[i] != 0.0) F.u[i] = std::exp(std::min(initial->log_q(x, y), 0.0));
         }
+      }
+      rep.reason = fmgLevel(0, rep, t0, false);
+    } else if (galerkin_ && N >= 1) {
+      // Algorithm 1 on the Galerkin levels (a fixed kGalerkinFmgCycles per level: with
+      // Galerkin operators one V-cycle per level already gives the next level a start at
+      // discretisation accuracy), then the finest level to the tolerance.
+      galerkin_->fmgStart(levels_[0], kGalerkinFmgCycles, coarse_ms_);
+      for (std::size_t g = 0; g < coarse_ms_.size(); ++g) {
+        LevelReport& lr = rep.per_level[static_cast<std::size_t>(N - 1) - g];
+        lr.iterations = g + 1 == coarse_ms_.size() ? 1 : kGalerkinFmgCycles;
+        lr.time_ms = coarse_ms_[g];
       }
       rep.reason = fmgLevel(0, rep, t0, false);
     } else {
@@ -90,9 +117,10 @@ class LinearFmg {
     }
     const RelativeResidual rr = relativeResidual(levels_[k]);
     underflowed_ = rr.underflowed;
+    negative_ = rr.negative;
     return rr.max;
   }
-  bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0; }
+  bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0 && negative_ == 0; }
 
   // Attempt mode, finest level, after cycle j with stopping norm n; `recent` holds the norms
   // and `lost` the underflowed counts of the last kWindow + 1 cycles, oldest first. True when
@@ -102,9 +130,12 @@ class LinearFmg {
   // - a norm that fell by less than 10% over the whole window: stagnation (nav2_warehouse
   //   plateaus for about 20 cycles and then converges).
   // Slow but steady convergence is not cut short: the max-norm of the relative residual is
-  // set by the tail of q, whose factor improves late (a prediction from the first 32 cycles
-  // gave up on willow_garage, nav2_warehouse and Milan, which converge in 86-112 cycles).
-  static constexpr int kWindow = 32;
+  // set by the tail of q, which the coarse corrections cannot resolve (it is below their
+  // rounding error) and which converges late, after wild swings (Milan_1_1024: 1e33 at cycle
+  // 6, 6e8 at cycle 16, 5e-8 at cycle 22). With dilated masks a 32-cycle window was needed;
+  // with Galerkin levels every shared map that converges does so within 12 cycles of its last
+  // plateau, and the mazes that cannot converge give up after 13 cycles instead of 45.
+  static constexpr int kWindow = 12;
   bool giveUp(int j, double n, const double* recent, const long long* lost) const {
     if (!attempt_) return false;
     if (underflowed_ > 0) {
@@ -157,10 +188,9 @@ class LinearFmg {
   StopReason fmgLevel(int k, SolveReport& rep, Clock::time_point t0, bool from_coarse) {
     const auto t = Clock::now();
     QLevel& L = levels_[k];
-    QLevel& C = levels_[k + 1];
     const MultigridOptions& mg = opt_.multigrid;
     const bool finest = k == 0;
-    if (from_coarse) prolongSolution(C, L);  // line 5
+    if (from_coarse) prolongSolution(levels_[k + 1], L);  // line 5
     const int eta = finest ? std::min(mg.max_cycles, opt_.max_iterations) : mg.max_cycles;
     StopReason reason = StopReason::IterationLimit;
     double first = 0.0, n = 0.0;
@@ -173,12 +203,8 @@ class LinearFmg {
     L.prev = L.u;         // same size: copies, never allocates
     while (j < cycles) {  // line 6
       ++j;
-      for (int a = 0; a < mg.pre_smooth; ++a) relax<false, false>(L, order_);  // line 7
-      residual(L);
-      restrictResidual(L, C);                                                   // line 8
-      std::fill(C.u.begin(), C.u.end(), 0.0);                                   // line 9
-      vcycle(k + 1);                                                            // line 10
-      prolongAdd(C, L);                                                         // line 11
+      for (int a = 0; a < mg.pre_smooth; ++a) relax<false, false>(L, order_);   // line 7
+      coarseCorrection(k);                                                      // lines 8-11
       for (int a = 0; a < mg.post_smooth; ++a) relax<false, false>(L, order_);  // line 12
       const double update = takeChange(L);
       if (j == 1) first = update;
@@ -198,6 +224,7 @@ class LinearFmg {
       lost[kWindow] = underflowed_;
       if (finest && giveUp(j, n, recent, lost)) {
         gave_up_ = true;
+        gave_up_underflow_ = underflowed_ > 0;
         break;
       }
       if (opt_.time_limit_s > 0.0 &&
@@ -235,6 +262,26 @@ class LinearFmg {
     return reason;
   }
 
+  // Algorithm 1, lines 8-11, on solution level k: restrict the residual, V-cycle on the
+  // coarse levels (Algorithm 2), correct.
+  void coarseCorrection(int k) {
+    QLevel& L = levels_[k];
+    residual(L);
+    if (galerkin_) {
+      galerkin_->correct(L);
+      return;
+    }
+    QLevel& C = levels_[k + 1];
+    restrictResidual(L, C);                  // line 8
+    std::fill(C.u.begin(), C.u.end(), 0.0);  // line 9
+    vcycle(k + 1);                           // line 10
+    prolongAdd(C, L);                        // line 11
+  }
+
+  int levelCount() const {
+    return static_cast<int>(levels_.size() + (galerkin_ ? galerkin_->size() : 0));
+  }
+
   // Algorithm 2 on level k: u = e^k (zero on entry), f = the restricted residual.
   void vcycle(int k) {
     QLevel& L = levels_[k];
@@ -252,15 +299,25 @@ class LinearFmg {
   }
 
   static constexpr int kCoarsestSweeps = 100000;
+  static constexpr int kGalerkinFmgCycles = 1;
   static constexpr double kCoarsestTolerance = 1e-14;
 
   const SolverOptions& opt_;
-  std::vector<QLevel> levels_;
+  std::vector<QLevel> levels_;  // only the finest with Galerkin coarse levels
+  std::optional<GalerkinHierarchy> galerkin_;
+  std::vector<double> coarse_ms_;
   Order order_ = Order::RedBlack;
   long long underflowed_ = 0;
+  long long negative_ = 0;
   bool attempt_ = false;
   bool gave_up_ = false;
+  bool gave_up_underflow_ = false;
 };
+
+// True when a time limit leaves room after `spent_ms`.
+bool withinTime(const SolverOptions& o, double spent_ms) {
+  return o.time_limit_s <= 0.0 || 1e-3 * spent_ms < o.time_limit_s;
+}
 
 }  // namespace
 
@@ -269,21 +326,45 @@ Solution solveMultigridLinear(const Problem& problem, const SolverOptions& optio
   return fmg.run(problem);
 }
 
-Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
-                            const Field* initial) {
+namespace {
+
+SolverOptions attemptOptions(const SolverOptions& options, MultigridOptions::CoarseMask mask) {
   SolverOptions o = options;
   o.multigrid.paper_mode = true;
-  o.multigrid.coarse_mask = MultigridOptions::CoarseMask::Dilated;  // injection diverges
+  o.multigrid.coarse_mask = mask;
   o.multigrid.smoother = MultigridOptions::Smoother::RedBlack;
   o.multigrid.coarsest_cells = kAttemptCoarsestCells;
   o.multigrid.max_cycles = kAttemptCycles;
   o.criterion = StopCriterion::RelativeResidual;
   // Half the tolerance: the field's residual is re-evaluated from ln q, which may round up.
   o.tolerance = 0.5 * options.tolerance;
-  LinearFmg fmg(problem, o, true);
+  return o;
+}
+
+}  // namespace
+
+Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
+                            const Field* initial) {
+  // Galerkin levels first: 2-5x fewer cycles than dilated masks on the shared maps.
+  const SolverOptions galerkin = attemptOptions(options, MultigridOptions::CoarseMask::Galerkin);
+  LinearFmg fmg(problem, galerkin, true);
   Solution s = fmg.run(problem, initial);
   s.report.method = Method::Hbvp;
-  return s;
+  if (!fmg.stagnated() || !withinTime(options, s.report.time_ms)) return s;
+  // Their corrections can stall in the tail of q (nav2_warehouse: relative residual 5e-5
+  // after 300 cycles), where dilated-mask V-cycles, whose coarse levels see no tail at all,
+  // still converge: they continue from the field reached so far.
+  SolverOptions dilated = attemptOptions(options, MultigridOptions::CoarseMask::Dilated);
+  if (options.time_limit_s > 0.0) {
+    dilated.time_limit_s = options.time_limit_s - 1e-3 * s.report.time_ms;
+  }
+  LinearFmg dil(problem, dilated, true);
+  Solution t = dil.run(problem, &s.field);
+  t.report.method = Method::Hbvp;
+  t.report.time_ms += s.report.time_ms;
+  t.report.note = s.report.note + "; dilated-mask V-cycles from its field" +
+                  (t.report.note.empty() ? "" : ": " + t.report.note);
+  return t;
 }
 
 }  // namespace hbvp::detail

@@ -169,11 +169,14 @@ inline void residual(QLevel& L) {
 }
 
 /// Relative residual of the solution level (f = 0): max over free reachable nodes with q > 0
-/// of |sum w q_nb - q_c| / q_c. `underflowed` counts free reachable nodes where q == 0, whose
-/// relative residual is undefined (q underflowed, or the iteration has not reached them yet).
+/// of |sum w q_nb - q_c| / q_c. `underflowed` counts free reachable nodes where q == 0 (or
+/// NaN), whose relative residual is undefined (q underflowed, or the iteration has not reached
+/// them yet); `negative` those where q < 0 (an overshoot of a coarse correction in the tail
+/// of q, which later cycles remove).
 struct RelativeResidual {
   double max = 0.0;
   long long underflowed = 0;
+  long long negative = 0;
 };
 inline RelativeResidual relativeResidual(const QLevel& L) {
   RelativeResidual out;
@@ -183,7 +186,7 @@ inline RelativeResidual relativeResidual(const QLevel& L) {
       const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(L.at(px, py));
       if (!L.reach[i]) continue;
       if (!(u[i] > 0.0)) {
-        ++out.underflowed;
+        ++(u[i] < 0.0 ? out.negative : out.underflowed);
         continue;
       }
       const double sum =

@@ -28,7 +28,7 @@ Solution runStationary(const Problem& problem, const SolverOptions& options, Ord
     if (!by_update) {
       const RelativeResidual rr = relativeResidual(L);
       norm = rr.max;
-      underflowed = rr.underflowed;
+      underflowed = rr.underflowed + rr.negative;  // GS keeps q >= 0; be safe
     }
     rep.iterations = it;
     rep.residual = norm;

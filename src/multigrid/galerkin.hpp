@@ -1,0 +1,115 @@
+#pragma once
+// Galerkin coarse levels for the q-space multigrid (MultigridOptions::CoarseMask::Galerkin).
+//
+// The coarse operators are A_c = R A P, with operator-dependent interpolation P in the style
+// of Dendy's black-box multigrid: P is built from the fine operator's own couplings, so a fine
+// node next to an obstacle takes less of the coarse correction than one in the open, and a
+// coarse node learns about walls thinner than its footprint through A_c instead of through a
+// mask. R is the transpose of the same construction on A^T (the operator is non-symmetric for
+// eps > 0). No coarse node is ever marked an obstacle; a coarse node whose row of A_c vanishes
+// (every fine node around it is fixed) is "dead" and keeps a zero correction.
+//
+// Geometry: the levels are vertex-centred in padded coordinates as in hierarchy.hpp (coarse
+// node I sits on fine node 2I, ghosts hold 0), so any map size works without padding.
+// Stencils are 9-point, index k = (dy + 1) * 3 + (dx + 1), k = 4 the centre.
+#include <cstddef>
+#include <vector>
+
+#include "solve/q_level.hpp"
+
+namespace hbvp::detail {
+
+/// The transfer weights between a coarse node C = (I, J) and the fine nodes it "owns":
+/// fine (2I, 2J), (2I + 1, 2J), (2I, 2J + 1) and (2I + 1, 2J + 1). Indexed by the coarse
+/// padded index, kTransfer floats per node. Float, like the coarse operators: the coarse
+/// levels only compute a correction, so rounding them to 7 digits changes the convergence
+/// factor, not the solution, and halves the memory they stream (and first touch) per cycle.
+enum TransferSlot : int {
+  kCoincident = 0,  // fine (2I, 2J)         -> C
+  kH0,              // fine (2I + 1, 2J)     -> (I, J)
+  kH1,              //                       -> (I + 1, J)
+  kV0,              // fine (2I, 2J + 1)     -> (I, J)
+  kV1,              //                       -> (I, J + 1)
+  kD00,             // fine (2I + 1, 2J + 1) -> (I, J)
+  kD10,             //                       -> (I + 1, J)
+  kD01,             //                       -> (I, J + 1)
+  kD11,             //                       -> (I + 1, J + 1)
+  kTransfer
+};
+
+struct GalerkinLevel {
+  int w = 0, h = 0;             // interior nodes
+  std::ptrdiff_t stride = 0;    // w + 2
+  std::vector<float> a;         // 9 per padded node; rows and columns of dead nodes are 0
+  std::vector<double> dinv;     // 1 / a_centre on live nodes, 0 on dead nodes and ghosts
+  std::vector<double> u, f, r;  // padded, ghosts 0
+  std::vector<double> b;        // FMG only: the restricted right-hand side of the full problem
+  std::vector<float> p;         // prolongation from this level to the finer one (TransferSlot)
+  std::vector<float> rt;        // restriction from the finer level to this one (TransferSlot)
+  std::size_t at(int px, int py) const {
+    return static_cast<std::size_t>(py) * static_cast<std::size_t>(stride) +
+           static_cast<std::size_t>(px);
+  }
+  std::size_t padded() const { return static_cast<std::size_t>(stride) * (h + 2); }
+};
+
+/// Banded LU (no pivoting: the coarse operators are diagonally dominant M-matrix-like) of the
+/// coarsest level, ordered along its longer side so the band is the shorter side + 1.
+struct BandedLu {
+  int n = 0, band = 0;
+  bool by_rows = true;            // true: index = y * w + x (w <= h); false: x * h + y
+  std::vector<double> lu;         // n x (2 band + 1)
+  std::vector<double> x;          // solve scratch
+  std::vector<std::size_t> node;  // padded index of each unknown
+};
+
+/// Level 0 is the problem's own QLevel (held by the caller); levels() are the coarse ones,
+/// finest first.
+class GalerkinHierarchy {
+ public:
+  /// Coarsens while the longer side exceeds `coarsest_cells` and both sides are at least 2.
+  GalerkinHierarchy(const QLevel& fine, int coarsest_cells, int pre_smooth, int post_smooth);
+
+  std::size_t size() const { return levels_.size(); }
+  const GalerkinLevel& level(std::size_t i) const { return levels_[i]; }
+
+  /// Coarse-grid correction of the fine level (Algorithm 1, lines 8-11): fine.r must hold the
+  /// residual; restricts it, runs a V-cycle on the coarse levels and adds P e to fine.u.
+  void correct(QLevel& fine);
+
+  /// FMG start (Algorithm 1, lines 2-5): restricts the goal data to every level, solves the
+  /// coarsest exactly, runs `cycles` V-cycles on each intermediate level from the prolonged
+  /// coarser solution and sets fine.u = Dirichlet data + P u_1. `ms` receives each coarse
+  /// level's time (finest coarse level first).
+  void fmgStart(QLevel& fine, int cycles, std::vector<double>& ms);
+
+ private:
+  void vcycle(std::size_t l);  // levels_[l].u from zero or an initial guess, rhs levels_[l].f
+  void smooth(GalerkinLevel& L);
+  void residual(GalerkinLevel& L);
+  void solveCoarsest();
+
+  std::vector<GalerkinLevel> levels_;
+  BandedLu coarsest_;
+  std::vector<double> scratch_;  // fine u before a correction
+  int pre_ = 1, post_ = 1;
+};
+
+// Transfers between a finer level (the padded arrays of a QLevel or GalerkinLevel, stride
+// `fs`, fw x fh interior) and its coarse level. Exposed for the tests.
+/// out = R fine_r on live coarse nodes, 0 elsewhere.
+void galerkinRestrict(const double* fine_r, std::ptrdiff_t fs, const GalerkinLevel& coarse,
+                      std::vector<double>& out);
+/// fine_u += P e (P is 0 on fixed fine nodes).
+void galerkinProlongAdd(const GalerkinLevel& coarse, const std::vector<double>& e, double* fine_u,
+                        std::ptrdiff_t fs, int fw, int fh);
+
+/// P, R and A_c = R A P of the coarse level of `fine` (the problem's level, whose operator is
+/// I - W on free nodes, or a Galerkin level). Exposed for the tests.
+GalerkinLevel coarsenQLevel(const QLevel& fine);
+GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);
+
+void factorCoarsest(const GalerkinLevel& L, BandedLu& lu);
+void solveBanded(BandedLu& lu, const std::vector<double>& f, std::vector<double>& u);
+
+}  // namespace hbvp::detail

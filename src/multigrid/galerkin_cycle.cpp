@@ -1,0 +1,200 @@
+// The V-cycle and FMG start on Galerkin coarse levels (galerkin.hpp). Everything is allocated
+// by the constructor; correct() and fmgStart() allocate nothing.
+#include <algorithm>
+#include <chrono>
+
+#include "multigrid/galerkin.hpp"
+#include "solve/relax.hpp"
+
+namespace hbvp::detail {
+
+void galerkinRestrict(const double* r, std::ptrdiff_t fs, const GalerkinLevel& G,
+                      std::vector<double>& out) {
+  const float* t = G.rt.data();
+  const std::ptrdiff_t cs = G.stride;
+  auto w = [t](std::ptrdiff_t C, int slot) { return static_cast<double>(t[kTransfer * C + slot]); };
+  for (int J = 1; J <= G.h; ++J) {
+    for (int I = 1; I <= G.w; ++I) {
+      const std::ptrdiff_t C = J * cs + I;
+      const std::ptrdiff_t c = 2 * J * fs + 2 * I;  // fine node under C; its 3 x 3 footprint
+      // is inside the fine padded array (2I + 1 <= fw + 1, 2J + 1 <= fh + 1).
+      const double v = w(C, kCoincident) * r[c] + w(C, kH0) * r[c + 1] + w(C - 1, kH1) * r[c - 1] +
+                       w(C, kV0) * r[c + fs] + w(C - cs, kV1) * r[c - fs] +
+                       w(C, kD00) * r[c + fs + 1] + w(C - 1, kD10) * r[c + fs - 1] +
+                       w(C - cs, kD01) * r[c - fs + 1] + w(C - cs - 1, kD11) * r[c - fs - 1];
+      out[static_cast<std::size_t>(C)] = G.dinv[static_cast<std::size_t>(C)] != 0.0 ? v : 0.0;
+    }
+  }
+}
+
+void galerkinProlongAdd(const GalerkinLevel& G, const std::vector<double>& e, double* u,
+                        std::ptrdiff_t fs, int fw, int fh) {
+  const float* p = G.p.data();
+  const double* E = e.data();
+  const std::ptrdiff_t cs = G.stride;
+  for (int Y = 1; Y <= fh; ++Y) {
+    const int J = Y >> 1;
+    double* row = u + Y * fs;
+    const std::ptrdiff_t C0 = J * cs;
+    if ((Y & 1) == 0) {
+      // Fine row on coarse row J: coincident nodes (even X) and horizontal edges (odd X).
+      for (int I = 1; 2 * I <= fw; ++I) {
+        const std::ptrdiff_t C = C0 + I;
+        row[2 * I] += p[kTransfer * C + kCoincident] * E[C];
+      }
+      for (int I = 0; 2 * I + 1 <= fw; ++I) {
+        const std::ptrdiff_t C = C0 + I;
+        row[2 * I + 1] += p[kTransfer * C + kH0] * E[C] + p[kTransfer * C + kH1] * E[C + 1];
+      }
+    } else {
+      // Fine row between coarse rows J and J + 1: vertical edges and cell centres.
+      for (int I = 1; 2 * I <= fw; ++I) {
+        const std::ptrdiff_t C = C0 + I;
+        row[2 * I] += p[kTransfer * C + kV0] * E[C] + p[kTransfer * C + kV1] * E[C + cs];
+      }
+      for (int I = 0; 2 * I + 1 <= fw; ++I) {
+        const std::ptrdiff_t C = C0 + I;
+        const float* w = p + kTransfer * C;
+        row[2 * I + 1] +=
+            w[kD00] * E[C] + w[kD10] * E[C + 1] + w[kD01] * E[C + cs] + w[kD11] * E[C + cs + 1];
+      }
+    }
+  }
+}
+
+GalerkinHierarchy::GalerkinHierarchy(const QLevel& fine, int coarsest_cells, int pre_smooth,
+                                     int post_smooth)
+    : pre_(pre_smooth), post_(post_smooth) {
+  auto small = [coarsest_cells](int w, int h) {
+    return std::max(w, h) <= coarsest_cells || w < 2 || h < 2;
+  };
+  if (small(fine.w, fine.h)) return;
+  levels_.push_back(coarsenQLevel(fine));
+  while (!small(levels_.back().w, levels_.back().h)) {
+    levels_.push_back(coarsenGalerkin(levels_.back()));
+  }
+  for (GalerkinLevel& L : levels_) L.b.assign(L.padded(), 0.0);
+  factorCoarsest(levels_.back(), coarsest_);
+}
+
+// Lexicographic Gauss-Seidel. One pass streams the 9 coefficients of each node once (a
+// four-colour sweep, the 9-point analogue of red-black, reads each cache line of the
+// coefficients about twice and measured 3x slower); only the west neighbour is on the
+// dependency chain.
+void GalerkinHierarchy::smooth(GalerkinLevel& L) {
+  double* u = L.u.data();
+  const float* __restrict a = L.a.data();
+  const double* __restrict f = L.f.data();
+  const double* __restrict d = L.dinv.data();
+  const std::ptrdiff_t s = L.stride;
+  for (int y = 1; y <= L.h; ++y) {
+    double west = u[y * s];
+    for (int x = 1; x <= L.w; ++x) {
+      const std::ptrdiff_t i = y * s + x;
+      const float* c = a + 9 * i;
+      const double rest =
+          f[i] - (c[0] * u[i - s - 1] + c[1] * u[i - s] + c[2] * u[i - s + 1] + c[5] * u[i + 1] +
+                  c[6] * u[i + s - 1] + c[7] * u[i + s] + c[8] * u[i + s + 1]);
+      west = (rest - c[3] * west) * d[i];
+      u[i] = west;
+    }
+  }
+}
+
+void GalerkinHierarchy::residual(GalerkinLevel& L) {
+  const double* __restrict u = L.u.data();
+  const float* __restrict a = L.a.data();
+  const double* __restrict f = L.f.data();
+  const double* __restrict d = L.dinv.data();
+  double* __restrict r = L.r.data();
+  const std::ptrdiff_t s = L.stride;
+  for (int y = 1; y <= L.h; ++y) {
+    for (int x = 1; x <= L.w; ++x) {
+      const std::ptrdiff_t i = y * s + x;
+      const float* c = a + 9 * i;
+      const double au = c[0] * u[i - s - 1] + c[1] * u[i - s] + c[2] * u[i - s + 1] +
+                        c[3] * u[i - 1] + c[4] * u[i] + c[5] * u[i + 1] + c[6] * u[i + s - 1] +
+                        c[7] * u[i + s] + c[8] * u[i + s + 1];
+      r[i] = d[i] != 0.0 ? f[i] - au : 0.0;
+    }
+  }
+}
+
+void GalerkinHierarchy::solveCoarsest() {
+  GalerkinLevel& L = levels_.back();
+  solveBanded(coarsest_, L.f, L.u);
+  for (std::size_t i = 0; i < L.u.size(); ++i) {
+    if (L.dinv[i] == 0.0) L.u[i] = 0.0;
+  }
+}
+
+// Algorithm 2 on coarse level l, from the u already there.
+void GalerkinHierarchy::vcycle(std::size_t l) {
+  if (l + 1 == levels_.size()) {
+    solveCoarsest();
+    return;
+  }
+  GalerkinLevel& L = levels_[l];
+  GalerkinLevel& C = levels_[l + 1];
+  for (int a = 0; a < pre_; ++a) smooth(L);
+  residual(L);
+  galerkinRestrict(L.r.data(), L.stride, C, C.f);
+  std::fill(C.u.begin(), C.u.end(), 0.0);
+  vcycle(l + 1);
+  galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h);
+  for (int a = 0; a < post_; ++a) smooth(L);
+}
+
+void GalerkinHierarchy::correct(QLevel& fine) {
+  GalerkinLevel& C = levels_.front();
+  galerkinRestrict(fine.r.data(), fine.stride, C, C.f);
+  std::fill(C.u.begin(), C.u.end(), 0.0);
+  vcycle(0);
+  // The correction is accurate in absolute terms, but far from the goal q is smaller than its
+  // error, and a plain add leaves q < 0 there. q > 0 on every reachable cell is what the
+  // relative criterion (and ln q) needs, so a correction may shrink q at most tenfold; near
+  // convergence corrections are small relative to q and the floor never acts.
+  scratch_.assign(fine.u.begin(), fine.u.end());
+  galerkinProlongAdd(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h);
+  for (std::size_t i = 0; i < fine.u.size(); ++i) {
+    fine.u[i] = std::max(fine.u[i], 0.1 * scratch_[i]);
+  }
+}
+
+void GalerkinHierarchy::fmgStart(QLevel& fine, int cycles, std::vector<double>& ms) {
+  using Clock = std::chrono::steady_clock;
+  ms.assign(levels_.size(), 0.0);
+  const std::size_t n = fine.padded();
+  for (std::size_t i = 0; i < n; ++i) fine.u[i] = fine.node[i] == Node::Goal ? 1.0 : 0.0;
+  // The goal data as a right-hand side on every level: b_0 = W u_goal on free fine nodes (the
+  // residual of u = Dirichlet data), b_{l+1} = R b_l.
+  detail::residual(fine);
+  galerkinRestrict(fine.r.data(), fine.stride, levels_[0], levels_[0].b);
+  for (std::size_t l = 1; l < levels_.size(); ++l) {
+    galerkinRestrict(levels_[l - 1].b.data(), levels_[l - 1].stride, levels_[l], levels_[l].b);
+  }
+  auto t = Clock::now();
+  auto lap = [&t](double& out) {
+    const auto now = Clock::now();
+    out = std::chrono::duration<double>(now - t).count() * 1e3;
+    t = now;
+  };
+  GalerkinLevel& last = levels_.back();
+  last.f = last.b;  // same size: copies, never allocates
+  solveCoarsest();  // Algorithm 1, line 2
+  lap(ms.back());
+  for (std::size_t l = levels_.size() - 1; l-- > 0;) {
+    GalerkinLevel& L = levels_[l];
+    GalerkinLevel& C = levels_[l + 1];
+    std::fill(L.u.begin(), L.u.end(), 0.0);
+    galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h);  // line 5
+    L.f = L.b;
+    for (int j = 0; j < cycles; ++j) vcycle(l);
+    lap(ms[l]);
+  }
+  GalerkinLevel& C = levels_.front();
+  galerkinProlongAdd(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h);
+  for (double& v : fine.u) v = std::max(v, 0.0);
+}
+
+}  // namespace hbvp::detail

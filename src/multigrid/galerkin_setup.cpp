@@ -1,0 +1,322 @@
+// Setup of the Galerkin coarse levels (galerkin.hpp): operator-dependent interpolation, the
+// coarse operators R A P, and the banded LU of the coarsest level. Runs once per solve.
+#include <algorithm>
+#include <cmath>
+
+#include "multigrid/galerkin.hpp"
+
+namespace hbvp::detail {
+namespace {
+
+constexpr int kDx(int k) {
+  return k % 3 - 1;
+}
+constexpr int kDy(int k) {
+  return k / 3 - 1;
+}
+
+// A fine level seen through two callables: op(i, k) is the coupling of live node i to its
+// neighbour in slot k (0 whenever that neighbour is fixed, dead or a ghost), live(i) whether
+// node i is an unknown.
+template <class Op, class Live>
+struct FineView {
+  int w, h;
+  std::ptrdiff_t s;
+  Op op;
+  Live live;
+  bool inside(int x, int y) const { return x >= 1 && x <= w && y >= 1 && y <= h; }
+  std::ptrdiff_t at(int x, int y) const { return static_cast<std::ptrdiff_t>(y) * s + x; }
+  std::ptrdiff_t off(int k) const { return kDx(k) + kDy(k) * s; }
+};
+
+// Operator-dependent interpolation (Dendy's black-box multigrid): a fine node on a coarse
+// line takes the weights of its stencil collapsed onto that line, a fine node in a coarse
+// cell the stencil-weighted mean of its already interpolated neighbours. Near a wall the
+// weights sum to less than 1, which is the absorption the coarse grid could not see.
+template <class View>
+std::vector<float> interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs) {
+  std::vector<float> p(static_cast<std::size_t>(kTransfer) * cs * (ch + 2), 0.0f);
+  auto slot = [&](std::ptrdiff_t C) { return p.data() + kTransfer * C; };
+  for (int J = 0; J <= ch; ++J) {
+    for (int I = 0; I <= cw; ++I) {
+      float* w = slot(J * cs + I);
+      const int X = 2 * I, Y = 2 * J;
+      if (F.inside(X, Y) && F.live(F.at(X, Y))) w[kCoincident] = 1.0f;
+      if (F.inside(X + 1, Y) && F.live(F.at(X + 1, Y))) {
+        const std::ptrdiff_t f = F.at(X + 1, Y);
+        const double cwest = F.op(f, 0) + F.op(f, 3) + F.op(f, 6);
+        const double ceast = F.op(f, 2) + F.op(f, 5) + F.op(f, 8);
+        const double centre = F.op(f, 1) + F.op(f, 4) + F.op(f, 7);
+        if (centre > 0.0) {
+          w[kH0] = static_cast<float>(-cwest / centre);
+          w[kH1] = static_cast<float>(-ceast / centre);
+        }
+      }
+      if (F.inside(X, Y + 1) && F.live(F.at(X, Y + 1))) {
+        const std::ptrdiff_t f = F.at(X, Y + 1);
+        const double csouth = F.op(f, 0) + F.op(f, 1) + F.op(f, 2);
+        const double cnorth = F.op(f, 6) + F.op(f, 7) + F.op(f, 8);
+        const double centre = F.op(f, 3) + F.op(f, 4) + F.op(f, 5);
+        if (centre > 0.0) {
+          w[kV0] = static_cast<float>(-csouth / centre);
+          w[kV1] = static_cast<float>(-cnorth / centre);
+        }
+      }
+    }
+  }
+  for (int J = 0; J <= ch; ++J) {
+    for (int I = 0; I <= cw; ++I) {
+      const std::ptrdiff_t C = J * cs + I;
+      const int X = 2 * I + 1, Y = 2 * J + 1;
+      if (!F.inside(X, Y) || !F.live(F.at(X, Y))) continue;
+      const std::ptrdiff_t f = F.at(X, Y);
+      const double centre = F.op(f, 4);
+      if (!(centre > 0.0)) continue;
+      const float* c = slot(C);
+      const float* e = slot(C + 1);
+      const float* n = slot(C + cs);
+      const float* ne = slot(C + cs + 1);
+      // Neighbours of the cell-centre node: corners are coincident nodes, sides are edges.
+      const double d00 = F.op(f, 0) * c[kCoincident] + F.op(f, 1) * c[kH0] + F.op(f, 3) * c[kV0];
+      const double d10 = F.op(f, 2) * e[kCoincident] + F.op(f, 1) * c[kH1] + F.op(f, 5) * e[kV0];
+      const double d01 = F.op(f, 6) * n[kCoincident] + F.op(f, 7) * n[kH0] + F.op(f, 3) * c[kV1];
+      const double d11 = F.op(f, 8) * ne[kCoincident] + F.op(f, 7) * n[kH1] + F.op(f, 5) * e[kV1];
+      float* w = slot(C);
+      w[kD00] = static_cast<float>(-d00 / centre);
+      w[kD10] = static_cast<float>(-d10 / centre);
+      w[kD01] = static_cast<float>(-d01 / centre);
+      w[kD11] = static_cast<float>(-d11 / centre);
+    }
+  }
+  return p;
+}
+
+// Prolongation weights of fine node g = (gx, gy): up to four (coarse offset from g's owner,
+// weight) pairs.
+struct Targets {
+  int n = 0;
+  int dx[4], dy[4];
+  double w[4];
+};
+inline Targets targets(const float* p, std::ptrdiff_t cs, int gx, int gy) {
+  Targets t;
+  const float* o = p + kTransfer * ((gy >> 1) * cs + (gx >> 1));
+  auto add = [&](int dx, int dy, float w) {
+    if (w == 0.0f) return;
+    t.dx[t.n] = dx;
+    t.dy[t.n] = dy;
+    t.w[t.n] = w;
+    ++t.n;
+  };
+  switch ((gx & 1) + 2 * (gy & 1)) {
+    case 0:
+      add(0, 0, o[kCoincident]);
+      break;
+    case 1:
+      add(0, 0, o[kH0]), add(1, 0, o[kH1]);
+      break;
+    case 2:
+      add(0, 0, o[kV0]), add(0, 1, o[kV1]);
+      break;
+    default:
+      add(0, 0, o[kD00]), add(1, 0, o[kD10]), add(0, 1, o[kD01]), add(1, 1, o[kD11]);
+      break;
+  }
+  return t;
+}
+
+// Restriction weight from fine node 2C + (a, b) to coarse node C, a, b in {-1, 0, 1}.
+inline double restrictionWeight(const float* rt, std::ptrdiff_t C, std::ptrdiff_t cs, int a,
+                                int b) {
+  auto at = [&](std::ptrdiff_t o, int s) { return static_cast<double>(rt[kTransfer * o + s]); };
+  switch ((a + 1) + 3 * (b + 1)) {
+    case 0:
+      return at(C - cs - 1, kD11);
+    case 1:
+      return at(C - cs, kV1);
+    case 2:
+      return at(C - cs, kD01);
+    case 3:
+      return at(C - 1, kH1);
+    case 4:
+      return at(C, kCoincident);
+    case 5:
+      return at(C, kH0);
+    case 6:
+      return at(C - 1, kD10);
+    case 7:
+      return at(C, kV0);
+    default:
+      return at(C, kD00);
+  }
+}
+
+template <class View>
+GalerkinLevel coarsen(const View& F) {
+  GalerkinLevel G;
+  G.w = F.w / 2;
+  G.h = F.h / 2;
+  G.stride = G.w + 2;
+  const std::size_t n = G.padded();
+  const std::ptrdiff_t cs = G.stride;
+  G.p = interpolation(F, G.w, G.h, cs);
+  // R from the same construction on A^T: a^T(i, k) = a(i + off_k, 8 - k).
+  auto opT = [&F](std::ptrdiff_t i, int k) {
+    if (k == 4) return F.op(i, 4);
+    const std::ptrdiff_t j = i + F.off(k);
+    return F.live(j) ? F.op(j, 8 - k) : 0.0;
+  };
+  const FineView<decltype(opT), decltype(F.live)> FT{F.w, F.h, F.s, opT, F.live};
+  G.rt = interpolation(FT, G.w, G.h, cs);
+
+  G.a.assign(9 * n, 0.0f);
+  G.dinv.assign(n, 0.0);
+  for (std::vector<double>* v : {&G.u, &G.f, &G.r}) v->assign(n, 0.0);
+  for (int J = 1; J <= G.h; ++J) {
+    for (int I = 1; I <= G.w; ++I) {
+      const std::ptrdiff_t C = J * cs + I;
+      double acc[9] = {};
+      for (int b = -1; b <= 1; ++b) {
+        for (int a = -1; a <= 1; ++a) {
+          const int fx = 2 * I + a, fy = 2 * J + b;
+          if (!F.inside(fx, fy)) continue;
+          const std::ptrdiff_t f = F.at(fx, fy);
+          if (!F.live(f)) continue;
+          const double r = restrictionWeight(G.rt.data(), C, cs, a, b);
+          if (r == 0.0) continue;
+          for (int k = 0; k < 9; ++k) {
+            const double c = F.op(f, k);
+            if (c == 0.0) continue;
+            const int gx = fx + kDx(k), gy = fy + kDy(k);
+            const Targets t = targets(G.p.data(), cs, gx, gy);
+            for (int q = 0; q < t.n; ++q) {
+              // D = owner(g) + offset; D - C is in {-1, 0, 1}^2 by construction.
+              const int ddx = (gx >> 1) + t.dx[q] - I, ddy = (gy >> 1) + t.dy[q] - J;
+              acc[(ddy + 1) * 3 + (ddx + 1)] += r * c * t.w[q];
+            }
+          }
+        }
+      }
+      double sum = 0.0;
+      for (double v : acc) sum += std::abs(v);
+      if (acc[4] > 1e-6 * sum) {
+        for (int k = 0; k < 9; ++k)
+          G.a[static_cast<std::size_t>(9 * C + k)] = static_cast<float>(acc[k]);
+        G.dinv[static_cast<std::size_t>(C)] = 1.0 / static_cast<double>(G.a[9 * C + 4]);
+      }
+    }
+  }
+  // Dead nodes keep a zero correction: drop every coupling into them.
+  for (int J = 1; J <= G.h; ++J) {
+    for (int I = 1; I <= G.w; ++I) {
+      const std::ptrdiff_t C = J * cs + I;
+      for (int k = 0; k < 9; ++k) {
+        const std::ptrdiff_t D = C + kDx(k) + kDy(k) * cs;
+        if (k != 4 && G.dinv[static_cast<std::size_t>(D)] == 0.0) G.a[9 * C + k] = 0.0f;
+      }
+    }
+  }
+  return G;
+}
+
+}  // namespace
+
+GalerkinLevel coarsenQLevel(const QLevel& L) {
+  const std::ptrdiff_t s = L.stride;
+  const double* m = L.mask.data();
+  auto live = [m](std::ptrdiff_t i) { return m[i] != 0.0; };
+  // (I - W) on free nodes: centre 1, side k the negated weight of eq. (2) towards a free node.
+  auto op = [&L, m, s](std::ptrdiff_t i, int k) -> double {
+    const bool u = L.uniform;
+    switch (k) {
+      case 4:
+        return 1.0;
+      case 3:
+        return -(u ? L.s.left : L.wl[i]) * m[i - 1];
+      case 5:
+        return -(u ? L.s.right : L.wr[i]) * m[i + 1];
+      case 1:
+        return -(u ? L.s.up : L.wu[i]) * m[i - s];
+      case 7:
+        return -(u ? L.s.down : L.wd[i]) * m[i + s];
+      default:
+        return 0.0;
+    }
+  };
+  const FineView<decltype(op), decltype(live)> F{L.w, L.h, s, op, live};
+  return coarsen(F);
+}
+
+GalerkinLevel coarsenGalerkin(const GalerkinLevel& L) {
+  const float* a = L.a.data();
+  const double* d = L.dinv.data();
+  auto live = [d](std::ptrdiff_t i) { return d[i] != 0.0; };
+  auto op = [a](std::ptrdiff_t i, int k) { return static_cast<double>(a[9 * i + k]); };
+  const FineView<decltype(op), decltype(live)> F{L.w, L.h, L.stride, op, live};
+  return coarsen(F);
+}
+
+void factorCoarsest(const GalerkinLevel& L, BandedLu& lu) {
+  lu.by_rows = L.w <= L.h;
+  const int inner = lu.by_rows ? L.w : L.h;  // the faster index
+  lu.n = L.w * L.h;
+  lu.band = inner + 1;
+  const int width = 2 * lu.band + 1;
+  lu.lu.assign(static_cast<std::size_t>(lu.n) * width, 0.0);
+  lu.x.assign(static_cast<std::size_t>(lu.n), 0.0);
+  lu.node.resize(static_cast<std::size_t>(lu.n));
+  auto index = [&](int x, int y) {
+    return lu.by_rows ? (y - 1) * L.w + (x - 1) : (x - 1) * L.h + (y - 1);
+  };
+  auto entry = [&](int i, int j) -> double& {
+    return lu.lu[static_cast<std::size_t>(i) * width + (j - i + lu.band)];
+  };
+  for (int y = 1; y <= L.h; ++y) {
+    for (int x = 1; x <= L.w; ++x) {
+      const int i = index(x, y);
+      const std::size_t C = L.at(x, y);
+      lu.node[static_cast<std::size_t>(i)] = C;
+      if (L.dinv[C] == 0.0) {
+        entry(i, i) = 1.0;  // dead: identity row, its right-hand side is zeroed in the solve
+        continue;
+      }
+      for (int k = 0; k < 9; ++k) {
+        const int nx = x + kDx(k), ny = y + kDy(k);
+        if (nx < 1 || nx > L.w || ny < 1 || ny > L.h) continue;
+        entry(i, index(nx, ny)) += L.a[9 * C + k];
+      }
+    }
+  }
+  // Doolittle without pivoting, inside the band.
+  for (int k = 0; k < lu.n; ++k) {
+    double& pivot = entry(k, k);
+    if (pivot == 0.0) pivot = 1.0;  // cannot happen for a live row of an M-matrix; be safe
+    const int last = std::min(lu.n - 1, k + lu.band);
+    for (int i = k + 1; i <= last; ++i) {
+      double& lik = entry(i, k);
+      if (lik == 0.0) continue;
+      lik /= pivot;
+      for (int j = k + 1; j <= last; ++j) entry(i, j) -= lik * entry(k, j);
+    }
+  }
+}
+
+void solveBanded(BandedLu& lu, const std::vector<double>& f, std::vector<double>& u) {
+  const int width = 2 * lu.band + 1;
+  auto entry = [&](int i, int j) {
+    return lu.lu[static_cast<std::size_t>(i) * width + (j - i + lu.band)];
+  };
+  for (int i = 0; i < lu.n; ++i) {
+    double v = f[lu.node[static_cast<std::size_t>(i)]];
+    for (int j = std::max(0, i - lu.band); j < i; ++j) v -= entry(i, j) * lu.x[j];
+    lu.x[static_cast<std::size_t>(i)] = v;
+  }
+  for (int i = lu.n - 1; i >= 0; --i) {
+    double v = lu.x[static_cast<std::size_t>(i)];
+    for (int j = i + 1; j <= std::min(lu.n - 1, i + lu.band); ++j) v -= entry(i, j) * lu.x[j];
+    lu.x[static_cast<std::size_t>(i)] = v / entry(i, i);
+  }
+  for (int i = 0; i < lu.n; ++i) u[lu.node[static_cast<std::size_t>(i)]] = lu.x[i];
+}
+
+}  // namespace hbvp::detail

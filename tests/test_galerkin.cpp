@@ -1,0 +1,187 @@
+// Galerkin coarse levels (src/multigrid/galerkin*.cpp): operator-dependent interpolation, the
+// coarse operators R A P, the banded coarsest solve, and the solver built on them. Core
+// tests: no files on disk.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "hbvp/solver.hpp"
+#include "multigrid/galerkin.hpp"
+#include "solve/q_level.hpp"
+#include "solve_oracle.hpp"
+#include "solve_support.hpp"
+
+namespace hbvp {
+namespace {
+
+using detail::GalerkinLevel;
+
+// An open w x h map with a goal in its corner, and optionally a wall (a full column x = wall).
+Problem openProblem(int w, int h, double eps, int wall = -1) {
+  OccupancyMap map;
+  map.cells = Grid<Occupancy>(w, h, Occupancy::Free);
+  for (int y = 0; y < h; ++y) {
+    if (wall >= 0) map.cells(wall, y) = Occupancy::Obstacle;
+  }
+  map.goals = {{0, 0}};
+  ProblemOptions po;
+  po.perturbation.epsilon = eps;
+  return makeProblem(map, {}, po);
+}
+
+float slot(const GalerkinLevel& G, const std::vector<float>& t, int I, int J, int s) {
+  return t[static_cast<std::size_t>(detail::kTransfer) * G.at(I, J) + static_cast<std::size_t>(s)];
+}
+
+// In the open, operator-dependent interpolation of I - W (eps = 0) is bilinear interpolation.
+TEST(Galerkin, InterpolationIsBilinearInTheOpen) {
+  const detail::QLevel fine = detail::makeFineLevel(openProblem(33, 33, 0.0));
+  const GalerkinLevel G = detail::coarsenQLevel(fine);
+  ASSERT_EQ(G.w, 16);
+  for (int J = 4; J <= 12; J += 4) {
+    for (int I = 4; I <= 12; I += 4) {
+      EXPECT_FLOAT_EQ(slot(G, G.p, I, J, detail::kCoincident), 1.0f);
+      for (int s : {detail::kH0, detail::kH1, detail::kV0, detail::kV1})
+        EXPECT_FLOAT_EQ(slot(G, G.p, I, J, s), 0.5f);
+      for (int s : {detail::kD00, detail::kD10, detail::kD01, detail::kD11})
+        EXPECT_FLOAT_EQ(slot(G, G.p, I, J, s), 0.25f);
+    }
+  }
+}
+
+// Next to a wall a fine node takes less of the coarse correction than bilinear would give it:
+// the fine node at padded x = 2I + 1 beside the wall at padded x = 2I + 2 (map column 2I + 1).
+TEST(Galerkin, InterpolationAbsorbsNextToAWall) {
+  const int I = 8;
+  const detail::QLevel fine = detail::makeFineLevel(openProblem(33, 33, 0.0, 2 * I + 1));
+  const GalerkinLevel G = detail::coarsenQLevel(fine);
+  const float to_west = slot(G, G.p, I, 8, detail::kH0);
+  const float to_east = slot(G, G.p, I, 8, detail::kH1);
+  EXPECT_FLOAT_EQ(to_east, 0.0f);  // the coarse node on the wall gets nothing
+  EXPECT_GT(to_west, 0.0f);
+  EXPECT_LT(to_west + to_east, 1.0f);
+  // The coarse node on the wall has no fine unknown under it: dead.
+  EXPECT_EQ(G.dinv[G.at(I + 1, 8)], 0.0);
+  EXPECT_GT(G.dinv[G.at(I, 8)], 0.0);
+}
+
+// R A P of the 5-point I - W (eps = 0) with bilinear P and R = P^T is the classical 9-point
+// Galerkin stencil of the Laplacian: [-1 -2 -1; -2 12 -2; -1 -2 -1] / 16.
+TEST(Galerkin, CoarseOperatorIsTheClassicalNinePointStencil) {
+  const detail::QLevel fine = detail::makeFineLevel(openProblem(33, 33, 0.0));
+  const GalerkinLevel G = detail::coarsenQLevel(fine);
+  const float expect[9] = {-1.f / 16, -2.f / 16, -1.f / 16, -2.f / 16, 12.f / 16,
+                           -2.f / 16, -1.f / 16, -2.f / 16, -1.f / 16};
+  const std::size_t C = G.at(8, 8);
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(G.a[9 * C + k], expect[k], 1e-7) << "slot " << k;
+}
+
+// For eps = 0, R = P^T and A is symmetric, so every coarse operator is symmetric; with
+// eps > 0 they are not, but every live node keeps a positive diagonal. Three levels each.
+TEST(Galerkin, CoarseOperatorsSymmetricForEpsZeroAndPositiveDiagonals) {
+  for (double eps : {0.0, 1.5}) {
+    const detail::QLevel fine = detail::makeFineLevel(
+        testing::problemOf(testing::randomBlockMap(65, 65, 0.2, 3, 1), eps, {0.8, 0.6}));
+    GalerkinLevel G = detail::coarsenQLevel(fine);
+    for (int level = 0; level < 3; ++level) {
+      int live = 0;
+      for (int J = 1; J <= G.h; ++J) {
+        for (int I = 1; I <= G.w; ++I) {
+          const std::size_t C = G.at(I, J);
+          if (G.dinv[C] == 0.0) continue;
+          ++live;
+          EXPECT_GT(G.a[9 * C + 4], 0.0f) << "eps " << eps << " level " << level;
+          if (eps != 0.0) continue;
+          for (int k = 0; k < 9; ++k) {
+            const std::size_t D =
+                C + static_cast<std::size_t>((k % 3 - 1) + (k / 3 - 1) * G.stride);
+            EXPECT_NEAR(G.a[9 * C + k], G.a[9 * D + (8 - k)], 1e-6 * G.a[9 * C + 4])
+                << "level " << level << " at " << I << "," << J << " slot " << k;
+          }
+        }
+      }
+      EXPECT_GT(live, 0);
+      G = detail::coarsenGalerkin(G);
+    }
+  }
+}
+
+// The coarsest solve is exact: A u = f to rounding, for a random right-hand side.
+TEST(Galerkin, BandedLuSolvesTheCoarsestLevel) {
+  for (const auto& [w, h] : {std::pair{40, 18}, std::pair{18, 40}}) {
+    const detail::QLevel fine = detail::makeFineLevel(
+        testing::problemOf(testing::randomBlockMap(w, h, 0.15, 3, 5), 0.5, {0.6, 0.8}));
+    GalerkinLevel G = detail::coarsenQLevel(fine);
+    detail::BandedLu lu;
+    detail::factorCoarsest(G, lu);
+    std::vector<double> f(G.padded(), 0.0), u(G.padded(), 0.0);
+    for (int J = 1; J <= G.h; ++J)
+      for (int I = 1; I <= G.w; ++I)
+        f[G.at(I, J)] = G.dinv[G.at(I, J)] != 0.0 ? std::sin(3.0 * I + 7.0 * J) : 0.0;
+    detail::solveBanded(lu, f, u);
+    for (int J = 1; J <= G.h; ++J) {
+      for (int I = 1; I <= G.w; ++I) {
+        const std::size_t C = G.at(I, J);
+        if (G.dinv[C] == 0.0) continue;
+        double au = 0.0;
+        for (int k = 0; k < 9; ++k) {
+          const std::size_t D = C + static_cast<std::size_t>((k % 3 - 1) + (k / 3 - 1) * G.stride);
+          au += G.a[9 * C + k] * u[D];
+        }
+        EXPECT_NEAR(au, f[C], 1e-10) << w << "x" << h << " at " << I << "," << J;
+      }
+    }
+  }
+}
+
+SolverOptions galerkin(StopCriterion c, double tol) {
+  SolverOptions o;
+  o.multigrid.paper_mode = true;
+  o.multigrid.coarse_mask = MultigridOptions::CoarseMask::Galerkin;
+  o.multigrid.coarsest_cells = 8;
+  o.multigrid.max_cycles = 100;
+  o.criterion = c;
+  o.tolerance = tol;
+  return o;
+}
+
+// The V-cycles of an unperturbed random map: the update falls every cycle, and faster than
+// with dilated coarse masks.
+TEST(Galerkin, ConvergesFasterThanDilatedMasks) {
+  const Problem pb = testing::problemOf(testing::randomBlockMap(257, 257, 0.2, 6, 11), 0.0, {1, 0});
+  const Solution g = solve(pb, galerkin(StopCriterion::UpdateMaxNorm, 1e-12));
+  ASSERT_TRUE(g.report.converged());
+  for (std::size_t i = 1; i < g.report.history.size(); ++i)
+    EXPECT_LT(g.report.history[i], g.report.history[i - 1]) << "cycle " << i;
+  SolverOptions d = galerkin(StopCriterion::UpdateMaxNorm, 1e-12);
+  d.multigrid.coarse_mask = MultigridOptions::CoarseMask::Dilated;
+  const Solution s = solve(pb, d);
+  ASSERT_TRUE(s.report.converged());
+  EXPECT_LT(g.report.iterations, s.report.iterations);
+  EXPECT_EQ(g.report.levels, s.report.levels);
+  EXPECT_EQ(g.report.per_level.size(), static_cast<std::size_t>(g.report.levels));
+}
+
+// The relative criterion: every reachable cell meets it, for eps in {0, 0.5, 1.5}, and the
+// field agrees with a direct sparse solve.
+TEST(Galerkin, RelativeResidualAndAgreementWithSparseLu) {
+  for (double eps : {0.0, 0.5, 1.5}) {
+    const Problem pb =
+        testing::problemOf(testing::randomBlockMap(61, 47, 0.2, 4, 17), eps, {0.6, -0.8});
+    const Solution s = solve(pb, galerkin(StopCriterion::RelativeResidual, 1e-10));
+    ASSERT_TRUE(s.report.converged()) << "eps " << eps;
+    EXPECT_LE(s.report.max_relative_residual, 2e-10) << "eps " << eps;
+    const Grid<double> exact = testing::directSolveQ(pb);
+    for (int y = 0; y < pb.height(); ++y) {
+      for (int x = 0; x < pb.width(); ++x) {
+        const double q = std::exp(s.field.log_q(x, y));
+        EXPECT_NEAR(q, exact(x, y), 1e-9 * std::max(exact(x, y), 1e-300) + 1e-300)
+            << "eps " << eps << " at " << x << "," << y;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hbvp
