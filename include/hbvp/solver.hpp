@@ -49,8 +49,8 @@ struct MultigridOptions {
   /// ordering; red-black vectorises, lexicographic is the classic sweep.
   enum class Smoother { RedBlack, Lexicographic };
   Smoother smoother = Smoother::RedBlack;
-  /// Default mode only (criterion RelativeResidual): first try the q-space FMG (dilated
-  /// coarse masks, red-black smoothing) and keep its field when every reachable cell meets
+  /// Default mode only (criterion RelativeResidual): first try the q-space FMG (Galerkin
+  /// coarse levels, red-black smoothing) and keep its field when every reachable cell meets
   /// the tolerance; it gives up within a few cycles when cells underflow (q < 1e-308) or the
   /// tail of q converges too slowly, and the log-space solver runs. false: log space only.
   bool linear_first = true;

@@ -132,10 +132,10 @@ class LinearFmg {
   // Slow but steady convergence is not cut short: the max-norm of the relative residual is
   // set by the tail of q, which the coarse corrections cannot resolve (it is below their
   // rounding error) and which converges late, after wild swings (Milan_1_1024: 1e33 at cycle
-  // 6, 6e8 at cycle 16, 5e-8 at cycle 22). With dilated masks a 32-cycle window was needed;
-  // with Galerkin levels every shared map that converges does so within 12 cycles of its last
-  // plateau, and the mazes that cannot converge give up after 13 cycles instead of 45.
-  static constexpr int kWindow = 12;
+  // 6, 6e8 at cycle 16, 5e-8 at cycle 22). A 12-cycle window measured worse than 32: it gave
+  // up on 8room_000 (1357 against 554 ms) and AR0500SR (148 against 90 ms), which converge in
+  // 52 and 23 cycles, and saved less on the mazes that cannot converge.
+  static constexpr int kWindow = 32;
   bool giveUp(int j, double n, const double* recent, const long long* lost) const {
     if (!attempt_) return false;
     if (underflowed_ > 0) {

@@ -14,9 +14,10 @@ Solution solveGaussSeidel(const Problem& problem, const SolverOptions& options);
 Solution solveSor(const Problem& problem, const SolverOptions& options);
 /// Linear (q-space) FMG / V-cycles, Algorithms 1-2, paper mode and Galerkin mode; multigrid/.
 Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options);
-/// The default solver's first try: the q-space FMG with dilated coarse masks to half the
-/// relative-residual tolerance, giving up early (with a note) when it cannot get there. With
-/// `initial` (replanning): V-cycles on the finest level from that field instead of the FMG.
+/// The default solver's first try: the q-space FMG with Galerkin coarse levels to half the
+/// relative-residual tolerance (dilated-mask V-cycles continue from its field if it
+/// stagnates), giving up early (with a note) when it cannot get there. With `initial`
+/// (replanning): V-cycles on the finest level from that field instead of the FMG.
 Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
                             const Field* initial = nullptr);
 /// Method::LogGs; logspace/.
