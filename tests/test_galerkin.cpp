@@ -161,6 +161,10 @@ TEST(Galerkin, ConvergesFasterThanDilatedMasks) {
   EXPECT_LT(g.report.iterations, s.report.iterations);
   EXPECT_EQ(g.report.levels, s.report.levels);
   EXPECT_EQ(g.report.per_level.size(), static_cast<std::size_t>(g.report.levels));
+  // per_level is coarsest first: the finest entry holds the fine cycles.
+  EXPECT_EQ(g.report.per_level.back().iterations, g.report.iterations);
+  EXPECT_EQ(g.report.per_level.back().width, pb.width());
+  EXPECT_GT(g.report.per_level.back().time_ms, 0.0);
 }
 
 // The relative criterion: every reachable cell meets it, for eps in {0, 0.5, 1.5}, and the

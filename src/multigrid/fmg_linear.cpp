@@ -233,7 +233,7 @@ class LinearFmg {
         break;
       }
     }
-    LevelReport& lr = rep.per_level[levels_.size() - 1 - static_cast<std::size_t>(k)];
+    LevelReport& lr = rep.per_level[rep.per_level.size() - 1 - static_cast<std::size_t>(k)];
     lr.iterations = j;
     lr.residual = n;
     lr.time_ms = std::chrono::duration<double>(Clock::now() - t).count() * 1e3;
@@ -350,10 +350,16 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   LinearFmg fmg(problem, galerkin, true);
   Solution s = fmg.run(problem, initial);
   s.report.method = Method::Hbvp;
-  if (!fmg.stagnated() || !withinTime(options, s.report.time_ms)) return s;
   // Their corrections can stall in the tail of q (nav2_warehouse: relative residual 5e-5
   // after 300 cycles), where dilated-mask V-cycles, whose coarse levels see no tail at all,
-  // still converge: they continue from the field reached so far.
+  // still converge: they continue from the field reached so far. Not when the stall is far
+  // from the tolerance (small_maze 2e5, large_maze 3e2: q is wrong by whole factors in the
+  // tail, and the dilated cycles measured to give up there too, after 0.5-1 s).
+  constexpr double kContinueBelow = 1e-2;
+  if (!fmg.stagnated() || !(s.report.residual <= kContinueBelow) ||
+      !withinTime(options, s.report.time_ms)) {
+    return s;
+  }
   SolverOptions dilated = attemptOptions(options, MultigridOptions::CoarseMask::Dilated);
   if (options.time_limit_s > 0.0) {
     dilated.time_limit_s = options.time_limit_s - 1e-3 * s.report.time_ms;

@@ -91,7 +91,6 @@ class GalerkinHierarchy {
 
   std::vector<GalerkinLevel> levels_;
   BandedLu coarsest_;
-  std::vector<double> scratch_;  // fine u before a correction
   int pre_ = 1, post_ = 1;
 };
 

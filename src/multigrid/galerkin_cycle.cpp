@@ -27,8 +27,21 @@ void galerkinRestrict(const double* r, std::ptrdiff_t fs, const GalerkinLevel& G
   }
 }
 
-void galerkinProlongAdd(const GalerkinLevel& G, const std::vector<double>& e, double* u,
-                        std::ptrdiff_t fs, int fw, int fh) {
+namespace {
+
+// u += v, or with kFloor (the solution level) u = max(u + v, u / 10): see correct().
+template <bool kFloor>
+inline void addTo(double& u, double v) {
+  if constexpr (kFloor) {
+    u = std::max(u + v, 0.1 * u);
+  } else {
+    u += v;
+  }
+}
+
+template <bool kFloor>
+void prolongAddImpl(const GalerkinLevel& G, const std::vector<double>& e, double* u,
+                    std::ptrdiff_t fs, int fw, int fh) {
   const float* p = G.p.data();
   const double* E = e.data();
   const std::ptrdiff_t cs = G.stride;
@@ -40,26 +53,35 @@ void galerkinProlongAdd(const GalerkinLevel& G, const std::vector<double>& e, do
       // Fine row on coarse row J: coincident nodes (even X) and horizontal edges (odd X).
       for (int I = 1; 2 * I <= fw; ++I) {
         const std::ptrdiff_t C = C0 + I;
-        row[2 * I] += p[kTransfer * C + kCoincident] * E[C];
+        addTo<kFloor>(row[2 * I], p[kTransfer * C + kCoincident] * E[C]);
       }
       for (int I = 0; 2 * I + 1 <= fw; ++I) {
         const std::ptrdiff_t C = C0 + I;
-        row[2 * I + 1] += p[kTransfer * C + kH0] * E[C] + p[kTransfer * C + kH1] * E[C + 1];
+        addTo<kFloor>(row[2 * I + 1],
+                      p[kTransfer * C + kH0] * E[C] + p[kTransfer * C + kH1] * E[C + 1]);
       }
     } else {
       // Fine row between coarse rows J and J + 1: vertical edges and cell centres.
       for (int I = 1; 2 * I <= fw; ++I) {
         const std::ptrdiff_t C = C0 + I;
-        row[2 * I] += p[kTransfer * C + kV0] * E[C] + p[kTransfer * C + kV1] * E[C + cs];
+        addTo<kFloor>(row[2 * I],
+                      p[kTransfer * C + kV0] * E[C] + p[kTransfer * C + kV1] * E[C + cs]);
       }
       for (int I = 0; 2 * I + 1 <= fw; ++I) {
         const std::ptrdiff_t C = C0 + I;
         const float* w = p + kTransfer * C;
-        row[2 * I + 1] +=
-            w[kD00] * E[C] + w[kD10] * E[C + 1] + w[kD01] * E[C + cs] + w[kD11] * E[C + cs + 1];
+        addTo<kFloor>(row[2 * I + 1], w[kD00] * E[C] + w[kD10] * E[C + 1] + w[kD01] * E[C + cs] +
+                                          w[kD11] * E[C + cs + 1]);
       }
     }
   }
+}
+
+}  // namespace
+
+void galerkinProlongAdd(const GalerkinLevel& G, const std::vector<double>& e, double* u,
+                        std::ptrdiff_t fs, int fw, int fh) {
+  prolongAddImpl<false>(G, e, u, fs, fw, fh);
 }
 
 GalerkinHierarchy::GalerkinHierarchy(const QLevel& fine, int coarsest_cells, int pre_smooth,
@@ -154,11 +176,7 @@ void GalerkinHierarchy::correct(QLevel& fine) {
   // error, and a plain add leaves q < 0 there. q > 0 on every reachable cell is what the
   // relative criterion (and ln q) needs, so a correction may shrink q at most tenfold; near
   // convergence corrections are small relative to q and the floor never acts.
-  scratch_.assign(fine.u.begin(), fine.u.end());
-  galerkinProlongAdd(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h);
-  for (std::size_t i = 0; i < fine.u.size(); ++i) {
-    fine.u[i] = std::max(fine.u[i], 0.1 * scratch_[i]);
-  }
+  prolongAddImpl<true>(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h);
 }
 
 void GalerkinHierarchy::fmgStart(QLevel& fine, int cycles, std::vector<double>& ms) {

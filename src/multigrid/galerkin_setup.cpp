@@ -172,27 +172,50 @@ GalerkinLevel coarsen(const View& F) {
   G.a.assign(9 * n, 0.0f);
   G.dinv.assign(n, 0.0);
   for (std::vector<double>* v : {&G.u, &G.f, &G.r}) v->assign(n, 0.0);
+  // A_c = R (A P), one fine row of A P at a time: (A P)(f, D) is non-zero only for D within
+  // one coarse node of f's owner (fx >> 1, fy >> 1), so a row holds 9 values per fine node,
+  // keyed by D - owner(f). Coarse row J reads fine rows 2J - 1 .. 2J + 1 from a ring of 3.
+  const std::size_t row_len = static_cast<std::size_t>(9) * static_cast<std::size_t>(F.s);
+  std::vector<double> ring(3 * row_len, 0.0);
+  auto apRow = [&](int fy) { return ring.data() + static_cast<std::size_t>(fy % 3) * row_len; };
+  auto fillRow = [&](int fy) {
+    double* row = apRow(fy);
+    std::fill(row, row + row_len, 0.0);
+    if (fy < 1 || fy > F.h) return;
+    for (int fx = 1; fx <= F.w; ++fx) {
+      const std::ptrdiff_t f = F.at(fx, fy);
+      if (!F.live(f)) continue;
+      double* acc = row + 9 * fx;
+      for (int k = 0; k < 9; ++k) {
+        const double c = F.op(f, k);
+        if (c == 0.0) continue;
+        const int gx = fx + kDx(k), gy = fy + kDy(k);
+        const Targets t = targets(G.p.data(), cs, gx, gy);
+        const int ox = (gx >> 1) - (fx >> 1), oy = (gy >> 1) - (fy >> 1);
+        for (int q = 0; q < t.n; ++q) {
+          acc[(oy + t.dy[q] + 1) * 3 + (ox + t.dx[q] + 1)] += c * t.w[q];
+        }
+      }
+    }
+  };
+  fillRow(1);
   for (int J = 1; J <= G.h; ++J) {
+    fillRow(2 * J);
+    fillRow(2 * J + 1);
     for (int I = 1; I <= G.w; ++I) {
       const std::ptrdiff_t C = J * cs + I;
       double acc[9] = {};
       for (int b = -1; b <= 1; ++b) {
+        const double* row = apRow(2 * J + b);
+        const int sy = b < 0 ? 1 : 0;  // owner(2J - 1) = J - 1: its keys are shifted by one
         for (int a = -1; a <= 1; ++a) {
-          const int fx = 2 * I + a, fy = 2 * J + b;
-          if (!F.inside(fx, fy)) continue;
-          const std::ptrdiff_t f = F.at(fx, fy);
-          if (!F.live(f)) continue;
           const double r = restrictionWeight(G.rt.data(), C, cs, a, b);
           if (r == 0.0) continue;
-          for (int k = 0; k < 9; ++k) {
-            const double c = F.op(f, k);
-            if (c == 0.0) continue;
-            const int gx = fx + kDx(k), gy = fy + kDy(k);
-            const Targets t = targets(G.p.data(), cs, gx, gy);
-            for (int q = 0; q < t.n; ++q) {
-              // D = owner(g) + offset; D - C is in {-1, 0, 1}^2 by construction.
-              const int ddx = (gx >> 1) + t.dx[q] - I, ddy = (gy >> 1) + t.dy[q] - J;
-              acc[(ddy + 1) * 3 + (ddx + 1)] += r * c * t.w[q];
+          const double* ap = row + 9 * (2 * I + a);
+          const int sx = a < 0 ? 1 : 0;
+          for (int ey = -1; ey + sy <= 1; ++ey) {
+            for (int ex = -1; ex + sx <= 1; ++ex) {
+              acc[(ey + 1) * 3 + (ex + 1)] += r * ap[(ey + sy + 1) * 3 + (ex + sx + 1)];
             }
           }
         }
