@@ -350,26 +350,27 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   LinearFmg fmg(problem, galerkin, true);
   Solution s = fmg.run(problem, initial);
   s.report.method = Method::Hbvp;
-  // Their corrections can stall in the tail of q (nav2_warehouse: relative residual 5e-5
-  // after 300 cycles), where dilated-mask V-cycles, whose coarse levels see no tail at all,
-  // still converge: they continue from the field reached so far. Not when the stall is far
-  // from the tolerance (small_maze 2e5, large_maze 3e2: q is wrong by whole factors in the
-  // tail, and the dilated cycles measured to give up there too, after 0.5-1 s).
+  // Their corrections can stall in the tail of q, where dilated-mask V-cycles, whose coarse
+  // levels see no tail at all, still converge. Near the tolerance (nav2_warehouse: relative
+  // residual 3e-4 after 51 cycles) they continue from the field reached so far. Far from it
+  // (small_maze: 2e5, q wrong by whole factors in the tail) that field is a worse start than
+  // none: measured, the continuation gave up after 53 cycles while a fresh dilated FMG
+  // converges in 0.6 s. So the dilated attempt starts where the Galerkin one started.
   constexpr double kContinueBelow = 1e-2;
-  if (!fmg.stagnated() || !(s.report.residual <= kContinueBelow) ||
-      !withinTime(options, s.report.time_ms)) {
-    return s;
-  }
+  if (!fmg.stagnated() || !withinTime(options, s.report.time_ms)) return s;
+  const bool near = s.report.residual <= kContinueBelow;
   SolverOptions dilated = attemptOptions(options, MultigridOptions::CoarseMask::Dilated);
   if (options.time_limit_s > 0.0) {
     dilated.time_limit_s = options.time_limit_s - 1e-3 * s.report.time_ms;
   }
   LinearFmg dil(problem, dilated, true);
-  Solution t = dil.run(problem, &s.field);
+  Solution t = dil.run(problem, near ? &s.field : initial);
   t.report.method = Method::Hbvp;
   t.report.time_ms += s.report.time_ms;
-  t.report.note = s.report.note + "; dilated-mask V-cycles from its field" +
-                  (t.report.note.empty() ? "" : ": " + t.report.note);
+  t.report.note =
+      s.report.note +
+      (near ? "; dilated-mask V-cycles from its field" : "; dilated-mask FMG from the start") +
+      (t.report.note.empty() ? "" : ": " + t.report.note);
   return t;
 }
 
