@@ -29,6 +29,24 @@ struct FineView {
   std::ptrdiff_t off(int k) const { return kDx(k) + kDy(k) * s; }
 };
 
+// Weights of fine node (x, y), which lies between two coarse nodes on a coarse line, towards
+// them: its stencil collapsed onto the line. Slot s * along + t * across is the t-th coupling
+// of side s (0: towards w0, 1: on the line, 2: towards w1); along = 1, across = 3 for a
+// coarse row, the other way round for a column.
+template <class View>
+void lineWeights(const View& F, int x, int y, int along, int across, float& w0, float& w1) {
+  if (!F.inside(x, y) || !F.live(F.at(x, y))) return;
+  const std::ptrdiff_t f = F.at(x, y);
+  auto side = [&](int s) {
+    return F.op(f, s * along) + F.op(f, s * along + across) + F.op(f, s * along + 2 * across);
+  };
+  const double centre = side(1);
+  if (centre > 0.0) {
+    w0 = static_cast<float>(-side(0) / centre);
+    w1 = static_cast<float>(-side(2) / centre);
+  }
+}
+
 // Operator-dependent interpolation (Dendy's black-box multigrid): a fine node on a coarse
 // line takes the weights of its stencil collapsed onto that line, a fine node in a coarse
 // cell the stencil-weighted mean of its already interpolated neighbours. Near a wall the
@@ -42,26 +60,8 @@ std::vector<float> interpolation(const View& F, int cw, int ch, std::ptrdiff_t c
       float* w = slot(J * cs + I);
       const int X = 2 * I, Y = 2 * J;
       if (F.inside(X, Y) && F.live(F.at(X, Y))) w[kCoincident] = 1.0f;
-      if (F.inside(X + 1, Y) && F.live(F.at(X + 1, Y))) {
-        const std::ptrdiff_t f = F.at(X + 1, Y);
-        const double cwest = F.op(f, 0) + F.op(f, 3) + F.op(f, 6);
-        const double ceast = F.op(f, 2) + F.op(f, 5) + F.op(f, 8);
-        const double centre = F.op(f, 1) + F.op(f, 4) + F.op(f, 7);
-        if (centre > 0.0) {
-          w[kH0] = static_cast<float>(-cwest / centre);
-          w[kH1] = static_cast<float>(-ceast / centre);
-        }
-      }
-      if (F.inside(X, Y + 1) && F.live(F.at(X, Y + 1))) {
-        const std::ptrdiff_t f = F.at(X, Y + 1);
-        const double csouth = F.op(f, 0) + F.op(f, 1) + F.op(f, 2);
-        const double cnorth = F.op(f, 6) + F.op(f, 7) + F.op(f, 8);
-        const double centre = F.op(f, 3) + F.op(f, 4) + F.op(f, 5);
-        if (centre > 0.0) {
-          w[kV0] = static_cast<float>(-csouth / centre);
-          w[kV1] = static_cast<float>(-cnorth / centre);
-        }
-      }
+      lineWeights(F, X + 1, Y, 1, 3, w[kH0], w[kH1]);  // on coarse row J
+      lineWeights(F, X, Y + 1, 3, 1, w[kV0], w[kV1]);  // on coarse column I
     }
   }
   for (int J = 0; J <= ch; ++J) {
