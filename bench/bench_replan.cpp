@@ -51,7 +51,11 @@ void Replan(benchmark::State& state, const std::string& name) {
   }
   CellEdit remove = add;
   remove.kind = EditKind::Free;
-  double warm_ms = 0.0, cold_ms = 0.0;
+  // A cold solve both ways: hbvp::solve() (fresh memory, the yardstick) and a Solver
+  // kept across solves, as the Replanner keeps its own (same levels, no first-touch faults).
+  hbvp::Solver kept;
+  benchmark::DoNotOptimize(kept.solve(planner.problem()));
+  double warm_ms = 0.0, cold_ms = 0.0, kept_ms = 0.0;
   int warm = 0, runs = 0;
   for (auto _ : state) {
     for (const CellEdit& e : {add, remove}) {
@@ -61,6 +65,9 @@ void Replan(benchmark::State& state, const std::string& name) {
       const auto t0 = std::chrono::steady_clock::now();
       benchmark::DoNotOptimize(hbvp::solve(planner.problem()));
       cold_ms += msSince(t0);
+      const auto t1 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(kept.solve(planner.problem()));
+      kept_ms += msSince(t1);
       ++runs;
     }
     state.SetIterationTime(warm_ms / 1000.0 / runs);
@@ -69,7 +76,9 @@ void Replan(benchmark::State& state, const std::string& name) {
   state.counters["edit_fraction"] = static_cast<double>(side) * side / (map.width() * map.height());
   state.counters["replan_ms"] = warm_ms / runs;
   state.counters["cold_ms"] = cold_ms / runs;
+  state.counters["cold_kept_ms"] = kept_ms / runs;
   state.counters["ratio"] = warm_ms / cold_ms;
+  state.counters["ratio_kept"] = warm_ms / kept_ms;
   state.counters["warm"] = static_cast<double>(warm) / runs;
 }
 

@@ -54,8 +54,9 @@ void Sweep(benchmark::State& state, Method method) {
   int runs = 0;
   for (auto _ : state) {
     const Solution s = solve(pb, o);
-    state.SetIterationTime(s.report.time_ms * 1e-3);
-    ns += s.report.time_ms * 1e6 / (static_cast<double>(o.max_iterations) * n * n);
+    const double sweeps_ms = s.report.per_level.back().time_ms;  // without setup and output
+    state.SetIterationTime(sweeps_ms * 1e-3);
+    ns += sweeps_ms * 1e6 / (static_cast<double>(o.max_iterations) * n * n);
     ++runs;
   }
   state.counters["ns_per_cell_sweep"] = ns / std::max(1, runs);

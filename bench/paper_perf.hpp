@@ -88,7 +88,7 @@ inline std::vector<KernelRow> measureKernels(int n) {
     const double bytes = sw.m == Method::GsRedBlack ? 2.0 * kSweepBytes : kSweepBytes;
     KernelRow r{n,
                 sw.name,
-                s.report.time_ms * 1e6 / (s.report.iterations * cells),
+                s.report.per_level.back().time_ms * 1e6 / (s.report.iterations * cells),
                 bytes,
                 0.0,
                 s.report.iterations,

@@ -63,7 +63,8 @@ inline void writePerformanceMd(const std::filesystem::path& file, const Report& 
     << "| triad `a[i] = b[i] + s c[i]` (24 B/element) | " << fmt("%.2f", bw) << " |\n\n";
   o << "## ns per cell\n\n"
     << "Seed-1 paper environment of side n. Sweeps: a fixed number of sweeps (the tolerance is "
-       "never met), `SolveReport::time_ms` / (sweeps x cells); a sweep streams at least u "
+       "never met), the level's `LevelReport::time_ms` (the sweeps alone) / (sweeps x cells); a "
+       "sweep streams at least u "
        "(read + write) and the free-node mask, 24 B/cell (red-black: two stride-2 passes that "
        "each touch every cache line, 48 B/cell). V-cycles: paper mode, 8 cycles on the "
        "finest level, its `LevelReport::time_ms` / (cycles x fine cells), the coarse levels "

@@ -2,6 +2,7 @@
 // Replanning when the map changes (paper, Section IV-A: "any changes in the environment can be
 // mapped into the grids and the potential field is quickly recomputed"): edit cells, then
 // re-solve warm-started from the current field, to the same stopping rule as a cold solve.
+#include <chrono>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -33,7 +34,7 @@ struct ReplanReport {
   std::int64_t cells_changed = 0;  // cells whose BVP node type changed
   bool warm = false;               // re-solved from the previous field
   SolveReport solve;
-  double time_ms = 0.0;  // edits, problem update and re-solve
+  double time_ms = 0.0;  // wall time of the step: edits, problem update, re-solve
 };
 
 /// Holds a map, its goals and the current field; one field serves every start.
@@ -60,12 +61,12 @@ class Replanner {
 
  private:
   ReplanReport resolve(const Problem& next, std::vector<Cell> next_goals, OccupancyMap next_map,
-                       double edit_ms);
+                       std::chrono::steady_clock::time_point t0);
 
   OccupancyMap map_;
   std::vector<Cell> goals_;
   ProblemOptions problem_options_;
-  SolverOptions solver_options_;
+  Solver solver_;  // keeps its levels between steps
   Problem problem_;
   Solution solution_;
 };

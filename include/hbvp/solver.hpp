@@ -1,5 +1,6 @@
 #pragma once
 // Solving the BVP: options in, field and report out (Ceres-style Options / Summary).
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -87,7 +88,8 @@ struct SolveReport {
   int iterations = 0;                  // fine-level sweeps or V-cycles
   double residual = 0.0;               // final value of the stopping norm
   double max_relative_residual = 0.0;  // max |sum w q_nb - q_c| / q_c over free reachable cells
-  double time_ms = 0.0;                // the solve alone, no I/O
+  double time_ms = 0.0;   // wall time of the whole solve() call, setup included; no I/O
+  double setup_ms = 0.0;  // of time_ms: building levels and operators (the q-space attempt)
   std::vector<LevelReport> per_level;  // coarsest first
   std::vector<double> history;         // stopping norm after each fine iteration/cycle
   /// Free-text caveat, e.g. why a relative residual could not be reached (q underflow).
@@ -110,6 +112,33 @@ Solution solve(const Problem& problem, const SolverOptions& options = {});
 /// size; obstacles, goals and newly opened cells need not be consistent). Used by replanning.
 /// Methods without warm-start support solve cold and say so in SolveReport::note.
 Solution solve(const Problem& problem, const SolverOptions& options, const Field& initial);
+
+namespace detail {
+struct SolverWorkspace;
+}
+
+/// A solver that keeps its levels, operators' storage and scratch arrays between solves, for
+/// a robot that re-solves maps of one size at a fixed rate: every solve after the first runs
+/// in memory it has already touched, where solve() pays the first-touch page faults of fresh
+/// memory each time (most of the setup of one solve on the machines measured, see
+/// docs/performance.md). Results are those of solve(). Not thread-safe: one per thread.
+class Solver {
+ public:
+  /// Throws InputError for invalid options.
+  explicit Solver(SolverOptions options = {});
+  ~Solver();
+  Solver(Solver&&) noexcept;
+  Solver& operator=(Solver&&) noexcept;
+
+  const SolverOptions& options() const { return options_; }
+  Solution solve(const Problem& problem);
+  /// Warm-started, as hbvp::solve(problem, options, initial).
+  Solution solve(const Problem& problem, const Field& initial);
+
+ private:
+  SolverOptions options_;
+  std::unique_ptr<detail::SolverWorkspace> workspace_;
+};
 
 /// Max relative residual of eq. (2) of a field, evaluated in log space, over free cells with
 /// finite ln q: max |sum_nb w_nb q_nb / q_c - 1|. Cells with -inf (cut off) are skipped.

@@ -11,6 +11,7 @@
 #include "solve/methods.hpp"
 #include "solve/relax.hpp"
 #include "solve/stationary.hpp"
+#include "solve/workspace.hpp"
 #include "util/format.hpp"
 
 namespace hbvp::detail {
@@ -30,19 +31,40 @@ class LinearFmg {
   /// `attempt`: the default solver's first try (solveLinearAttempt): intermediate levels get
   /// at most kAttemptCoarseCycles, and the finest level gives up as soon as the tolerance is
   /// out of reach (giveUp).
-  LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt)
-      : opt_(opt), attempt_(attempt) {
+  /// `ws` (may be null): the Galerkin mode's levels are built in its buffers and handed back
+  /// by the destructor.
+  LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt, SolverWorkspace* ws)
+      : opt_(opt), attempt_(attempt), start_(Clock::now()) {
     const MultigridOptions& mg = opt.multigrid;
     if (mg.coarse_mask == MultigridOptions::CoarseMask::Galerkin) {
-      levels_.push_back(makeFineLevel(pb));
-      galerkin_.emplace(levels_[0], mg.coarsest_cells, mg.pre_smooth, mg.post_smooth);
+      levels_.emplace_back();
+      if (ws != nullptr) {
+        ws_ = ws;
+        levels_[0] = std::move(ws->fine);
+        galerkin_ = std::move(ws->galerkin);
+        ws->galerkin.reset();
+      }
+      makeFineLevel(pb, levels_[0]);
+      if (galerkin_) {
+        galerkin_->rebuild(levels_[0], mg.coarsest_cells, mg.pre_smooth, mg.post_smooth);
+      } else {
+        galerkin_.emplace(levels_[0], mg.coarsest_cells, mg.pre_smooth, mg.post_smooth);
+      }
     } else {
       levels_ = buildHierarchy(pb, mg);
     }
     order_ = opt.multigrid.smoother == MultigridOptions::Smoother::Lexicographic
                  ? Order::Lexicographic
                  : Order::RedBlack;
+    setup_ms_ = std::chrono::duration<double>(Clock::now() - start_).count() * 1e3;
   }
+  ~LinearFmg() {
+    if (ws_ == nullptr) return;
+    ws_->fine = std::move(levels_[0]);
+    ws_->galerkin = std::move(galerkin_);
+  }
+  LinearFmg(const LinearFmg&) = delete;
+  LinearFmg& operator=(const LinearFmg&) = delete;
 
   /// Attempt mode: the finest level gave up because its residual stopped falling (not
   /// because q underflows).
@@ -65,7 +87,8 @@ class LinearFmg {
       rep.per_level[N - k].width = q ? levels_[k].w : galerkin_->level(g).w;
       rep.per_level[N - k].height = q ? levels_[k].h : galerkin_->level(g).h;
     }
-    const auto t0 = Clock::now();
+    const auto t0 = start_;  // time limits and time_ms count the setup too
+    rep.setup_ms = setup_ms_;
     if (initial != nullptr && N >= 1) {
       // Warm start (replanning): V-cycles on the finest level from the previous q; obstacles
       // and goals keep their Dirichlet values, cells without a previous value start at 0.
@@ -97,7 +120,6 @@ class LinearFmg {
         rep.reason = fmgLevel(k - 1, rep, t0, true);
       }
     }
-    rep.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
     if (underflowed_ > 0 && rep.note.empty()) {
       rep.note = std::to_string(underflowed_) +
                  " reachable free cells hold q = 0 (underflow), so the relative residual is "
@@ -105,6 +127,7 @@ class LinearFmg {
     }
     Solution sol{toField(levels_[0]), std::move(rep)};
     sol.report.max_relative_residual = maxRelativeResidual(pb, sol.field);
+    sol.report.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
     return sol;
   }
 
@@ -303,6 +326,7 @@ class LinearFmg {
   static constexpr double kCoarsestTolerance = 1e-14;
 
   const SolverOptions& opt_;
+  SolverWorkspace* ws_ = nullptr;
   std::vector<QLevel> levels_;  // only the finest with Galerkin coarse levels
   std::optional<GalerkinHierarchy> galerkin_;
   std::vector<double> coarse_ms_;
@@ -312,6 +336,8 @@ class LinearFmg {
   bool attempt_ = false;
   bool gave_up_ = false;
   bool gave_up_underflow_ = false;
+  Clock::time_point start_;
+  double setup_ms_ = 0.0;
 };
 
 // True when a time limit leaves room after `spent_ms`.
@@ -321,8 +347,9 @@ bool withinTime(const SolverOptions& o, double spent_ms) {
 
 }  // namespace
 
-Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options) {
-  LinearFmg fmg(problem, options, false);  // allocates every level and scratch array
+Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options,
+                              SolverWorkspace* ws) {
+  LinearFmg fmg(problem, options, false, ws);  // allocates every level and scratch array
   return fmg.run(problem);
 }
 
@@ -344,10 +371,10 @@ SolverOptions attemptOptions(const SolverOptions& options, MultigridOptions::Coa
 }  // namespace
 
 Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
-                            const Field* initial) {
+                            const Field* initial, SolverWorkspace* ws) {
   // Galerkin levels first: 2-5x fewer cycles than dilated masks on the shared maps.
   const SolverOptions galerkin = attemptOptions(options, MultigridOptions::CoarseMask::Galerkin);
-  LinearFmg fmg(problem, galerkin, true);
+  LinearFmg fmg(problem, galerkin, true, ws);
   Solution s = fmg.run(problem, initial);
   s.report.method = Method::Hbvp;
   // Their corrections can stall in the tail of q, where dilated-mask V-cycles, whose coarse
@@ -363,7 +390,7 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   if (options.time_limit_s > 0.0) {
     dilated.time_limit_s = options.time_limit_s - 1e-3 * s.report.time_ms;
   }
-  LinearFmg dil(problem, dilated, true);
+  LinearFmg dil(problem, dilated, true, nullptr);
   Solution t = dil.run(problem, near ? &s.field : initial);
   t.report.method = Method::Hbvp;
   t.report.time_ms += s.report.time_ms;

@@ -69,6 +69,9 @@ class GalerkinHierarchy {
  public:
   /// Coarsens while the longer side exceeds `coarsest_cells` and both sides are at least 2.
   GalerkinHierarchy(const QLevel& fine, int coarsest_cells, int pre_smooth, int post_smooth);
+  /// The same for a new fine level, in the buffers of the levels already held (no fresh
+  /// memory when the map size is unchanged: see SolverWorkspace).
+  void rebuild(const QLevel& fine, int coarsest_cells, int pre_smooth, int post_smooth);
 
   std::size_t size() const { return levels_.size(); }
   const GalerkinLevel& level(std::size_t i) const { return levels_[i]; }
@@ -104,7 +107,10 @@ void galerkinProlongAdd(const GalerkinLevel& coarse, const std::vector<double>& 
                         std::ptrdiff_t fs, int fw, int fh);
 
 /// P, R and A_c = R A P of the coarse level of `fine` (the problem's level, whose operator is
-/// I - W on free nodes, or a Galerkin level). Exposed for the tests.
+/// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers.
+void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse);
+void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse);
+/// The same into a new level (the tests).
 GalerkinLevel coarsenQLevel(const QLevel& fine);
 GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);
 

@@ -85,18 +85,25 @@ void galerkinProlongAdd(const GalerkinLevel& G, const std::vector<double>& e, do
 }
 
 GalerkinHierarchy::GalerkinHierarchy(const QLevel& fine, int coarsest_cells, int pre_smooth,
-                                     int post_smooth)
-    : pre_(pre_smooth), post_(post_smooth) {
+                                     int post_smooth) {
+  rebuild(fine, coarsest_cells, pre_smooth, post_smooth);
+}
+
+void GalerkinHierarchy::rebuild(const QLevel& fine, int coarsest_cells, int pre_smooth,
+                                int post_smooth) {
+  pre_ = pre_smooth;
+  post_ = post_smooth;
   auto small = [coarsest_cells](int w, int h) {
     return std::max(w, h) <= coarsest_cells || w < 2 || h < 2;
   };
-  if (small(fine.w, fine.h)) return;
-  levels_.push_back(coarsenQLevel(fine));
-  while (!small(levels_.back().w, levels_.back().h)) {
-    levels_.push_back(coarsenGalerkin(levels_.back()));
-  }
-  for (GalerkinLevel& L : levels_) L.b.assign(L.padded(), 0.0);
-  factorCoarsest(levels_.back(), coarsest_);
+  std::size_t n = 0;
+  for (int w = fine.w, h = fine.h; !small(w, h); w /= 2, h /= 2) ++n;
+  levels_.resize(n);  // the levels kept are rebuilt in their own buffers
+  if (n == 0) return;
+  coarsenQLevel(fine, levels_[0]);
+  for (std::size_t l = 1; l < n; ++l) coarsenGalerkin(levels_[l - 1], levels_[l]);
+  for (std::size_t l = 0; l < n; ++l) levels_[l].b.assign(levels_[l].padded(), 0.0);
+  factorCoarsest(levels_[n - 1], coarsest_);
 }
 
 // Lexicographic Gauss-Seidel. One pass streams the 9 coefficients of each node once (a

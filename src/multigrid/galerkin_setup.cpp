@@ -52,8 +52,8 @@ void lineWeights(const View& F, int x, int y, int along, int across, float& w0, 
 // cell the stencil-weighted mean of its already interpolated neighbours. Near a wall the
 // weights sum to less than 1, which is the absorption the coarse grid could not see.
 template <class View>
-std::vector<float> interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs) {
-  std::vector<float> p(static_cast<std::size_t>(kTransfer) * cs * (ch + 2), 0.0f);
+void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, std::vector<float>& p) {
+  p.assign(static_cast<std::size_t>(kTransfer) * cs * (ch + 2), 0.0f);
   auto slot = [&](std::ptrdiff_t C) { return p.data() + kTransfer * C; };
   for (int J = 0; J <= ch; ++J) {
     for (int I = 0; I <= cw; ++I) {
@@ -88,7 +88,6 @@ std::vector<float> interpolation(const View& F, int cw, int ch, std::ptrdiff_t c
       w[kD11] = static_cast<float>(-d11 / centre);
     }
   }
-  return p;
 }
 
 // Prolongation weights of fine node g = (gx, gy): up to four (coarse offset from g's owner,
@@ -151,15 +150,15 @@ inline double restrictionWeight(const float* rt, std::ptrdiff_t C, std::ptrdiff_
   }
 }
 
+// Into G's own buffers (a hierarchy rebuilt for a map of the same size reuses them).
 template <class View>
-GalerkinLevel coarsen(const View& F) {
-  GalerkinLevel G;
+void coarsen(const View& F, GalerkinLevel& G) {
   G.w = F.w / 2;
   G.h = F.h / 2;
   G.stride = G.w + 2;
   const std::size_t n = G.padded();
   const std::ptrdiff_t cs = G.stride;
-  G.p = interpolation(F, G.w, G.h, cs);
+  interpolation(F, G.w, G.h, cs, G.p);
   // R from the same construction on A^T: a^T(i, k) = a(i + off_k, 8 - k).
   auto opT = [&F](std::ptrdiff_t i, int k) {
     if (k == 4) return F.op(i, 4);
@@ -167,7 +166,7 @@ GalerkinLevel coarsen(const View& F) {
     return F.live(j) ? F.op(j, 8 - k) : 0.0;
   };
   const FineView<decltype(opT), decltype(F.live)> FT{F.w, F.h, F.s, opT, F.live};
-  G.rt = interpolation(FT, G.w, G.h, cs);
+  interpolation(FT, G.w, G.h, cs, G.rt);
 
   G.a.assign(9 * n, 0.0f);
   G.dinv.assign(n, 0.0);
@@ -239,12 +238,11 @@ GalerkinLevel coarsen(const View& F) {
       }
     }
   }
-  return G;
 }
 
 }  // namespace
 
-GalerkinLevel coarsenQLevel(const QLevel& L) {
+void coarsenQLevel(const QLevel& L, GalerkinLevel& G) {
   const std::ptrdiff_t s = L.stride;
   const double* m = L.mask.data();
   auto live = [m](std::ptrdiff_t i) { return m[i] != 0.0; };
@@ -267,16 +265,28 @@ GalerkinLevel coarsenQLevel(const QLevel& L) {
     }
   };
   const FineView<decltype(op), decltype(live)> F{L.w, L.h, s, op, live};
-  return coarsen(F);
+  coarsen(F, G);
 }
 
-GalerkinLevel coarsenGalerkin(const GalerkinLevel& L) {
+void coarsenGalerkin(const GalerkinLevel& L, GalerkinLevel& G) {
   const float* a = L.a.data();
   const double* d = L.dinv.data();
   auto live = [d](std::ptrdiff_t i) { return d[i] != 0.0; };
   auto op = [a](std::ptrdiff_t i, int k) { return static_cast<double>(a[9 * i + k]); };
   const FineView<decltype(op), decltype(live)> F{L.w, L.h, L.stride, op, live};
-  return coarsen(F);
+  coarsen(F, G);
+}
+
+GalerkinLevel coarsenQLevel(const QLevel& fine) {
+  GalerkinLevel G;
+  coarsenQLevel(fine, G);
+  return G;
+}
+
+GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine) {
+  GalerkinLevel G;
+  coarsenGalerkin(fine, G);
+  return G;
 }
 
 void factorCoarsest(const GalerkinLevel& L, BandedLu& lu) {

@@ -54,10 +54,9 @@ Replanner::Replanner(OccupancyMap map, std::span<const Cell> goals, ProblemOptio
     : map_(std::move(map)),
       goals_(goals.empty() ? map_.goals : std::vector<Cell>(goals.begin(), goals.end())),
       problem_options_(problem_options),
-      solver_options_(solver_options) {
-  solver_options_.validate();
+      solver_(std::move(solver_options)) {
   problem_ = makeProblem(map_, goals_, problem_options_);
-  solution_ = solve(problem_, solver_options_);
+  solution_ = solver_.solve(problem_);
 }
 
 ReplanReport Replanner::apply(std::span<const CellEdit> edits) {
@@ -103,30 +102,30 @@ ReplanReport Replanner::apply(std::span<const CellEdit> edits) {
   if (next_goals.empty()) throw InputError("edit step leaves no goal cell");
   next_map.goals.clear();  // goals live in goals_; the map keeps only occupancy
   const Problem next = makeProblem(next_map, next_goals, problem_options_);
-  return resolve(next, std::move(next_goals), std::move(next_map), msSince(t0));
+  return resolve(next, std::move(next_goals), std::move(next_map), t0);
 }
 
 ReplanReport Replanner::moveGoals(std::span<const Cell> goals) {
   const auto t0 = Clock::now();
   if (goals.empty()) throw InputError("moveGoals: no goal cell");
   const Problem next = makeProblem(map_, goals, problem_options_);
-  return resolve(next, std::vector<Cell>(goals.begin(), goals.end()), map_, msSince(t0));
+  return resolve(next, std::vector<Cell>(goals.begin(), goals.end()), map_, t0);
 }
 
 ReplanReport Replanner::resolve(const Problem& next, std::vector<Cell> next_goals,
-                                OccupancyMap next_map, double edit_ms) {
+                                OccupancyMap next_map, Clock::time_point t0) {
   ReplanReport r;
   for (std::size_t i = 0; i < next.nodes.size(); ++i) {
     r.cells_changed += next.nodes.values()[i] != problem_.nodes.values()[i];
   }
-  Solution s = solve(next, solver_options_, solution_.field);
+  Solution s = solver_.solve(next, solution_.field);  // in the buffers of the last solve
   r.warm = s.report.warm_started;
   r.solve = s.report;
-  r.time_ms = edit_ms + s.report.time_ms;
   map_ = std::move(next_map);
   goals_ = std::move(next_goals);
   problem_ = next;
   solution_ = std::move(s);
+  r.time_ms = msSince(t0);
   return r;
 }
 

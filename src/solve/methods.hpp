@@ -8,18 +8,21 @@
 
 namespace hbvp::detail {
 
+struct SolverWorkspace;  // solve/workspace.hpp; null: allocate afresh
+
 /// Method::Gs (lexicographic) and Method::GsRedBlack; gauss_seidel.cpp.
 Solution solveGaussSeidel(const Problem& problem, const SolverOptions& options);
 /// Method::Sor, eq. (3); sor.cpp.
 Solution solveSor(const Problem& problem, const SolverOptions& options);
 /// Linear (q-space) FMG / V-cycles, Algorithms 1-2, paper mode and Galerkin mode; multigrid/.
-Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options);
+Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options,
+                              SolverWorkspace* ws = nullptr);
 /// The default solver's first try: the q-space FMG with Galerkin coarse levels to half the
 /// relative-residual tolerance (dilated-mask V-cycles continue from its field if it
 /// stagnates), giving up early (with a note) when it cannot get there. With `initial`
 /// (replanning): V-cycles on the finest level from that field instead of the FMG.
 Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
-                            const Field* initial = nullptr);
+                            const Field* initial = nullptr, SolverWorkspace* ws = nullptr);
 /// Method::LogGs; logspace/.
 Solution solveLogGs(const Problem& problem, const SolverOptions& options);
 /// The robust default Method::Hbvp (paper_mode == false); logspace/.

@@ -8,8 +8,7 @@
 
 namespace hbvp::detail {
 
-QLevel allocateLevel(int w, int h) {
-  QLevel L;
+void allocateLevel(QLevel& L, int w, int h) {
   L.w = w;
   L.h = h;
   L.stride = w + 2;
@@ -19,6 +18,11 @@ QLevel allocateLevel(int w, int h) {
   }
   L.node.assign(n, Node::Obstacle);
   L.reach.assign(n, 0);
+}
+
+QLevel allocateLevel(int w, int h) {
+  QLevel L;
+  allocateLevel(L, w, h);
   return L;
 }
 
@@ -66,8 +70,8 @@ void finishLevel(QLevel& L, double epsilon, Vec2 direction,
   }
 }
 
-QLevel makeFineLevel(const Problem& pb) {
-  QLevel L = allocateLevel(pb.width(), pb.height());
+void makeFineLevel(const Problem& pb, QLevel& L) {
+  allocateLevel(L, pb.width(), pb.height());
   std::vector<Vec2> dirs;
   if (!pb.uniform()) dirs.assign(L.padded(), pb.direction);
   for (int y = 0; y < pb.height(); ++y) {
@@ -78,19 +82,27 @@ QLevel makeFineLevel(const Problem& pb) {
     }
   }
   finishLevel(L, pb.epsilon, pb.direction, dirs);
+}
+
+QLevel makeFineLevel(const Problem& pb) {
+  QLevel L;
+  makeFineLevel(pb, L);
   return L;
 }
 
 Field toField(const QLevel& L) {
-  Grid<double> q(L.w, L.h, 0.0);
+  // As Field::fromQ, without the intermediate grid of q: the output is the one fresh array.
+  Field f{Grid<double>(L.w, L.h)};
+  const double ninf = -std::numeric_limits<double>::infinity();
   for (int y = 0; y < L.h; ++y) {
     for (int x = 0; x < L.w; ++x) {
       const std::size_t i = L.at(x + 1, y + 1);
       const bool keep = L.node[i] == Node::Goal || L.reach[i];
-      q(x, y) = keep ? L.u[i] : 0.0;
+      const double q = keep ? L.u[i] : 0.0;
+      f.log_q(x, y) = q > 0.0 ? std::log(q) : ninf;
     }
   }
-  return Field::fromQ(q);
+  return f;
 }
 
 double paperSorOmega(int m, int n) {

@@ -27,7 +27,6 @@ struct QLevel {
   std::vector<double> r;               // residual scratch, padded, ghost border = 0
   std::vector<double> prev;            // copy of u, for the update norm over a V-cycle
   std::vector<double> mask;            // 1.0 on free nodes, 0.0 on fixed nodes and ghosts
-  std::vector<double> colour[2];       // mask restricted to (x + y) even / odd (red / black)
   std::vector<double> wl, wr, wu, wd;  // per-node weights when !uniform (0 on fixed nodes)
   std::vector<Node> node;              // padded; ghosts are Obstacle
   std::vector<std::uint8_t> reach;     // padded; 1 on free nodes 4-connected to a goal
@@ -39,14 +38,18 @@ struct QLevel {
   std::size_t padded() const { return static_cast<std::size_t>(stride) * (h + 2); }
 };
 
-/// Allocates every array of a w x h level (all zero, all nodes Obstacle).
+/// Sizes every array of `level` for w x h cells (all zero, all nodes Obstacle), in the buffers
+/// it already holds where they are large enough: a level kept across solves (SolverWorkspace)
+/// is rebuilt without touching fresh memory, whose first-touch page faults dominate the setup.
+void allocateLevel(QLevel& level, int w, int h);
 QLevel allocateLevel(int w, int h);
 /// Fills masks, colour masks, weights and the reachability flags from `node`, with stencil
 /// weights of eq. (2) for `epsilon` and the uniform direction or a per-node direction grid
 /// (padded, may be empty). Sets u to the Dirichlet data (1 on goals, 0 elsewhere).
 void finishLevel(QLevel& level, double epsilon, Vec2 direction,
                  const std::vector<Vec2>& direction_field);
-/// The finest level of `problem`.
+/// The finest level of `problem`, built in `level`'s buffers.
+void makeFineLevel(const Problem& problem, QLevel& level);
 QLevel makeFineLevel(const Problem& problem);
 /// The field ln q of the interior of `level.u`; free cells not 4-connected to a goal get -inf.
 Field toField(const QLevel& level);

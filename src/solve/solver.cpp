@@ -1,6 +1,7 @@
 #include "hbvp/solver.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -8,6 +9,7 @@
 
 #include "hbvp/error.hpp"
 #include "solve/methods.hpp"
+#include "solve/workspace.hpp"
 #include "util/format.hpp"
 
 namespace hbvp {
@@ -130,11 +132,12 @@ std::string whyNotKept(const SolveReport& r) {
 // The default Method::Hbvp: the q-space FMG where it reaches the tolerance (open maps, where q
 // stays far above underflow: measured 3-6x faster than log space), else the log-space solver.
 // Either way the field meets the same stopping rule; the report says which one made it.
-Solution solveDefault(const Problem& problem, const SolverOptions& options) {
+Solution solveDefault(const Problem& problem, const SolverOptions& options,
+                      detail::SolverWorkspace* ws) {
   if (!options.multigrid.linear_first || options.criterion != StopCriterion::RelativeResidual) {
     return detail::solveLogMultigrid(problem, options);
   }
-  Solution fast = detail::solveLinearAttempt(problem, options);
+  Solution fast = detail::solveLinearAttempt(problem, options, nullptr, ws);
   if (meetsTolerance(fast, options)) {
     fast.report.linear_path = true;
     return fast;
@@ -147,11 +150,8 @@ Solution solveDefault(const Problem& problem, const SolverOptions& options) {
   return slow;
 }
 
-}  // namespace
-
-Solution solve(const Problem& problem, const SolverOptions& options) {
-  options.validate();
-  problem.validate();
+Solution solveCold(const Problem& problem, const SolverOptions& options,
+                   detail::SolverWorkspace* ws) {
   switch (options.method) {
     case Method::Gs:
     case Method::GsRedBlack:
@@ -161,15 +161,14 @@ Solution solve(const Problem& problem, const SolverOptions& options) {
     case Method::LogGs:
       return detail::solveLogGs(problem, options);
     case Method::Hbvp:
-      return options.multigrid.paper_mode ? detail::solveMultigridLinear(problem, options)
-                                          : solveDefault(problem, options);
+      return options.multigrid.paper_mode ? detail::solveMultigridLinear(problem, options, ws)
+                                          : solveDefault(problem, options, ws);
   }
   throw InputError("solver.method: unknown value");
 }
 
-Solution solve(const Problem& problem, const SolverOptions& options, const Field& initial) {
-  options.validate();
-  problem.validate();
+Solution solveWarm(const Problem& problem, const SolverOptions& options, const Field& initial,
+                   detail::SolverWorkspace* ws) {
   if (initial.width() != problem.width() || initial.height() != problem.height()) {
     throw InputError("solve: initial field is " + std::to_string(initial.width()) + "x" +
                      std::to_string(initial.height()) + ", the problem " +
@@ -182,7 +181,7 @@ Solution solve(const Problem& problem, const SolverOptions& options, const Field
       // The previous field is representable as q: V-cycles from it, as the cold solve would
       // have taken the q-space path too. (A log-space warm start costs about as much as a
       // cold log-space solve on open maps, where the q-space path is 5-10x faster.)
-      Solution lin = detail::solveLinearAttempt(problem, options, &initial);
+      Solution lin = detail::solveLinearAttempt(problem, options, &initial, ws);
       if (meetsTolerance(lin, options)) {
         lin.report.linear_path = true;
         lin.report.warm_started = true;
@@ -197,16 +196,69 @@ Solution solve(const Problem& problem, const SolverOptions& options, const Field
     // Cold, by the default's own choice of path. After failed warm V-cycles the cold FMG is
     // still worth its few cycles: a far-moved goal or a re-routed corridor leaves the old
     // field a poor start, not the problem out of q-space's reach.
-    Solution cold = solveDefault(problem, withTimeSpent(options, warm.spent_ms));
+    Solution cold = solveDefault(problem, withTimeSpent(options, warm.spent_ms), ws);
     cold.report.note =
         warm.why + ": solved cold" + (cold.report.note.empty() ? "" : "; " + cold.report.note);
     cold.report.time_ms += warm.spent_ms;
     return cold;
   }
-  Solution s = solve(problem, options);
+  Solution s = solveCold(problem, options, ws);
   s.report.note += std::string(s.report.note.empty() ? "" : "; ") + "method " +
                    std::string(toString(options.method)) + " has no warm start: solved cold";
   return s;
+}
+
+using Clock = std::chrono::steady_clock;
+
+// time_ms: the whole call, whatever the solver family counted inside.
+template <class F>
+Solution timed(F&& run) {
+  const auto t0 = Clock::now();
+  Solution s = run();
+  s.report.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
+  return s;
+}
+
+}  // namespace
+
+Solution solve(const Problem& problem, const SolverOptions& options) {
+  return timed([&] {
+    options.validate();
+    problem.validate();
+    detail::SolverWorkspace ws;
+    return solveCold(problem, options, &ws);
+  });
+}
+
+Solution solve(const Problem& problem, const SolverOptions& options, const Field& initial) {
+  return timed([&] {
+    options.validate();
+    problem.validate();
+    detail::SolverWorkspace ws;
+    return solveWarm(problem, options, initial, &ws);
+  });
+}
+
+Solver::Solver(SolverOptions options)
+    : options_(std::move(options)), workspace_(std::make_unique<detail::SolverWorkspace>()) {
+  options_.validate();
+}
+Solver::~Solver() = default;
+Solver::Solver(Solver&&) noexcept = default;
+Solver& Solver::operator=(Solver&&) noexcept = default;
+
+Solution Solver::solve(const Problem& problem) {
+  return timed([&] {
+    problem.validate();
+    return solveCold(problem, options_, workspace_.get());
+  });
+}
+
+Solution Solver::solve(const Problem& problem, const Field& initial) {
+  return timed([&] {
+    problem.validate();
+    return solveWarm(problem, options_, initial, workspace_.get());
+  });
 }
 
 double maxRelativeResidual(const Problem& problem, const Field& field) {

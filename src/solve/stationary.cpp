@@ -8,8 +8,10 @@ namespace hbvp::detail {
 Solution runStationary(const Problem& problem, const SolverOptions& options, Order order,
                        double omega) {
   using Clock = std::chrono::steady_clock;
-  QLevel L = makeFineLevel(problem);  // all allocation happens here, before the clock starts
+  const auto t_setup = Clock::now();
+  QLevel L = makeFineLevel(problem);  // all allocation happens here, before the sweeps
   SolveReport rep;
+  rep.setup_ms = std::chrono::duration<double>(Clock::now() - t_setup).count() * 1e3;
   rep.method = options.method;
   rep.criterion = options.criterion;
   rep.levels = 1;
@@ -46,13 +48,13 @@ Solution runStationary(const Problem& problem, const SolverOptions& options, Ord
       break;
     }
   }
-  rep.time_ms = elapsed_s() * 1e3;
+  rep.time_ms = rep.setup_ms + elapsed_s() * 1e3;  // solve() replaces it by the whole call
   if (underflowed > 0) {
     rep.note = std::to_string(underflowed) +
                " reachable free cells hold q = 0 (underflow, or not reached yet), so the "
                "relative residual is undefined there; use a log-space method";
   }
-  rep.per_level.push_back({L.w, L.h, rep.iterations, rep.residual, rep.time_ms});
+  rep.per_level.push_back({L.w, L.h, rep.iterations, rep.residual, elapsed_s() * 1e3});
   Solution sol{toField(L), std::move(rep)};
   sol.report.max_relative_residual = maxRelativeResidual(problem, sol.field);
   return sol;

@@ -1,0 +1,99 @@
+// hbvp::Solver keeps its levels between solves (solve/workspace.hpp). Reusing them must not
+// change a single bit of the result, whatever the sequence of map sizes, and the report's
+// time must cover the setup. Core tests: no files on disk.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <vector>
+
+#include "hbvp/error.hpp"
+#include "hbvp/solver.hpp"
+#include "solve_support.hpp"
+
+namespace hbvp {
+namespace {
+
+using testing::problemOf;
+using testing::randomBlockMap;
+
+// Bitwise: -inf == -inf, and a NaN anywhere fails.
+void expectSameField(const Solution& a, const Solution& b) {
+  ASSERT_EQ(a.field.width(), b.field.width());
+  ASSERT_EQ(a.field.height(), b.field.height());
+  const std::vector<double>& x = a.field.log_q.values();
+  const std::vector<double>& y = b.field.log_q.values();
+  EXPECT_EQ(0, std::memcmp(x.data(), y.data(), x.size() * sizeof(double)));
+  EXPECT_EQ(a.report.iterations, b.report.iterations);
+  EXPECT_EQ(a.report.reason, b.report.reason);
+  EXPECT_EQ(a.report.linear_path, b.report.linear_path);
+}
+
+SolverOptions galerkinPaper() {
+  SolverOptions o;
+  o.criterion = StopCriterion::UpdateMaxNorm;
+  o.tolerance = 1e-8;
+  o.multigrid.paper_mode = true;
+  o.multigrid.coarse_mask = MultigridOptions::CoarseMask::Galerkin;
+  return o;
+}
+
+// Sizes that shrink, grow and repeat, and two maps of one size: levels are dropped, added and
+// rebuilt in place over another map's values.
+TEST(SolverReuse, SameFieldsAsFreshSolvesAcrossMapSizes) {
+  const Problem a = problemOf(randomBlockMap(96, 80, 0.12, 3, 1));
+  const Problem b = problemOf(randomBlockMap(61, 47, 0.10, 4, 2), 0.5);
+  const Problem c = problemOf(randomBlockMap(130, 33, 0.08, 2, 3), 1.5, {0.6, 0.8});
+  const Problem d = problemOf(randomBlockMap(96, 80, 0.20, 5, 7));
+  for (const SolverOptions& o : {SolverOptions{}, galerkinPaper()}) {
+    Solver solver(o);
+    for (const Problem* p : {&a, &b, &a, &d, &c, &c, &b}) {
+      const Solution fresh = solve(*p, o);
+      const Solution reused = solver.solve(*p);
+      expectSameField(fresh, reused);
+      if (!o.multigrid.paper_mode) {
+        // The default took the q-space path, the one that uses the workspace.
+        EXPECT_TRUE(reused.report.linear_path) << reused.report.note;
+      }
+    }
+  }
+}
+
+TEST(SolverReuse, WarmSolveMatchesTheFreeFunction) {
+  OccupancyMap map = randomBlockMap(90, 70, 0.10, 3, 4);
+  const Problem before = problemOf(map);
+  for (int y = 20; y < 30; ++y) {
+    for (int x = 10; x < 18; ++x) map.cells(x, y) = Occupancy::Obstacle;
+  }
+  map.cells[map.goals[0]] = Occupancy::Free;
+  const Problem after = problemOf(map);
+  Solver solver;
+  const Solution first = solver.solve(before);
+  const Solution warm = solver.solve(after, first.field);
+  EXPECT_TRUE(warm.report.warm_started) << warm.report.note;
+  expectSameField(solve(after, {}, first.field), warm);
+}
+
+// time_ms is the whole call: setup, cycles, output and the residual check.
+TEST(SolverReuse, TimeCoversSetupAndLevels) {
+  const Problem p = problemOf(randomBlockMap(120, 100, 0.10, 4, 5));
+  for (const Method m : {Method::Hbvp, Method::GsRedBlack}) {
+    SolverOptions o;
+    o.method = m;
+    o.max_iterations = m == Method::Hbvp ? o.max_iterations : 50;
+    const Solution s = solve(p, o);
+    EXPECT_GT(s.report.setup_ms, 0.0);
+    EXPECT_LE(s.report.setup_ms, s.report.time_ms);
+    double levels_ms = 0.0;
+    for (const LevelReport& l : s.report.per_level) levels_ms += l.time_ms;
+    EXPECT_LE(levels_ms, s.report.time_ms);
+  }
+}
+
+TEST(SolverReuse, RejectsInvalidOptionsAtConstruction) {
+  SolverOptions o;
+  o.tolerance = -1.0;
+  EXPECT_THROW(Solver s(o), InputError);
+}
+
+}  // namespace
+}  // namespace hbvp
