@@ -12,6 +12,7 @@
 // Geometry: the levels are vertex-centred in padded coordinates as in hierarchy.hpp (coarse
 // node I sits on fine node 2I, ghosts hold 0), so any map size works without padding.
 // Stencils are 9-point, index k = (dy + 1) * 3 + (dx + 1), k = 4 the centre.
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -51,6 +52,13 @@ struct GalerkinLevel {
            static_cast<std::size_t>(px);
   }
   std::size_t padded() const { return static_cast<std::size_t>(stride) * (h + 2); }
+};
+
+/// Scratch of the setup (two rings of 3 fine rows: A P and the prolongation blocks), kept by
+/// the hierarchy so that a rebuild allocates nothing.
+struct GalerkinScratch {
+  std::vector<double> ap;
+  std::vector<std::array<float, 4>> pblocks;
 };
 
 /// Banded LU (no pivoting: the coarse operators are diagonally dominant M-matrix-like) of the
@@ -93,6 +101,7 @@ class GalerkinHierarchy {
   void solveCoarsest();
 
   std::vector<GalerkinLevel> levels_;
+  GalerkinScratch scratch_;
   BandedLu coarsest_;
   int pre_ = 1, post_ = 1;
 };
@@ -108,8 +117,8 @@ void galerkinProlongAdd(const GalerkinLevel& coarse, const std::vector<double>& 
 
 /// P, R and A_c = R A P of the coarse level of `fine` (the problem's level, whose operator is
 /// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers.
-void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse);
-void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse);
+void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch);
+void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch);
 /// The same into a new level (the tests).
 GalerkinLevel coarsenQLevel(const QLevel& fine);
 GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);

@@ -100,8 +100,8 @@ void GalerkinHierarchy::rebuild(const QLevel& fine, int coarsest_cells, int pre_
   for (int w = fine.w, h = fine.h; !small(w, h); w /= 2, h /= 2) ++n;
   levels_.resize(n);  // the levels kept are rebuilt in their own buffers
   if (n == 0) return;
-  coarsenQLevel(fine, levels_[0]);
-  for (std::size_t l = 1; l < n; ++l) coarsenGalerkin(levels_[l - 1], levels_[l]);
+  coarsenQLevel(fine, levels_[0], scratch_);
+  for (std::size_t l = 1; l < n; ++l) coarsenGalerkin(levels_[l - 1], levels_[l], scratch_);
   for (std::size_t l = 0; l < n; ++l) levels_[l].b.assign(levels_[l].padded(), 0.0);
   factorCoarsest(levels_[n - 1], coarsest_);
 }

@@ -52,7 +52,8 @@ void finishLevel(QLevel& L, double epsilon, Vec2 direction,
     }
   }
   // Reachability on this level: free nodes 4-connected to a goal (the rest keep q = 0).
-  std::vector<std::size_t> stack;
+  std::vector<std::size_t>& stack = L.stack;
+  stack.clear();
   std::fill(L.reach.begin(), L.reach.end(), std::uint8_t{0});
   for (std::size_t i = 0; i < n; ++i) {
     if (L.node[i] == Node::Goal) stack.push_back(i);

@@ -30,6 +30,7 @@ struct QLevel {
   std::vector<double> wl, wr, wu, wd;  // per-node weights when !uniform (0 on fixed nodes)
   std::vector<Node> node;              // padded; ghosts are Obstacle
   std::vector<std::uint8_t> reach;     // padded; 1 on free nodes 4-connected to a goal
+  std::vector<std::size_t> stack;      // finishLevel's scratch, kept with the level
 
   std::size_t at(int px, int py) const {
     return static_cast<std::size_t>(py) * static_cast<std::size_t>(stride) +
