@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "hbvp/solver.hpp"
@@ -182,6 +183,61 @@ TEST(Galerkin, RelativeResidualAndAgreementWithSparseLu) {
         const double q = std::exp(s.field.log_q(x, y));
         EXPECT_NEAR(q, exact(x, y), 1e-9 * std::max(exact(x, y), 1e-300) + 1e-300)
             << "eps " << eps << " at " << x << "," << y;
+      }
+    }
+  }
+}
+
+// A local update after an edit gives the hierarchy a full rebuild would, bit for bit: every
+// level's P, R, A_c and inverse diagonal, and (through one coarse-grid correction, which ends
+// in the coarsest level's banded LU) the refactored coarsest level. Edits: obstacle and free
+// rectangles inside the map, on its borders and corners, one cell, and a goal cell moved.
+TEST(Galerkin, LocalUpdateEqualsRebuild) {
+  struct Edit {
+    int x0, y0, x1, y1;
+    Occupancy to;
+  };
+  std::vector<Edit> edits = {
+      {40, 30, 47, 36, Occupancy::Obstacle}, {0, 0, 5, 4, Occupancy::Free},
+      {90, 60, 94, 66, Occupancy::Obstacle}, {17, 22, 17, 22, Occupancy::Obstacle},
+      {60, 0, 75, 3, Occupancy::Free},       {0, 40, 2, 66, Occupancy::Obstacle}};
+  std::mt19937 rng(5);
+  for (int k = 0; k < 40; ++k) {
+    const int x = static_cast<int>(rng() % 96), y = static_cast<int>(rng() % 67);
+    const int sx = static_cast<int>(rng() % 4), sy = static_cast<int>(rng() % 4);
+    edits.push_back({x, y, x + sx, y + sy, k % 2 ? Occupancy::Free : Occupancy::Obstacle});
+  }
+  for (const double eps : {0.0, 1.0}) {
+    for (const int w : {95, 96}) {
+      OccupancyMap map = testing::randomBlockMap(w, 67, 0.2, 4, 23);
+      const Problem first = testing::problemOf(map, eps, {0.6, 0.8});
+      detail::QLevel fine = detail::makeFineLevel(first);
+      detail::GalerkinHierarchy updated(fine, 8, 2, 2);
+      for (const Edit& e : edits) {
+        for (int y = e.y0; y <= std::min(e.y1, 66); ++y) {
+          for (int x = e.x0; x <= std::min(e.x1, w - 1); ++x) map.cells(x, y) = e.to;
+        }
+        map.cells[map.goals[0]] = Occupancy::Free;
+        const Problem next = testing::problemOf(map, eps, {0.6, 0.8});
+        // The rows of the fine operator that changed: the edited nodes and their neighbours.
+        detail::makeFineLevel(next, fine);
+        updated.update(fine, {e.x0, e.y0, std::min(e.x1, w - 1) + 2, std::min(e.y1, 66) + 2}, 2, 2);
+        const detail::GalerkinHierarchy rebuilt(fine, 8, 2, 2);
+        ASSERT_EQ(updated.size(), rebuilt.size());
+        for (std::size_t l = 0; l < rebuilt.size(); ++l) {
+          const GalerkinLevel& a = updated.level(l);
+          const GalerkinLevel& b = rebuilt.level(l);
+          EXPECT_EQ(a.p, b.p) << "P, level " << l << ", edit at " << e.x0 << "," << e.y0;
+          EXPECT_EQ(a.rt, b.rt) << "R, level " << l << ", edit at " << e.x0 << "," << e.y0;
+          EXPECT_EQ(a.a, b.a) << "A_c, level " << l << ", edit at " << e.x0 << "," << e.y0;
+          EXPECT_EQ(a.dinv, b.dinv) << "level " << l << ", edit at " << e.x0 << "," << e.y0;
+        }
+        detail::QLevel fa = fine, fb = fine;
+        for (std::size_t i = 0; i < fa.r.size(); ++i) fa.r[i] = fb.r[i] = fine.mask[i] * 1e-3;
+        detail::GalerkinHierarchy ua = updated, rb = rebuilt;
+        ua.correct(fa);
+        rb.correct(fb);
+        EXPECT_EQ(fa.u, fb.u) << "correction after the edit at " << e.x0 << "," << e.y0;
       }
     }
   }

@@ -37,16 +37,23 @@ SolverOptions galerkinPaper() {
   return o;
 }
 
-// Sizes that shrink, grow and repeat, and two maps of one size: levels are dropped, added and
-// rebuilt in place over another map's values.
+// Sizes that shrink, grow and repeat, two maps of one size, and a local edit: levels are
+// dropped, added, rebuilt in place over another map's values, and updated around an edit.
 TEST(SolverReuse, SameFieldsAsFreshSolvesAcrossMapSizes) {
   const Problem a = problemOf(randomBlockMap(96, 80, 0.12, 3, 1));
   const Problem b = problemOf(randomBlockMap(61, 47, 0.10, 4, 2), 0.5);
   const Problem c = problemOf(randomBlockMap(130, 33, 0.08, 2, 3), 1.5, {0.6, 0.8});
   const Problem d = problemOf(randomBlockMap(96, 80, 0.20, 5, 7));
+  // d with a local edit: the coarse levels are updated around it, not rebuilt.
+  OccupancyMap edited = randomBlockMap(96, 80, 0.20, 5, 7);
+  for (int y = 60; y < 66; ++y) {
+    for (int x = 10; x < 15; ++x) edited.cells(x, y) = Occupancy::Obstacle;
+  }
+  edited.cells[edited.goals[0]] = Occupancy::Free;
+  const Problem e = problemOf(edited);
   for (const SolverOptions& o : {SolverOptions{}, galerkinPaper()}) {
     Solver solver(o);
-    for (const Problem* p : {&a, &b, &a, &d, &c, &c, &b}) {
+    for (const Problem* p : {&a, &b, &a, &d, &e, &d, &c, &c, &b}) {
       const Solution fresh = solve(*p, o);
       const Solution reused = solver.solve(*p);
       expectSameField(fresh, reused);

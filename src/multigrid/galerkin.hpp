@@ -54,6 +54,11 @@ struct GalerkinLevel {
   std::size_t padded() const { return static_cast<std::size_t>(stride) * (h + 2); }
 };
 
+/// An inclusive rectangle of nodes in padded coordinates (GalerkinHierarchy::update).
+struct CoarseBox {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+};
+
 /// Scratch of the setup (two rings of 3 fine rows: A P and the prolongation blocks), kept by
 /// the hierarchy so that a rebuild allocates nothing.
 struct GalerkinScratch {
@@ -80,6 +85,14 @@ class GalerkinHierarchy {
   /// The same for a new fine level, in the buffers of the levels already held (no fresh
   /// memory when the map size is unchanged: see SolverWorkspace).
   void rebuild(const QLevel& fine, int coarsest_cells, int pre_smooth, int post_smooth);
+  /// The same result as rebuild(), bit for bit, when `fine` differs from the level the
+  /// hierarchy was built for only in the rows of its operator inside `changed` (padded fine
+  /// coordinates; same size and stencil): each level recomputes the nodes whose values can
+  /// depend on those rows, then the coarsest level is refactored. Replanning after a local
+  /// edit pays for the edit's neighbourhood, not for the map.
+  void update(const QLevel& fine, CoarseBox changed, int pre_smooth, int post_smooth);
+  /// The `coarsest_cells` the hierarchy was built with.
+  int coarsestCells() const { return coarsest_cells_; }
 
   std::size_t size() const { return levels_.size(); }
   const GalerkinLevel& level(std::size_t i) const { return levels_[i]; }
@@ -104,6 +117,7 @@ class GalerkinHierarchy {
   GalerkinScratch scratch_;
   BandedLu coarsest_;
   int pre_ = 1, post_ = 1;
+  int coarsest_cells_ = 0;
 };
 
 // Transfers between a finer level (the padded arrays of a QLevel or GalerkinLevel, stride
@@ -116,9 +130,13 @@ void galerkinProlongAdd(const GalerkinLevel& coarse, const std::vector<double>& 
                         std::ptrdiff_t fs, int fw, int fh);
 
 /// P, R and A_c = R A P of the coarse level of `fine` (the problem's level, whose operator is
-/// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers.
-void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch);
-void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch);
+/// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers. With `box`, only
+/// the coarse nodes in it are recomputed and `coarse` must already be the coarse level of a
+/// fine level of the same size (GalerkinHierarchy::update).
+void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
+                   const CoarseBox* box);
+void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
+                     const CoarseBox* box);
 /// The same into a new level (the tests).
 GalerkinLevel coarsenQLevel(const QLevel& fine);
 GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);

@@ -93,6 +93,7 @@ void GalerkinHierarchy::rebuild(const QLevel& fine, int coarsest_cells, int pre_
                                 int post_smooth) {
   pre_ = pre_smooth;
   post_ = post_smooth;
+  coarsest_cells_ = coarsest_cells;
   auto small = [coarsest_cells](int w, int h) {
     return std::max(w, h) <= coarsest_cells || w < 2 || h < 2;
   };
@@ -100,10 +101,40 @@ void GalerkinHierarchy::rebuild(const QLevel& fine, int coarsest_cells, int pre_
   for (int w = fine.w, h = fine.h; !small(w, h); w /= 2, h /= 2) ++n;
   levels_.resize(n);  // the levels kept are rebuilt in their own buffers
   if (n == 0) return;
-  coarsenQLevel(fine, levels_[0], scratch_);
-  for (std::size_t l = 1; l < n; ++l) coarsenGalerkin(levels_[l - 1], levels_[l], scratch_);
+  coarsenQLevel(fine, levels_[0], scratch_, nullptr);
+  for (std::size_t l = 1; l < n; ++l) {
+    coarsenGalerkin(levels_[l - 1], levels_[l], scratch_, nullptr);
+  }
   for (std::size_t l = 0; l < n; ++l) levels_[l].b.assign(levels_[l].padded(), 0.0);
   factorCoarsest(levels_[n - 1], coarsest_);
+}
+
+namespace {
+
+// Which coarse nodes can change when rows `fine` of the finer operator change. A_c(C) reads
+// fine rows 2C - 3 .. 2C + 4 through R, A and P, and the dead-node pass one coarse node more:
+// a margin of 3 bounds it. 4 for safety; Galerkin.LocalUpdateEqualsRebuild, which checks the
+// result against a full rebuild for 46 edits, passes with any margin from 1.
+CoarseBox coarseBoxOf(const CoarseBox& fine) {
+  constexpr int kMargin = 4;
+  return {(fine.x0 >> 1) - kMargin, (fine.y0 >> 1) - kMargin, (fine.x1 >> 1) + kMargin,
+          (fine.y1 >> 1) + kMargin};
+}
+
+}  // namespace
+
+void GalerkinHierarchy::update(const QLevel& fine, CoarseBox changed, int pre_smooth,
+                               int post_smooth) {
+  pre_ = pre_smooth;
+  post_ = post_smooth;
+  if (levels_.empty() || changed.x1 < changed.x0 || changed.y1 < changed.y0) return;
+  CoarseBox box = coarseBoxOf(changed);
+  coarsenQLevel(fine, levels_[0], scratch_, &box);
+  for (std::size_t l = 1; l < levels_.size(); ++l) {
+    box = coarseBoxOf(box);
+    coarsenGalerkin(levels_[l - 1], levels_[l], scratch_, &box);
+  }
+  factorCoarsest(levels_.back(), coarsest_);
 }
 
 // Lexicographic Gauss-Seidel. One pass streams the 9 coefficients of each node once (a

@@ -54,20 +54,25 @@ void lineWeights(const View& F, int x, int y, int along, int across, float& w0, 
 // cell the stencil-weighted mean of its already interpolated neighbours. Near a wall the
 // weights sum to less than 1, which is the absorption the coarse grid could not see.
 template <class View>
-void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, std::vector<float>& p) {
-  p.assign(static_cast<std::size_t>(kTransfer) * cs * (ch + 2), 0.0f);
+void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, const CoarseBox& box,
+                   bool whole, std::vector<float>& p) {
+  // Pass 1 writes the coincident and edge slots, pass 2 the centre slots from them.
+  const int I0 = std::max(box.x0, 0), I1 = std::min(box.x1, cw);
+  const int J0 = std::max(box.y0, 0), J1 = std::min(box.y1, ch);
+  if (whole) p.assign(static_cast<std::size_t>(kTransfer) * cs * (ch + 2), 0.0f);
   auto slot = [&](std::ptrdiff_t C) { return p.data() + kTransfer * C; };
-  for (int J = 0; J <= ch; ++J) {
-    for (int I = 0; I <= cw; ++I) {
+  for (int J = J0; J <= J1; ++J) {
+    for (int I = I0; I <= I1; ++I) {
       float* w = slot(J * cs + I);
+      if (!whole) std::fill(w, w + kTransfer, 0.0f);
       const int X = 2 * I, Y = 2 * J;
       if (F.inside(X, Y) && F.live(F.at(X, Y))) w[kCoincident] = 1.0f;
       lineWeights(F, X + 1, Y, 1, 3, w[kH0], w[kH1]);  // on coarse row J
       lineWeights(F, X, Y + 1, 3, 1, w[kV0], w[kV1]);  // on coarse column I
     }
   }
-  for (int J = 0; J <= ch; ++J) {
-    for (int I = 0; I <= cw; ++I) {
+  for (int J = J0; J <= J1; ++J) {
+    for (int I = I0; I <= I1; ++I) {
       const std::ptrdiff_t C = J * cs + I;
       const int X = 2 * I + 1, Y = 2 * J + 1;
       if (!F.inside(X, Y) || !F.live(F.at(X, Y))) continue;
@@ -135,15 +140,21 @@ inline void forEachSlot(F&& f) {
   (std::make_integer_sequence<int, 9>{});
 }
 
-// Into G's own buffers (a hierarchy rebuilt for a map of the same size reuses them).
+// Into G's own buffers (a hierarchy rebuilt for a map of the same size reuses them). `box`:
+// only the coarse nodes in it are recomputed (GalerkinHierarchy::update); null: all of them.
 template <class View>
-void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch) {
-  G.w = F.w / 2;
-  G.h = F.h / 2;
-  G.stride = G.w + 2;
+void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box) {
+  const bool whole = box == nullptr;
+  if (whole) {
+    G.w = F.w / 2;
+    G.h = F.h / 2;
+    G.stride = G.w + 2;
+  }
   const std::size_t n = G.padded();
   const std::ptrdiff_t cs = G.stride;
-  interpolation(F, G.w, G.h, cs, G.p);
+  const CoarseBox all{0, 0, G.w + 1, G.h + 1};
+  const CoarseBox& B = whole ? all : *box;
+  interpolation(F, G.w, G.h, cs, B, whole, G.p);
   // R from the same construction on A^T: a^T(i, k) = a(i + off_k, 8 - k).
   auto opT = [&F](std::ptrdiff_t i, int k) {
     if (k == 4) return F.op(i, 4);
@@ -151,11 +162,26 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch) {
     return F.live(j) ? F.op(j, 8 - k) : 0.0;
   };
   const FineView<decltype(opT), decltype(F.live)> FT{F.w, F.h, F.s, opT, F.live};
-  interpolation(FT, G.w, G.h, cs, G.rt);
+  interpolation(FT, G.w, G.h, cs, B, whole, G.rt);
 
-  G.a.assign(9 * n, 0.0f);
-  G.dinv.assign(n, 0.0);
-  for (std::vector<double>* v : {&G.u, &G.f, &G.r}) v->assign(n, 0.0);
+  // The rows of A_c recomputed: the box's interior nodes.
+  const int I0 = std::max(B.x0, 1), I1 = std::min(B.x1, G.w);
+  const int J0 = std::max(B.y0, 1), J1 = std::min(B.y1, G.h);
+  if (whole) {
+    G.a.assign(9 * n, 0.0f);
+    G.dinv.assign(n, 0.0);
+    for (std::vector<double>* v : {&G.u, &G.f, &G.r}) v->assign(n, 0.0);
+  } else {
+    for (int J = J0; J <= J1; ++J) {
+      for (int I = I0; I <= I1; ++I) {
+        const std::size_t C = G.at(I, J);
+        std::fill(G.a.begin() + static_cast<std::ptrdiff_t>(9 * C),
+                  G.a.begin() + static_cast<std::ptrdiff_t>(9 * C + 9), 0.0f);
+        G.dinv[C] = 0.0;
+      }
+    }
+  }
+  if (I0 > I1 || J0 > J1) return;
   // A_c = R (A P), one fine row of A P at a time. (A P)(f, D) is non-zero only for D within
   // two coarse nodes of f's owner (fx >> 1, fy >> 1): a row holds 16 values per fine node,
   // keyed by D - owner(f) + 1 in {0..3}^2. Coarse row J reads fine rows 2J - 1 .. 2J + 1 of
@@ -170,9 +196,13 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch) {
     return scratch.ap.data() + static_cast<std::size_t>(fy % 3) * row_len;
   };
   auto pRow = [&](int gy) { return pring + static_cast<std::size_t>(gy % 3) * F.s; };
+  // Fine columns of A P that coarse columns I0..I1 read, and the prolongation blocks they use.
+  const int fx0 = 2 * I0 - 1, fx1 = std::min(2 * I1 + 1, F.w + 1);
   auto fillP = [&](int gy) {
     PBlock* row = pRow(gy);
-    for (int gx = 0; gx <= F.w + 1; ++gx) row[gx] = pblock(G.p.data(), cs, gx, gy);
+    for (int gx = fx0 - 1; gx <= std::min(fx1 + 1, F.w + 1); ++gx) {
+      row[gx] = pblock(G.p.data(), cs, gx, gy);
+    }
   };
   // Fine node (fx, fy) of parity (PX, PY): the owner offsets of its neighbours are constants,
   // so its 16 values accumulate in registers rather than through memory (with the scratch
@@ -196,15 +226,13 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch) {
   auto fillRow = [&](int fy) {
     double* row = apRow(fy);
     if (fy < 1 || fy > F.h) {
-      std::fill(row, row + row_len, 0.0);
+      std::fill(row + kKeys * fx0, row + kKeys * (fx1 + 1), 0.0);
       return;
     }
-    std::fill(row, row + kKeys, 0.0);  // the ghost columns
-    std::fill(row + kKeys * (F.w + 1), row + row_len, 0.0);
     const PBlock* prow[3] = {pRow(fy - 1), pRow(fy), pRow(fy + 1)};
-    for (int fx = 1; fx <= F.w; ++fx) {
+    for (int fx = fx0; fx <= fx1; ++fx) {
       double* out = row + kKeys * fx;
-      if (!F.live(F.at(fx, fy))) {
+      if (fx < 1 || fx > F.w || !F.live(F.at(fx, fy))) {
         std::fill(out, out + kKeys, 0.0);
         continue;
       }
@@ -217,16 +245,16 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch) {
       }
     }
   };
-  fillP(0);
-  fillP(1);
-  fillP(2);
-  fillRow(1);
-  for (int J = 1; J <= G.h; ++J) {
+  fillP(2 * J0 - 2);
+  fillP(2 * J0 - 1);
+  fillP(2 * J0);
+  fillRow(2 * J0 - 1);
+  for (int J = J0; J <= J1; ++J) {
     for (int fy = 2 * J; fy <= 2 * J + 1; ++fy) {
       fillP(fy + 1);  // rows fy - 1 .. fy + 1 are in the ring
       fillRow(fy);
     }
-    for (int I = 1; I <= G.w; ++I) {
+    for (int I = I0; I <= I1; ++I) {
       const std::ptrdiff_t C = J * cs + I;
       double r[9];
       restrictionWeights(G.rt.data(), C, cs, r);
@@ -257,8 +285,8 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch) {
     }
   }
   // Dead nodes keep a zero correction: drop every coupling into them.
-  for (int J = 1; J <= G.h; ++J) {
-    for (int I = 1; I <= G.w; ++I) {
+  for (int J = J0; J <= J1; ++J) {
+    for (int I = I0; I <= I1; ++I) {
       const std::ptrdiff_t C = J * cs + I;
       for (int k = 0; k < 9; ++k) {
         const std::ptrdiff_t D = C + kDx(k) + kDy(k) * cs;
@@ -270,7 +298,8 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch) {
 
 }  // namespace
 
-void coarsenQLevel(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch) {
+void coarsenQLevel(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                   const CoarseBox* box) {
   const std::ptrdiff_t s = L.stride;
   const double* m = L.mask.data();
   auto live = [m](std::ptrdiff_t i) { return m[i] != 0.0; };
@@ -293,29 +322,30 @@ void coarsenQLevel(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch) 
     }
   };
   const FineView<decltype(op), decltype(live)> F{L.w, L.h, s, op, live};
-  coarsen(F, G, scratch);
+  coarsen(F, G, scratch, box);
 }
 
-void coarsenGalerkin(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch) {
+void coarsenGalerkin(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                     const CoarseBox* box) {
   const float* a = L.a.data();
   const double* d = L.dinv.data();
   auto live = [d](std::ptrdiff_t i) { return d[i] != 0.0; };
   auto op = [a](std::ptrdiff_t i, int k) { return static_cast<double>(a[9 * i + k]); };
   const FineView<decltype(op), decltype(live)> F{L.w, L.h, L.stride, op, live};
-  coarsen(F, G, scratch);
+  coarsen(F, G, scratch, box);
 }
 
 GalerkinLevel coarsenQLevel(const QLevel& fine) {
   GalerkinLevel G;
   GalerkinScratch scratch;
-  coarsenQLevel(fine, G, scratch);
+  coarsenQLevel(fine, G, scratch, nullptr);
   return G;
 }
 
 GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine) {
   GalerkinLevel G;
   GalerkinScratch scratch;
-  coarsenGalerkin(fine, G, scratch);
+  coarsenGalerkin(fine, G, scratch, nullptr);
   return G;
 }
 
