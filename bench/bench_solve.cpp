@@ -1,7 +1,8 @@
 // Linear solvers: ns per cell per GS sweep (lexicographic, red-black) and per V-cycle, HBVP
 // time versus GS time to the same update-norm tolerance, and the paper-mode convergence factor
-// per V-cycle on the shared Moving AI maps. Times are SolveReport::time_ms (solve only, no
-// setup), fed to Google Benchmark as manual time.
+// per V-cycle on the shared Moving AI maps. Times, fed to Google Benchmark as manual time:
+// ToTolerance and SharedMap the whole solve (SolveReport::time_ms: setup, cycles, output);
+// Sweep and VCycle the finest level's sweeps or cycles alone (LevelReport::time_ms).
 //
 //   build/bench/bench_solve --benchmark_filter=Sweep
 //   build/bench/bench_solve --benchmark_filter=VCycle
@@ -104,6 +105,25 @@ void ToTolerance(benchmark::State& state, Method method, Mask mask) {
   }
 }
 
+// The same with one hbvp::Solver kept across the repetitions: its levels are rebuilt in
+// memory already touched (after the first repetition, which is not timed).
+void ToToleranceKept(benchmark::State& state, Mask mask) {
+  const int n = static_cast<int>(state.range(0));
+  const Problem& pb = randomProblem(n);
+  SolverOptions o = paperOptions(mask);
+  o.tolerance = 1e-3;
+  o.time_limit_s = 2.0;
+  Solver solver(o);
+  benchmark::DoNotOptimize(solver.solve(pb));
+  for (auto _ : state) {
+    const Solution s = solver.solve(pb);
+    state.SetIterationTime(s.report.time_ms * 1e-3);
+    state.counters["iterations"] = s.report.iterations;
+    state.counters["converged"] = s.report.converged();
+    state.counters["setup_ms"] = s.report.setup_ms;
+  }
+}
+
 // Paper-mode convergence factor per V-cycle on a shared map (goal: the scen file's longest
 // row). Reports the factor of the last cycle and the worst factor after the first cycle.
 void SharedMap(benchmark::State& state, const char* name, Mask mask) {
@@ -142,6 +162,7 @@ BENCHMARK_CAPTURE(VCycle, dilated, Mask::Dilated)->Apply(sizes);
 BENCHMARK_CAPTURE(VCycle, galerkin, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_dilated, Method::Hbvp, Mask::Dilated)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_galerkin, Method::Hbvp, Mask::Galerkin)->Apply(sizes);
+BENCHMARK_CAPTURE(ToToleranceKept, hbvp_galerkin_kept_solver, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::Hbvp, Mask::Injection)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, gs_red_black, Method::GsRedBlack, Mask::Dilated)
     ->Apply(sizes)

@@ -31,31 +31,16 @@ class LinearFmg {
   /// `attempt`: the default solver's first try (solveLinearAttempt): intermediate levels get
   /// at most kAttemptCoarseCycles, and the finest level gives up as soon as the tolerance is
   /// out of reach (giveUp).
-  /// `ws` (may be null): the Galerkin mode's levels are built in its buffers and handed back
-  /// by the destructor.
+  /// `ws` (may be null): the Galerkin mode's levels are built in its buffers (updated around
+  /// the cells that changed since its last problem, where few did) and handed back by the
+  /// destructor.
   LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt, SolverWorkspace* ws)
       : opt_(opt), attempt_(attempt), start_(Clock::now()) {
     const MultigridOptions& mg = opt.multigrid;
     if (mg.coarse_mask == MultigridOptions::CoarseMask::Galerkin) {
       levels_.emplace_back();
-      std::optional<CoarseBox> changed;
-      if (ws != nullptr) {
-        ws_ = ws;
-        if (ws->galerkin && ws->galerkin->coarsestCells() == mg.coarsest_cells) {
-          changed = changedRows(ws->fine, pb);
-        }
-        levels_[0] = std::move(ws->fine);
-        galerkin_ = std::move(ws->galerkin);
-        ws->galerkin.reset();
-      }
-      makeFineLevel(pb, levels_[0]);
-      if (changed) {
-        galerkin_->update(levels_[0], *changed, mg.pre_smooth, mg.post_smooth);
-      } else if (galerkin_) {
-        galerkin_->rebuild(levels_[0], mg.coarsest_cells, mg.pre_smooth, mg.post_smooth);
-      } else {
-        galerkin_.emplace(levels_[0], mg.coarsest_cells, mg.pre_smooth, mg.post_smooth);
-      }
+      ws_ = ws;
+      buildGalerkinLevels(pb, mg, ws, levels_[0], galerkin_);
     } else {
       levels_ = buildHierarchy(pb, mg);
     }
@@ -65,42 +50,10 @@ class LinearFmg {
     setup_ms_ = std::chrono::duration<double>(Clock::now() - start_).count() * 1e3;
   }
   ~LinearFmg() {
-    if (ws_ == nullptr) return;
-    ws_->fine = std::move(levels_[0]);
-    ws_->galerkin = std::move(galerkin_);
+    if (ws_ != nullptr) returnGalerkinLevels(*ws_, levels_[0], galerkin_);
   }
   LinearFmg(const LinearFmg&) = delete;
   LinearFmg& operator=(const LinearFmg&) = delete;
-
-  /// The rows of the fine operator that differ between the level `old` was built for and
-  /// `pb` (padded coordinates: the nodes whose type changed and their neighbours), when the
-  /// coarse levels built for `old` can be updated locally rather than rebuilt: same size and
-  /// uniform stencil, and a box of changed rows of at most a quarter of the map. An empty box
-  /// when nothing changed.
-  static std::optional<CoarseBox> changedRows(const QLevel& old, const Problem& pb) {
-    if (old.w != pb.width() || old.h != pb.height() || !old.uniform || !pb.uniform()) {
-      return std::nullopt;
-    }
-    const Stencil s = stencilFor(pb.epsilon, pb.direction);
-    if (old.epsilon != pb.epsilon || s.left != old.s.left || s.right != old.s.right ||
-        s.up != old.s.up || s.down != old.s.down) {
-      return std::nullopt;
-    }
-    CoarseBox b{old.w + 1, old.h + 1, 0, 0};
-    for (int y = 0; y < old.h; ++y) {
-      for (int x = 0; x < old.w; ++x) {
-        if (old.node[old.at(x + 1, y + 1)] == pb.nodes(x, y)) continue;
-        b.x0 = std::min(b.x0, x);  // padded x + 1, less the neighbour
-        b.x1 = std::max(b.x1, x + 2);
-        b.y0 = std::min(b.y0, y);
-        b.y1 = std::max(b.y1, y + 2);
-      }
-    }
-    if (b.x1 < b.x0) return CoarseBox{};  // nothing changed
-    const double area = static_cast<double>(b.x1 - b.x0 + 1) * (b.y1 - b.y0 + 1);
-    if (area > 0.25 * old.w * old.h) return std::nullopt;
-    return b;
-  }
 
   /// Attempt mode: the finest level gave up because its residual stopped falling (not
   /// because q underflows).

@@ -5,6 +5,7 @@
 // memory (about 2.5 ms per MB of first-touch page faults on the development VM).
 #include <optional>
 
+#include "hbvp/solver.hpp"
 #include "multigrid/galerkin.hpp"
 #include "solve/q_level.hpp"
 
@@ -14,5 +15,15 @@ struct SolverWorkspace {
   QLevel fine;
   std::optional<GalerkinHierarchy> galerkin;
 };
+
+/// The Galerkin mode's solution level and coarse levels for `pb` in `fine` and `galerkin`. With
+/// `ws`, in its buffers (which it gives up until returnGalerkinLevels); and when `pb` differs
+/// from the problem of ws's levels in a box of at most a quarter of the map (same size and
+/// uniform stencil), the coarse levels are updated around that box instead of rebuilt.
+void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, SolverWorkspace* ws,
+                         QLevel& fine, std::optional<GalerkinHierarchy>& galerkin);
+/// Gives the levels back to `ws` for the next solve.
+void returnGalerkinLevels(SolverWorkspace& ws, QLevel& fine,
+                          std::optional<GalerkinHierarchy>& galerkin);
 
 }  // namespace hbvp::detail

@@ -1,0 +1,70 @@
+// The levels a Solver keeps between solves (workspace.hpp): rebuilt in place, or updated
+// around the cells that changed.
+#include "solve/workspace.hpp"
+
+#include <algorithm>
+
+namespace hbvp::detail {
+namespace {
+
+// Where few cells changed between the problem `old` was built for and `pb`: the box of the
+// fine operator's rows that differ (padded coordinates: the changed nodes and their
+// neighbours), empty when none does. Nothing when the coarse levels must be rebuilt: another
+// size or stencil, a per-cell direction field, or a box over a quarter of the map (a local
+// update then costs about as much as a rebuild).
+std::optional<CoarseBox> changedRows(const QLevel& old, const Problem& pb) {
+  if (old.w != pb.width() || old.h != pb.height() || !old.uniform || !pb.uniform()) {
+    return std::nullopt;
+  }
+  const Stencil s = stencilFor(pb.epsilon, pb.direction);
+  if (old.epsilon != pb.epsilon || s.left != old.s.left || s.right != old.s.right ||
+      s.up != old.s.up || s.down != old.s.down) {
+    return std::nullopt;
+  }
+  CoarseBox b{old.w + 1, old.h + 1, 0, 0};
+  for (int y = 0; y < old.h; ++y) {
+    for (int x = 0; x < old.w; ++x) {
+      if (old.node[old.at(x + 1, y + 1)] == pb.nodes(x, y)) continue;
+      // Node (x, y) is padded (x + 1, y + 1); its neighbours' rows couple to it.
+      b.x0 = std::min(b.x0, x);
+      b.x1 = std::max(b.x1, x + 2);
+      b.y0 = std::min(b.y0, y);
+      b.y1 = std::max(b.y1, y + 2);
+    }
+  }
+  if (b.x1 < b.x0) return CoarseBox{};
+  const double area = static_cast<double>(b.x1 - b.x0 + 1) * (b.y1 - b.y0 + 1);
+  if (area > 0.25 * old.w * old.h) return std::nullopt;
+  return b;
+}
+
+}  // namespace
+
+void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, SolverWorkspace* ws,
+                         QLevel& fine, std::optional<GalerkinHierarchy>& galerkin) {
+  std::optional<CoarseBox> changed;
+  if (ws != nullptr) {
+    if (ws->galerkin && ws->galerkin->coarsestCells() == mg.coarsest_cells) {
+      changed = changedRows(ws->fine, pb);
+    }
+    fine = std::move(ws->fine);
+    galerkin = std::move(ws->galerkin);
+    ws->galerkin.reset();
+  }
+  makeFineLevel(pb, fine);
+  if (changed) {
+    galerkin->update(fine, *changed, mg.pre_smooth, mg.post_smooth);
+  } else if (galerkin) {
+    galerkin->rebuild(fine, mg.coarsest_cells, mg.pre_smooth, mg.post_smooth);
+  } else {
+    galerkin.emplace(fine, mg.coarsest_cells, mg.pre_smooth, mg.post_smooth);
+  }
+}
+
+void returnGalerkinLevels(SolverWorkspace& ws, QLevel& fine,
+                          std::optional<GalerkinHierarchy>& galerkin) {
+  ws.fine = std::move(fine);
+  ws.galerkin = std::move(galerkin);
+}
+
+}  // namespace hbvp::detail
