@@ -145,6 +145,9 @@ TEST(Cli, PlanJsonAndOutputs) {
     EXPECT_TRUE(j["solve"].contains(key)) << key;
   }
   EXPECT_TRUE(j["solve"]["converged"].get<bool>());
+  // time_ms is the whole solve, its setup included.
+  EXPECT_GT(j["solve"]["setup_ms"].get<double>(), 0.0);
+  EXPECT_LE(j["solve"]["setup_ms"].get<double>(), j["solve"]["time_ms"].get<double>());
   ASSERT_EQ(j["paths"].size(), 2u);
   for (const auto& p : j["paths"]) {
     EXPECT_TRUE(p["reached"].get<bool>()) << p["reason"];

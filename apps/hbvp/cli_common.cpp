@@ -188,6 +188,7 @@ nlohmann::json toJson(const SolveReport& r) {
           {"max_relative_residual", r.max_relative_residual},
           {"criterion", std::string(toString(r.criterion))},
           {"time_ms", r.time_ms},
+          {"setup_ms", r.setup_ms},
           {"converged", r.converged()},
           {"reason", std::string(toString(r.reason))},
           {"linear_path", r.linear_path},

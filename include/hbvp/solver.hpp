@@ -120,8 +120,10 @@ struct SolverWorkspace;
 /// A solver that keeps its levels, operators' storage and scratch arrays between solves, for
 /// a robot that re-solves maps of one size at a fixed rate: every solve after the first runs
 /// in memory it has already touched, where solve() pays the first-touch page faults of fresh
-/// memory each time (most of the setup of one solve on the machines measured, see
-/// docs/performance.md). Results are those of solve(). Not thread-safe: one per thread.
+/// memory each time (most of the setup of one solve on the machine measured, see
+/// docs/solvers.md), and updates its Galerkin coarse levels only around the cells that changed
+/// since its last problem. Results are those of solve(), bit for bit. Not thread-safe: one
+/// per thread.
 class Solver {
  public:
   /// Throws InputError for invalid options.
