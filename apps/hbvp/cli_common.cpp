@@ -127,7 +127,7 @@ Loaded load(const MapArgs& a, const SolveArgs& s) {
   return out;
 }
 
-Computed computeField(const Problem& problem, const SolveArgs& args) {
+Computed computeField(const Problem& problem, const SolveArgs& args, Solver* solver) {
   Computed c;
   if (args.isSearch()) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -145,7 +145,7 @@ Computed computeField(const Problem& problem, const SolveArgs& args) {
                {"reason", "converged"}};
     return c;
   }
-  Solution sol = solve(problem, args.solverOptions());
+  Solution sol = solver != nullptr ? solver->solve(problem) : solve(problem, args.solverOptions());
   c.field = std::move(sol.field);
   c.solve = toJson(sol.report);
   c.time_ms = sol.report.time_ms;

@@ -56,7 +56,9 @@ struct Computed {
   nlohmann::json solve;  // the "solve" JSON object
   double time_ms = 0.0;
 };
-Computed computeField(const Problem& problem, const SolveArgs& args);
+/// `solver` (optional): a Solver kept across calls on maps of one size (hbvp scen solves once
+/// per goal: the levels are updated around the moved goal instead of rebuilt).
+Computed computeField(const Problem& problem, const SolveArgs& args, Solver* solver = nullptr);
 
 Cell parseCell(const std::string& text, const std::string& what);
 GridPoint parseGridPoint(const std::string& text, const std::string& what);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -45,10 +46,14 @@ int runScen(const ScenArgs& a) {
   double ratio_sum = 0.0, ratio_max = 0.0, solve_ms = 0.0;
   Grid<double> clearance;
   Progress progress("scen");
+  // One Solver for every goal: same map, so each solve after the first reuses the levels and
+  // updates the coarse ones only around the two goal cells that changed.
+  std::optional<Solver> solver;
+  if (!a.solve.isSearch()) solver.emplace(a.solve.solverOptions());
   for (const auto& [goal, members] : by_goal) {
     const Problem problem = makeProblem(map, std::span<const Cell>(&goal, 1), po);
     if (clearance.empty()) clearance = clearanceMap(problem);
-    const Computed computed = computeField(problem, a.solve);
+    const Computed computed = computeField(problem, a.solve, solver ? &*solver : nullptr);
     solve_ms += computed.time_ms;
     for (std::size_t i : members) {
       const io::ScenarioRow& r = rows[i];
