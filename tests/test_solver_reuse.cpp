@@ -51,13 +51,15 @@ TEST(SolverReuse, SameFieldsAsFreshSolvesAcrossMapSizes) {
   }
   edited.cells[edited.goals[0]] = Occupancy::Free;
   const Problem e = problemOf(edited);
-  for (const SolverOptions& o : {SolverOptions{}, galerkinPaper()}) {
+  SolverOptions log_space;  // the log-space solver alone, with its own workspace
+  log_space.multigrid.linear_first = false;
+  for (const SolverOptions& o : {SolverOptions{}, galerkinPaper(), log_space}) {
     Solver solver(o);
     for (const Problem* p : {&a, &b, &a, &d, &e, &d, &c, &c, &b}) {
       const Solution fresh = solve(*p, o);
       const Solution reused = solver.solve(*p);
       expectSameField(fresh, reused);
-      if (!o.multigrid.paper_mode) {
+      if (!o.multigrid.paper_mode && o.multigrid.linear_first) {
         // The default took the q-space path, the one that uses the workspace.
         EXPECT_TRUE(reused.report.linear_path) << reused.report.note;
       }
@@ -73,11 +75,15 @@ TEST(SolverReuse, WarmSolveMatchesTheFreeFunction) {
   }
   map.cells[map.goals[0]] = Occupancy::Free;
   const Problem after = problemOf(map);
-  Solver solver;
-  const Solution first = solver.solve(before);
-  const Solution warm = solver.solve(after, first.field);
-  EXPECT_TRUE(warm.report.warm_started) << warm.report.note;
-  expectSameField(solve(after, {}, first.field), warm);
+  SolverOptions log_space;
+  log_space.multigrid.linear_first = false;
+  for (const SolverOptions& o : {SolverOptions{}, log_space}) {
+    Solver solver(o);
+    const Solution first = solver.solve(before);
+    const Solution warm = solver.solve(after, first.field);
+    EXPECT_TRUE(warm.report.warm_started) << warm.report.note;
+    expectSameField(solve(after, o, first.field), warm);
+  }
 }
 
 // time_ms is the whole call: setup, cycles, output and the residual check.
