@@ -28,6 +28,7 @@ struct Stencil {
   double right = 0.25;  // p(x+1, y)
   double up = 0.25;     // p(x, y-1), the previous row ("top" in the paper)
   double down = 0.25;   // p(x, y+1), the next row ("bottom" in the paper)
+  friend bool operator==(const Stencil&, const Stencil&) = default;
 };
 
 /// Stencil of eq. (2) for perturbation strength eps and unit direction v.

@@ -13,12 +13,9 @@ namespace {
 // size or stencil, a per-cell direction field, or a box over a quarter of the map (a local
 // update then costs about as much as a rebuild).
 std::optional<CoarseBox> changedRows(const QLevel& old, const Problem& pb) {
-  if (old.w != pb.width() || old.h != pb.height() || !old.uniform || !pb.uniform()) {
-    return std::nullopt;
-  }
-  const Stencil s = stencilFor(pb.epsilon, pb.direction);
-  if (old.epsilon != pb.epsilon || s.left != old.s.left || s.right != old.s.right ||
-      s.up != old.s.up || s.down != old.s.down) {
+  // A uniform fine operator is its stencil and its mask: the mask is what is compared below.
+  if (old.w != pb.width() || old.h != pb.height() || !old.uniform || !pb.uniform() ||
+      old.s != stencilFor(pb.epsilon, pb.direction)) {
     return std::nullopt;
   }
   CoarseBox b{old.w + 1, old.h + 1, 0, 0};
