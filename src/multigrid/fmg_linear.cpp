@@ -60,7 +60,7 @@ class LinearFmg {
   bool stagnated() const { return gave_up_ && !gave_up_underflow_; }
 
   /// Algorithm 1 from scratch, or (initial != nullptr) V-cycles from an earlier field.
-  Solution run(const Problem& pb, const Field* initial = nullptr) {
+  Solution run(const Field* initial = nullptr) {
     SolveReport rep;
     rep.method = opt_.method;
     rep.criterion = opt_.criterion;
@@ -115,7 +115,7 @@ class LinearFmg {
                  "undefined there; use the log-space default (paper_mode = false)";
     }
     Solution sol{toField(levels_[0]), std::move(rep)};
-    sol.report.max_relative_residual = maxRelativeResidual(pb, sol.field);
+    sol.report.max_relative_residual = maxRelativeResidual(levels_[0]);
     sol.report.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
     return sol;
   }
@@ -339,7 +339,7 @@ bool withinTime(const SolverOptions& o, double spent_ms) {
 Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options,
                               SolverWorkspace* ws) {
   LinearFmg fmg(problem, options, false, ws);  // allocates every level and scratch array
-  return fmg.run(problem);
+  return fmg.run();
 }
 
 namespace {
@@ -364,7 +364,7 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   // Galerkin levels first: 2-5x fewer cycles than dilated masks on the shared maps.
   const SolverOptions galerkin = attemptOptions(options, MultigridOptions::CoarseMask::Galerkin);
   LinearFmg fmg(problem, galerkin, true, ws);
-  Solution s = fmg.run(problem, initial);
+  Solution s = fmg.run(initial);
   s.report.method = Method::Hbvp;
   // Their corrections can stall in the tail of q, where dilated-mask V-cycles, whose coarse
   // levels see no tail at all, still converge. Near the tolerance (nav2_warehouse: relative
@@ -380,7 +380,7 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
     dilated.time_limit_s = options.time_limit_s - 1e-3 * s.report.time_ms;
   }
   LinearFmg dil(problem, dilated, true, nullptr);
-  Solution t = dil.run(problem, near ? &s.field : initial);
+  Solution t = dil.run(near ? &s.field : initial);
   t.report.method = Method::Hbvp;
   t.report.time_ms += s.report.time_ms;
   t.report.note =

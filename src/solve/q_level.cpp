@@ -106,6 +106,41 @@ Field toField(const QLevel& L) {
   return f;
 }
 
+namespace {
+
+template <bool kUniform>
+double maxRelativeResidualImpl(const QLevel& L) {
+  const double* __restrict u = L.u.data();
+  const std::uint8_t* __restrict reach = L.reach.data();
+  const std::ptrdiff_t s = L.stride;
+  double worst = 0.0;
+  for (int py = 1; py <= L.h; ++py) {
+    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
+    for (std::ptrdiff_t i = b; i < b + L.w; ++i) {
+      const double c = u[i];
+      if (!reach[i] || !(c > 0.0)) continue;  // ln q = -inf (or NaN): no residual
+      double wl = L.s.left, wr = L.s.right, wu = L.s.up, wd = L.s.down;
+      if constexpr (!kUniform) {
+        wl = L.wl[i];
+        wr = L.wr[i];
+        wu = L.wu[i];
+        wd = L.wd[i];
+      }
+      const double sum = wl * std::max(u[i - 1], 0.0) + wr * std::max(u[i + 1], 0.0) +
+                         wu * std::max(u[i - s], 0.0) + wd * std::max(u[i + s], 0.0);
+      const double rel = std::abs(sum - c) / c;
+      if (!(rel <= worst)) worst = rel;  // keeps NaN
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+double maxRelativeResidual(const QLevel& L) {
+  return L.uniform ? maxRelativeResidualImpl<true>(L) : maxRelativeResidualImpl<false>(L);
+}
+
 double paperSorOmega(int m, int n) {
   if (m * static_cast<long long>(n) <= 1) return 1.0;
   const double c = std::cos(std::numbers::pi / m) + std::cos(std::numbers::pi / n);

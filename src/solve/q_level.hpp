@@ -54,6 +54,11 @@ void makeFineLevel(const Problem& problem, QLevel& level);
 QLevel makeFineLevel(const Problem& problem);
 /// The field ln q of the interior of `level.u`; free cells not 4-connected to a goal get -inf.
 Field toField(const QLevel& level);
+/// hbvp::maxRelativeResidual(problem, toField(level)) without the field: the same sums in q
+/// (free reachable cells with q > 0; neighbours with q <= 0 count as 0, as their ln q = -inf
+/// does), equal to it up to the rounding of ln and exp (relative 1e-13). No exp per
+/// neighbour, and vectorisable: measured about a tenth of a kept 513^2 paper solve.
+double maxRelativeResidual(const QLevel& level);
 
 /// The paper's SOR factor, eq. (3): omega = 4 / (2 + sqrt(4 - c^2)), c = cos(pi/m) + cos(pi/n).
 /// A 1 x 1 grid would give omega = 2 (no convergence); it gets 1.

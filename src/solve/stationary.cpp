@@ -56,7 +56,7 @@ Solution runStationary(const Problem& problem, const SolverOptions& options, Ord
   }
   rep.per_level.push_back({L.w, L.h, rep.iterations, rep.residual, elapsed_s() * 1e3});
   Solution sol{toField(L), std::move(rep)};
-  sol.report.max_relative_residual = maxRelativeResidual(problem, sol.field);
+  sol.report.max_relative_residual = maxRelativeResidual(L);
   return sol;
 }
 
