@@ -130,15 +130,23 @@ class LinearFmg {
     const RelativeResidual rr = relativeResidual(levels_[k]);
     underflowed_ = rr.underflowed;
     negative_ = rr.negative;
+    min_q_ = rr.min_q;
     return rr.max;
   }
   bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0 && negative_ == 0; }
 
-  // Attempt mode, finest level, after cycle j with stopping norm n; `recent` holds the norms
-  // and `lost` the underflowed counts of the last kWindow + 1 cycles, oldest first. True when
-  // the tolerance is out of reach, so that a failed attempt costs a few cycles:
+  // Attempt mode, finest level, after cycle j with stopping norm n; `recent` holds the norms,
+  // `lost` the underflowed counts and `lowest` the smallest q of the last kWindow + 1 cycles,
+  // oldest first. True when the tolerance is out of reach, so that a failed attempt costs a
+  // few cycles:
   // - cells at q = 0 whose number has stopped falling fast: q underflows there for real (a
   //   region q has not reached yet shrinks by more each cycle);
+  // - the smallest q falling by at least 4x in each of the last kChase cycles (correct()'s
+  //   floor allows 10x) while the norm stays above 1: the corrections chase a tail of q far
+  //   below the iterate's, about a decade per cycle, and eq. (2) holds nowhere near it. Before
+  //   this rule small_maze and large_maze spent 44 and 45 cycles on it (norms swinging
+  //   between 1 and 1e10). A tail front that converges keeps the norm below 1 (AR0500SR:
+  //   0.3 over 15 such cycles, then converged at cycle 23);
   // - a norm that fell by less than 10% over the whole window: stagnation (nav2_warehouse
   //   plateaus for about 20 cycles and then converges).
   // Slow but steady convergence is not cut short: the max-norm of the relative residual is
@@ -148,12 +156,22 @@ class LinearFmg {
   // up on 8room_000 (1357 against 554 ms) and AR0500SR (148 against 90 ms), which converge in
   // 52 and 23 cycles, and saved less on the mazes that cannot converge.
   static constexpr int kWindow = 32;
-  bool giveUp(int j, double n, const double* recent, const long long* lost) const {
+  static constexpr int kChase = 8;
+  bool chasing(int j, const double* recent, const long long* lost, const double* lowest) const {
+    if (j <= kChase) return false;
+    for (int k = kWindow - kChase + 1; k <= kWindow; ++k) {
+      if (lost[k] != 0 || !(recent[k] > 1.0) || !(lowest[k] < 0.25 * lowest[k - 1])) return false;
+    }
+    return true;
+  }
+  bool giveUp(int j, double n, const double* recent, const long long* lost,
+              const double* lowest) {
     if (!attempt_) return false;
     if (underflowed_ > 0) {
       return j >= 3 && 10 * (lost[kWindow - 2] - underflowed_) < lost[kWindow - 2];
     }
-    return j > kWindow && lost[0] == 0 && !(n < 0.9 * recent[0]);
+    gave_up_chasing_ = chasing(j, recent, lost, lowest);
+    return gave_up_chasing_ || (j > kWindow && lost[0] == 0 && !(n < 0.9 * recent[0]));
   }
 
   // Algorithm 1, line 2: "solve exactly the coarsest grid" with SOR (the paper: GS or SOR),
@@ -211,6 +229,7 @@ class LinearFmg {
     // only prepare the finest one's start and get a few cycles.
     double recent[kWindow + 1] = {};
     long long lost[kWindow + 1] = {};
+    double lowest[kWindow + 1] = {};
     const int cycles = attempt_ && !finest ? std::min(eta, kAttemptCoarseCycles) : eta;
     L.prev = L.u;         // same size: copies, never allocates
     while (j < cycles) {  // line 6
@@ -232,9 +251,11 @@ class LinearFmg {
       }
       std::copy(recent + 1, recent + kWindow + 1, recent);
       std::copy(lost + 1, lost + kWindow + 1, lost);
+      std::copy(lowest + 1, lowest + kWindow + 1, lowest);
       recent[kWindow] = n;
       lost[kWindow] = underflowed_;
-      if (finest && giveUp(j, n, recent, lost)) {
+      lowest[kWindow] = min_q_;
+      if (finest && giveUp(j, n, recent, lost, lowest)) {
         gave_up_ = true;
         gave_up_underflow_ = underflowed_ > 0;
         break;
@@ -259,7 +280,11 @@ class LinearFmg {
           "q-space FMG gave up on the " + std::to_string(L.w) + "x" + std::to_string(L.h) +
           " level after " + std::to_string(j) + " cycles (" +
           (underflowed_ > 0 ? std::to_string(underflowed_) + " cells underflow to q = 0"
-                            : "relative residual " + formatNumber(n) + " converging too slowly") +
+           : gave_up_chasing_
+               ? "smallest q falling " + std::to_string(kChase) +
+                     " cycles in a row at relative residual > 1: q spans more than the "
+                     "corrections follow"
+               : "relative residual " + formatNumber(n) + " converging too slowly") +
           ")";
       return reason;
     }
@@ -322,9 +347,11 @@ class LinearFmg {
   Order order_ = Order::RedBlack;
   long long underflowed_ = 0;
   long long negative_ = 0;
+  double min_q_ = 0.0;
   bool attempt_ = false;
   bool gave_up_ = false;
   bool gave_up_underflow_ = false;
+  bool gave_up_chasing_ = false;
   Clock::time_point start_;
   double setup_ms_ = 0.0;
 };

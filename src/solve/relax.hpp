@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 #include "solve/q_level.hpp"
 
@@ -172,11 +173,12 @@ inline void residual(QLevel& L) {
 /// of |sum w q_nb - q_c| / q_c. `underflowed` counts free reachable nodes where q == 0 (or
 /// NaN), whose relative residual is undefined (q underflowed, or the iteration has not reached
 /// them yet); `negative` those where q < 0 (an overshoot of a coarse correction in the tail
-/// of q, which later cycles remove).
+/// of q, which later cycles remove). `min_q` is the smallest q > 0 there.
 struct RelativeResidual {
   double max = 0.0;
   long long underflowed = 0;
   long long negative = 0;
+  double min_q = std::numeric_limits<double>::infinity();
 };
 inline RelativeResidual relativeResidual(const QLevel& L) {
   RelativeResidual out;
@@ -194,6 +196,7 @@ inline RelativeResidual relativeResidual(const QLevel& L) {
                     : kernel::neighbourSum<false>(u, kernel::Weights<false>(L), i, L.stride);
       const double rel = std::abs(sum - u[i]) / u[i];
       if (!(rel <= out.max)) out.max = rel;  // keeps NaN
+      out.min_q = std::min(out.min_q, u[i]);
     }
   }
   return out;
