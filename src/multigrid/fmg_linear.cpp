@@ -147,8 +147,12 @@ class LinearFmg {
   //   this rule small_maze and large_maze spent 44 and 45 cycles on it (norms swinging
   //   between 1 and 1e10). A tail front that converges keeps the norm below 1 (AR0500SR:
   //   0.3 over 15 such cycles, then converged at cycle 23);
+  // - no new lowest norm for kNoise cycles, over which the norm spans more than a factor 3:
+  //   noise around a floor it cannot go below (nav2_warehouse: about 1e-4 from cycle 20 on,
+  //   which the window rule below saw at cycle 51), not a front moving through the tail of
+  //   q, whose norm stays flat (8room_000: 0.19-0.20 for 27 cycles, converged at cycle 52);
   // - a norm that fell by less than 10% over the whole window: stagnation (nav2_warehouse
-  //   plateaus for about 20 cycles and then converges).
+  //   plateaus for about 10 cycles and then converges).
   // Slow but steady convergence is not cut short: the max-norm of the relative residual is
   // set by the tail of q, which the coarse corrections cannot resolve (it is below their
   // rounding error) and which converges late, after wild swings (Milan_1_1024: 1e33 at cycle
@@ -157,6 +161,13 @@ class LinearFmg {
   // 52 and 23 cycles, and saved less on the mazes that cannot converge.
   static constexpr int kWindow = 32;
   static constexpr int kChase = 8;
+  static constexpr int kNoise = 10;
+  bool noisy(int since_best, const double* recent) const {
+    if (since_best < kNoise) return false;
+    const double* w = recent + kWindow + 1 - kNoise;
+    const auto [lo, hi] = std::minmax_element(w, w + kNoise);
+    return *hi > 3.0 * *lo;
+  }
   bool chasing(int j, const double* recent, const long long* lost, const double* lowest) const {
     if (j <= kChase) return false;
     for (int k = kWindow - kChase + 1; k <= kWindow; ++k) {
@@ -164,14 +175,15 @@ class LinearFmg {
     }
     return true;
   }
-  bool giveUp(int j, double n, const double* recent, const long long* lost,
+  bool giveUp(int j, double n, int since_best, const double* recent, const long long* lost,
               const double* lowest) {
     if (!attempt_) return false;
     if (underflowed_ > 0) {
       return j >= 3 && 10 * (lost[kWindow - 2] - underflowed_) < lost[kWindow - 2];
     }
     gave_up_chasing_ = chasing(j, recent, lost, lowest);
-    return gave_up_chasing_ || (j > kWindow && lost[0] == 0 && !(n < 0.9 * recent[0]));
+    return gave_up_chasing_ || noisy(since_best, recent) ||
+           (j > kWindow && lost[0] == 0 && !(n < 0.9 * recent[0]));
   }
 
   // Algorithm 1, line 2: "solve exactly the coarsest grid" with SOR (the paper: GS or SOR),
@@ -230,6 +242,8 @@ class LinearFmg {
     double recent[kWindow + 1] = {};
     long long lost[kWindow + 1] = {};
     double lowest[kWindow + 1] = {};
+    double best = std::numeric_limits<double>::infinity();
+    int since_best = 0;
     const int cycles = attempt_ && !finest ? std::min(eta, kAttemptCoarseCycles) : eta;
     L.prev = L.u;         // same size: copies, never allocates
     while (j < cycles) {  // line 6
@@ -255,7 +269,9 @@ class LinearFmg {
       recent[kWindow] = n;
       lost[kWindow] = underflowed_;
       lowest[kWindow] = min_q_;
-      if (finest && giveUp(j, n, recent, lost, lowest)) {
+      since_best = n < best && underflowed_ == 0 ? 0 : since_best + 1;
+      if (n < best && underflowed_ == 0) best = n;
+      if (finest && giveUp(j, n, since_best, recent, lost, lowest)) {
         gave_up_ = true;
         gave_up_underflow_ = underflowed_ > 0;
         break;
