@@ -26,16 +26,21 @@ bool hasOpenNeighbour(const PaddedProblem& pp, const std::vector<std::uint8_t>& 
 
 }  // namespace
 
-std::vector<double> bandSweep(const PaddedProblem& pp, LogWorkspace& ws,
-                              std::vector<std::uint32_t>& goal_order, BandStats& stats,
-                              const Stopwatch& clock, double time_limit_ms) {
-  std::vector<double> l(pp.size(), kNegInf);
-  std::vector<std::uint8_t> done(pp.size(), 0);
-  std::vector<std::uint32_t> front, band, next_front;
+const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, BandScratch& s,
+                                     std::vector<std::uint32_t>& goal_order, BandStats& stats,
+                                     const Stopwatch& clock, double time_limit_ms) {
+  std::vector<double>& l = s.l;
+  std::vector<std::uint8_t>& done = s.done;
+  std::vector<std::uint32_t>& front = s.front;
+  std::vector<std::uint32_t>& band = s.band;
+  std::vector<std::uint32_t>& next_front = s.next_front;
+  std::vector<double>& lc = s.lc;
+  l.assign(pp.size(), kNegInf);
+  done.assign(pp.size(), 0);
+  front.clear();
   WSystem& sys = ws.sys;
   WAmg& amg = ws.amg;
   std::vector<double>& d = ws.d;
-  std::vector<double> lc;
   lc.reserve(sys.cell.capacity());
   for (std::size_t i = 0; i < pp.size(); ++i) {
     if (pp.nodes[i] == Node::Goal) {

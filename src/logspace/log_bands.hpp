@@ -29,8 +29,9 @@ struct BandStats {
 /// Returns padded l: 0 at goals, the estimate at every free cell reachable from a goal,
 /// -inf elsewhere. `goal_order` receives the accepted cells, goal side first. The band
 /// systems are built in `ws`.
-std::vector<double> bandSweep(const PaddedProblem& pp, LogWorkspace& ws,
-                              std::vector<std::uint32_t>& goal_order, BandStats& stats,
-                              const Stopwatch& clock, double time_limit_ms);
+/// Returns s.l, the padded estimate of ln q (-inf where no band reached).
+const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, BandScratch& s,
+                                     std::vector<std::uint32_t>& goal_order, BandStats& stats,
+                                     const Stopwatch& clock, double time_limit_ms);
 
 }  // namespace hbvp::detail

@@ -2,8 +2,9 @@
 
 namespace hbvp::detail {
 
-PaddedProblem::PaddedProblem(const Problem& problem)
-    : width(problem.width() + 2), height(problem.height() + 2) {
+void PaddedProblem::assign(const Problem& problem) {
+  width = problem.width() + 2;
+  height = problem.height() + 2;
   nodes.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), Node::Obstacle);
   for (auto& w : weight) w.assign(nodes.size(), 0.0);
   offset[0] = -1;

@@ -22,7 +22,10 @@ struct PaddedProblem {
   std::vector<double> weight[4];  // stencil weight towards neighbour k (free cells only)
   std::ptrdiff_t offset[4] = {};
 
-  explicit PaddedProblem(const Problem& problem);
+  PaddedProblem() = default;
+  explicit PaddedProblem(const Problem& problem) { assign(problem); }
+  /// Rebuilds for `problem` in the buffers already held (a Solver's kept workspace).
+  void assign(const Problem& problem);
   std::size_t size() const { return nodes.size(); }
   std::size_t index(int x, int y) const {  // (x, y) in map coordinates
     return static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(width) +

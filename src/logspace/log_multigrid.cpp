@@ -36,18 +36,22 @@ constexpr int kWarmKrylovPerCycle = 60;
 constexpr int kMaxWarmCycles = 6;
 
 /// Step 2 from the padded estimate `init` on the cells of `order` (goal side first): polish
-/// cycles until the stopping rule holds, then the field and its report.
-Solution polish(const Problem& problem, const PaddedProblem& pp, LogWorkspace& ws,
-                const std::vector<std::uint32_t>& order, const std::vector<double>& init,
-                const SolverOptions& options, const Stopwatch& clock, const BandStats& bands,
-                int max_cycles, int krylov_per_cycle, bool give_up_when_slow) {
+/// cycles until the stopping rule holds, then the field and its report. In s's workspace
+/// (prepared for `problem`).
+Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::uint32_t>& order,
+                const std::vector<double>& init, const SolverOptions& options,
+                const Stopwatch& clock, const BandStats& bands, int max_cycles,
+                int krylov_per_cycle, bool give_up_when_slow) {
   const double limit_ms = 1e3 * options.time_limit_s;
+  const PaddedProblem& pp = s.pp;
+  LogWorkspace& ws = *s.ws;
   ws.build(pp, order, init);
   WSystem& sys = ws.sys;
   WAmg& amg = ws.amg;
   std::vector<double>& d = ws.d;
   const std::size_t n = sys.n;
-  std::vector<double> l(n + 1, kNegInf);
+  std::vector<double>& l = s.l;
+  l.assign(n + 1, kNegInf);
   for (std::size_t j = 0; j < n; ++j) l[j] = init[sys.cell[j]];
 
   SolveReport rep;
@@ -105,7 +109,8 @@ Solution polish(const Problem& problem, const PaddedProblem& pp, LogWorkspace& w
       rep.residual = update;
     }
   }
-  std::vector<double> padded(pp.size(), kNegInf);
+  std::vector<double>& padded = s.padded;
+  padded.assign(pp.size(), kNegInf);
   for (std::size_t i = 0; i < pp.size(); ++i) {
     if (pp.nodes[i] == Node::Goal) padded[i] = 0.0;
   }
@@ -126,29 +131,38 @@ Solution polish(const Problem& problem, const PaddedProblem& pp, LogWorkspace& w
 
 }  // namespace
 
-Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options) {
+Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options,
+                           LogScratch* scratch) {
   const Stopwatch clock;
-  const PaddedProblem pp(problem);
-  LogWorkspace ws(pp, countFree(pp));
+  std::optional<LogScratch> local;
+  LogScratch& s = scratch != nullptr ? *scratch : local.emplace();
+  LogWorkspace& ws = s.prepare(problem);
   BandStats bands;
-  std::vector<std::uint32_t> order;
-  const std::vector<double> init =
-      bandSweep(pp, ws, order, bands, clock, 1e3 * options.time_limit_s);
-  return polish(problem, pp, ws, order, init, options, clock, bands, options.multigrid.max_cycles,
+  s.order.clear();
+  const std::vector<double>& init =
+      bandSweep(s.pp, ws, s.bands, s.order, bands, clock, 1e3 * options.time_limit_s);
+  return polish(problem, s, s.order, init, options, clock, bands, options.multigrid.max_cycles,
                 kMaxKrylovPerCycle, false);
 }
 
 WarmAttempt solveLogMultigridWarm(const Problem& problem, const SolverOptions& options,
-                                  const Field& initial) {
+                                  const Field& initial, LogScratch* scratch) {
   const Stopwatch clock;
-  const PaddedProblem pp(problem);
+  std::optional<LogScratch> local;
+  LogScratch& s = scratch != nullptr ? *scratch : local.emplace();
+  s.prepare(problem);
+  const PaddedProblem& pp = s.pp;
   // The estimate: the previous ln q on every free cell now reachable from a goal. Cells with
   // no previous value (opened or newly connected by the edit) get one from their estimated
   // neighbours, breadth first: l_c = ln sum_known a_nb e^(l_nb), a one-sided Gauss-Seidel
   // step that the polish corrects when the new region is small. A large one solves cold.
   const Grid<std::uint8_t> reach = reachableFromGoals(problem);
-  std::vector<double> init(pp.size(), kNegInf);
-  std::vector<std::uint32_t> order, holes;
+  std::vector<double>& init = s.init;
+  std::vector<std::uint32_t>& order = s.order;
+  std::vector<std::uint32_t>& holes = s.holes;
+  init.assign(pp.size(), kNegInf);
+  order.clear();
+  holes.clear();
   for (int y = 0; y < problem.height(); ++y) {
     for (int x = 0; x < problem.width(); ++x) {
       const std::size_t i = pp.index(x, y);
@@ -165,8 +179,10 @@ WarmAttempt solveLogMultigridWarm(const Problem& problem, const SolverOptions& o
     return {std::nullopt, "warm start: over a quarter of the reachable cells are new", clock.ms()};
   }
   // Breadth first from the estimated cells, so a long new corridor costs O(its length).
-  std::vector<std::uint8_t> queued(pp.size(), 0);
-  std::vector<std::uint32_t> queue;
+  std::vector<std::uint8_t>& queued = s.queued;
+  std::vector<std::uint32_t>& queue = s.queue;
+  queued.assign(pp.size(), 0);
+  queue.clear();
   for (std::uint32_t i : holes) queued[i] = 2;  // 2: a hole not queued yet
   for (std::uint32_t i : holes) {
     for (int k = 0; k < 4; ++k) {
@@ -198,9 +214,8 @@ WarmAttempt solveLogMultigridWarm(const Problem& problem, const SolverOptions& o
   std::sort(order.begin(), order.end(),
             [&](std::uint32_t a, std::uint32_t b) { return init[a] > init[b]; });
   const BandStats none;
-  LogWorkspace ws(pp, order.size());
   Solution warm =
-      polish(problem, pp, ws, order, init, options, clock, none,
+      polish(problem, s, order, init, options, clock, none,
              std::min(options.multigrid.max_cycles, kMaxWarmCycles), kWarmKrylovPerCycle, true);
   if (warm.report.converged() || warm.report.reason == StopReason::TimeLimit) {
     warm.report.warm_started = true;

@@ -8,6 +8,7 @@
 // builds only overwrite memory that is already mapped.
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "logspace/log_common.hpp"
@@ -26,6 +27,9 @@ struct LogWorkspace {
 
   /// Reserves for systems of up to `max_unknowns` unknowns (more still works: vectors grow).
   LogWorkspace(const PaddedProblem& pp, std::size_t max_unknowns) : amg(sys, pp.width) {
+    reserve(max_unknowns);
+  }
+  void reserve(std::size_t max_unknowns) {
     sys.reserve(max_unknowns + 1);
     amg.reserve(max_unknowns + 1);
     work.reserve(max_unknowns + 1);
@@ -49,5 +53,37 @@ struct LogWorkspace {
 inline std::size_t countFree(const PaddedProblem& pp) {
   return static_cast<std::size_t>(std::count(pp.nodes.begin(), pp.nodes.end(), Node::Free));
 }
+
+/// The band sweep's arrays (log_bands.hpp): l is its result.
+struct BandScratch {
+  std::vector<double> l, lc;
+  std::vector<std::uint8_t> done;
+  std::vector<std::uint32_t> front, band, next_front;
+};
+
+/// Everything one log-space solve allocates but its result, kept by a Solver between solves
+/// (SolverWorkspace) so that a re-solve overwrites memory already mapped: on maze512-1-0,
+/// whose every solve takes this path, first-touch page faults were about a quarter of a
+/// re-solve's time.
+struct LogScratch {
+  PaddedProblem pp;
+  std::optional<LogWorkspace> ws;
+  BandScratch bands;
+  std::vector<std::uint32_t> order, holes, queue;
+  std::vector<double> init, l, padded;
+  std::vector<std::uint8_t> queued;
+
+  /// pp for `problem`, and the workspace reserved for `max_unknowns` (countFree(pp) if 0).
+  LogWorkspace& prepare(const Problem& problem) {
+    pp.assign(problem);
+    const std::size_t n = countFree(pp);
+    if (ws) {
+      ws->reserve(n);
+    } else {
+      ws.emplace(pp, n);
+    }
+    return *ws;
+  }
+};
 
 }  // namespace hbvp::detail

@@ -9,6 +9,7 @@
 namespace hbvp::detail {
 
 struct SolverWorkspace;  // solve/workspace.hpp; null: allocate afresh
+struct LogScratch;       // logspace/log_workspace.hpp; null: allocate afresh
 
 /// Method::Gs (lexicographic) and Method::GsRedBlack; gauss_seidel.cpp.
 Solution solveGaussSeidel(const Problem& problem, const SolverOptions& options);
@@ -26,7 +27,9 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
 /// Method::LogGs; logspace/.
 Solution solveLogGs(const Problem& problem, const SolverOptions& options);
 /// The robust default Method::Hbvp (paper_mode == false); logspace/.
-Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options);
+/// With `scratch` (a Solver's), in memory kept from its earlier solves.
+Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options,
+                           LogScratch* scratch = nullptr);
 /// The same, warm-started from an earlier field (replanning); logspace/log_multigrid.cpp.
 /// No solution when the warm start is not worth it (too many new cells, or its polish did not
 /// converge quickly); `why` says which, and the caller solves cold.
@@ -36,6 +39,6 @@ struct WarmAttempt {
   double spent_ms = 0.0;  // time of the failed attempt
 };
 WarmAttempt solveLogMultigridWarm(const Problem& problem, const SolverOptions& options,
-                                  const Field& initial);
+                                  const Field& initial, LogScratch* scratch = nullptr);
 
 }  // namespace hbvp::detail

@@ -129,13 +129,17 @@ std::string whyNotKept(const SolveReport& r) {
          detail::formatNumber(r.max_relative_residual) + ")";
 }
 
+detail::LogScratch* logScratch(detail::SolverWorkspace* ws) {
+  return ws != nullptr ? &ws->log : nullptr;
+}
+
 // The default Method::Hbvp: the q-space FMG where it reaches the tolerance (open maps, where q
 // stays far above underflow: measured 3-6x faster than log space), else the log-space solver.
 // Either way the field meets the same stopping rule; the report says which one made it.
 Solution solveDefault(const Problem& problem, const SolverOptions& options,
                       detail::SolverWorkspace* ws) {
   if (!options.multigrid.linear_first || options.criterion != StopCriterion::RelativeResidual) {
-    return detail::solveLogMultigrid(problem, options);
+    return detail::solveLogMultigrid(problem, options, logScratch(ws));
   }
   Solution fast = detail::solveLinearAttempt(problem, options, nullptr, ws);
   if (meetsTolerance(fast, options)) {
@@ -143,7 +147,8 @@ Solution solveDefault(const Problem& problem, const SolverOptions& options,
     return fast;
   }
   if (fast.report.reason == StopReason::TimeLimit) return fast;  // no time left for log space
-  Solution slow = detail::solveLogMultigrid(problem, withTimeSpent(options, fast.report.time_ms));
+  Solution slow = detail::solveLogMultigrid(problem, withTimeSpent(options, fast.report.time_ms),
+                                            logScratch(ws));
   slow.report.note = whyNotKept(fast.report) + ": solved in log space" +
                      (slow.report.note.empty() ? "" : "; " + slow.report.note);
   slow.report.time_ms += fast.report.time_ms;
@@ -190,7 +195,7 @@ Solution solveWarm(const Problem& problem, const SolverOptions& options, const F
       warm.why = "warm start: " + whyNotKept(lin.report);
       warm.spent_ms = lin.report.time_ms;
     } else {
-      warm = detail::solveLogMultigridWarm(problem, options, initial);
+      warm = detail::solveLogMultigridWarm(problem, options, initial, logScratch(ws));
       if (warm.solution) return std::move(*warm.solution);
     }
     // Cold, by the default's own choice of path. After failed warm V-cycles the cold FMG is

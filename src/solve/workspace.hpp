@@ -1,11 +1,13 @@
 #pragma once
 // What a Solver keeps between solves (solver.hpp): the q-space attempt's solution level and
-// its Galerkin coarse levels, rebuilt in place for each problem. Vectors re-assigned to the
+// its Galerkin coarse levels, rebuilt in place for each problem, and the log-space solver's
+// arrays. Vectors re-assigned to the
 // same size keep their buffers, so a re-solve of a map of the same size touches no fresh
 // memory (about 2.5 ms per MB of first-touch page faults on the development VM).
 #include <optional>
 
 #include "hbvp/solver.hpp"
+#include "logspace/log_workspace.hpp"
 #include "multigrid/galerkin.hpp"
 #include "solve/q_level.hpp"
 
@@ -14,6 +16,7 @@ namespace hbvp::detail {
 struct SolverWorkspace {
   QLevel fine;
   std::optional<GalerkinHierarchy> galerkin;
+  LogScratch log;  // the log-space solver's
 };
 
 /// The Galerkin mode's solution level and coarse levels for `pb` in `fine` and `galerkin`. With
