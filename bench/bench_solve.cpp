@@ -163,6 +163,7 @@ BENCHMARK_CAPTURE(VCycle, galerkin, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_dilated, Method::Hbvp, Mask::Dilated)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_galerkin, Method::Hbvp, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToToleranceKept, hbvp_galerkin_kept_solver, Mask::Galerkin)->Apply(sizes);
+BENCHMARK_CAPTURE(ToToleranceKept, hbvp_paper_dilated_kept_solver, Mask::Dilated)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::Hbvp, Mask::Injection)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, gs_red_black, Method::GsRedBlack, Mask::Dilated)
     ->Apply(sizes)

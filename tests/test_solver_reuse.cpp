@@ -53,7 +53,9 @@ TEST(SolverReuse, SameFieldsAsFreshSolvesAcrossMapSizes) {
   const Problem e = problemOf(edited);
   SolverOptions log_space;  // the log-space solver alone, with its own workspace
   log_space.multigrid.linear_first = false;
-  for (const SolverOptions& o : {SolverOptions{}, galerkinPaper(), log_space}) {
+  SolverOptions dilated_paper = galerkinPaper();  // the paper's hierarchy, kept as well
+  dilated_paper.multigrid.coarse_mask = MultigridOptions::CoarseMask::Dilated;
+  for (const SolverOptions& o : {SolverOptions{}, galerkinPaper(), dilated_paper, log_space}) {
     Solver solver(o);
     for (const Problem* p : {&a, &b, &a, &d, &e, &d, &c, &c, &b}) {
       const Solution fresh = solve(*p, o);

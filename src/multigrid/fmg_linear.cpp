@@ -31,7 +31,7 @@ class LinearFmg {
   /// `attempt`: the default solver's first try (solveLinearAttempt): intermediate levels get
   /// at most kAttemptCoarseCycles, and the finest level gives up as soon as the tolerance is
   /// out of reach (giveUp).
-  /// `ws` (may be null): the Galerkin mode's levels are built in its buffers (updated around
+  /// `ws` (may be null): the levels are built in its buffers (Galerkin levels updated around
   /// the cells that changed since its last problem, where few did) and handed back by the
   /// destructor.
   LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt, SolverWorkspace* ws)
@@ -42,7 +42,9 @@ class LinearFmg {
       ws_ = ws;
       buildGalerkinLevels(pb, mg, ws, levels_[0], galerkin_);
     } else {
-      levels_ = buildHierarchy(pb, mg);
+      dilated_ws_ = ws;
+      if (ws != nullptr) levels_ = std::move(ws->dilated);
+      buildHierarchy(pb, mg, levels_);
     }
     order_ = opt.multigrid.smoother == MultigridOptions::Smoother::Lexicographic
                  ? Order::Lexicographic
@@ -51,6 +53,7 @@ class LinearFmg {
   }
   ~LinearFmg() {
     if (ws_ != nullptr) returnGalerkinLevels(*ws_, levels_[0], galerkin_);
+    if (dilated_ws_ != nullptr) dilated_ws_->dilated = std::move(levels_);
   }
   LinearFmg(const LinearFmg&) = delete;
   LinearFmg& operator=(const LinearFmg&) = delete;
@@ -356,7 +359,8 @@ class LinearFmg {
   static constexpr double kCoarsestTolerance = 1e-14;
 
   const SolverOptions& opt_;
-  SolverWorkspace* ws_ = nullptr;
+  SolverWorkspace* ws_ = nullptr;          // holds the Galerkin mode's levels between solves
+  SolverWorkspace* dilated_ws_ = nullptr;  // holds the other modes' levels
   std::vector<QLevel> levels_;  // only the finest with Galerkin coarse levels
   std::optional<GalerkinHierarchy> galerkin_;
   std::vector<double> coarse_ms_;
@@ -422,7 +426,7 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   if (options.time_limit_s > 0.0) {
     dilated.time_limit_s = options.time_limit_s - 1e-3 * s.report.time_ms;
   }
-  LinearFmg dil(problem, dilated, true, nullptr);
+  LinearFmg dil(problem, dilated, true, ws);
   Solution t = dil.run(near ? &s.field : initial);
   t.report.method = Method::Hbvp;
   t.report.time_ms += s.report.time_ms;

@@ -29,7 +29,14 @@ Node coarseNode(const QLevel& fine, int I, int J, CoarseMask mode) {
 
 std::vector<QLevel> buildHierarchy(const Problem& pb, const MultigridOptions& opt) {
   std::vector<QLevel> levels;
-  levels.push_back(makeFineLevel(pb));
+  buildHierarchy(pb, opt, levels);
+  return levels;
+}
+
+void buildHierarchy(const Problem& pb, const MultigridOptions& opt, std::vector<QLevel>& levels) {
+  std::size_t count = 1;  // levels built so far; the rest of `levels` is spare buffers
+  if (levels.empty()) levels.emplace_back();
+  makeFineLevel(pb, levels[0]);
   std::vector<Vec2> dirs;  // padded per-node directions of the current level (non-uniform)
   if (!pb.uniform()) {
     dirs.assign(levels[0].padded(), pb.direction);
@@ -40,23 +47,26 @@ std::vector<QLevel> buildHierarchy(const Problem& pb, const MultigridOptions& op
   }
   double eps = pb.epsilon;
   while (true) {
-    const QLevel& fine = levels.back();
+    const QLevel& fine = levels[count - 1];
     if (std::max(fine.w, fine.h) <= opt.coarsest_cells || fine.w < 2 || fine.h < 2) break;
-    QLevel coarse = allocateLevel(fine.w / 2, fine.h / 2);
+    if (levels.size() == count) levels.emplace_back();  // may move the levels: no refs kept
+    QLevel& coarse = levels[count];
+    const QLevel& f = levels[count - 1];
+    allocateLevel(coarse, f.w / 2, f.h / 2);
     std::vector<Vec2> cdirs;
     if (!dirs.empty()) cdirs.assign(coarse.padded(), pb.direction);
     for (int J = 1; J <= coarse.h; ++J) {
       for (int I = 1; I <= coarse.w; ++I) {
-        coarse.node[coarse.at(I, J)] = coarseNode(fine, I, J, opt.coarse_mask);
-        if (!dirs.empty()) cdirs[coarse.at(I, J)] = dirs[fine.at(2 * I, 2 * J)];
+        coarse.node[coarse.at(I, J)] = coarseNode(f, I, J, opt.coarse_mask);
+        if (!dirs.empty()) cdirs[coarse.at(I, J)] = dirs[f.at(2 * I, 2 * J)];
       }
     }
     eps = std::min(2.0 * eps, kMaxCoarseEpsilon);
     finishLevel(coarse, eps, pb.direction, cdirs);
-    levels.push_back(std::move(coarse));
+    ++count;
     dirs = std::move(cdirs);
   }
-  return levels;
+  levels.resize(count);
 }
 
 void restrictResidual(const QLevel& fine, QLevel& coarse) {

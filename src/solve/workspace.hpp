@@ -5,6 +5,7 @@
 // same size keep their buffers, so a re-solve of a map of the same size touches no fresh
 // memory (about 2.5 ms per MB of first-touch page faults on the development VM).
 #include <optional>
+#include <vector>
 
 #include "hbvp/solver.hpp"
 #include "logspace/log_workspace.hpp"
@@ -16,7 +17,8 @@ namespace hbvp::detail {
 struct SolverWorkspace {
   QLevel fine;
   std::optional<GalerkinHierarchy> galerkin;
-  LogScratch log;  // the log-space solver's
+  std::vector<QLevel> dilated;  // the levels of the dilated and injected coarse masks
+  LogScratch log;               // the log-space solver's
 };
 
 /// The Galerkin mode's solution level and coarse levels for `pb` in `fine` and `galerkin`. With
