@@ -73,7 +73,7 @@ struct LogScratch {
   std::vector<double> init, l, padded;
   std::vector<std::uint8_t> queued;
 
-  /// pp for `problem`, and the workspace reserved for `max_unknowns` (countFree(pp) if 0).
+  /// pp for `problem`, and the workspace reserved for as many unknowns as it has free cells.
   LogWorkspace& prepare(const Problem& problem) {
     pp.assign(problem);
     const std::size_t n = countFree(pp);

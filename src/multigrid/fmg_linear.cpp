@@ -385,7 +385,7 @@ bool withinTime(const SolverOptions& o, double spent_ms) {
 
 Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options,
                               SolverWorkspace* ws) {
-  LinearFmg fmg(problem, options, false, ws);  // allocates every level and scratch array
+  LinearFmg fmg(problem, options, false, ws);  // every level and scratch array (in ws's)
   return fmg.run();
 }
 
