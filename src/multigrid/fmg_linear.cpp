@@ -189,6 +189,16 @@ class LinearFmg {
            (j > kWindow && lost[0] == 0 && !(n < 0.9 * recent[0]));
   }
 
+  std::string whyGaveUp(double n) const {
+    if (underflowed_ > 0) return std::to_string(underflowed_) + " cells underflow to q = 0";
+    if (gave_up_chasing_) {
+      return "smallest q falling " + std::to_string(kChase) +
+             " cycles in a row at relative residual > 1: q spans more than the corrections "
+             "follow";
+    }
+    return "relative residual " + formatNumber(n) + " converging too slowly";
+  }
+
   // Algorithm 1, line 2: "solve exactly the coarsest grid" with SOR (the paper: GS or SOR),
   // with omega for the level's own (perturbed) stencil: see stencilSorOmega.
   // When the coarsest level is the only one, it is the solve itself and stops on the criterion.
@@ -295,16 +305,8 @@ class LinearFmg {
     }
     if (gave_up_) {
       rep.residual = n;
-      rep.note =
-          "q-space FMG gave up on the " + std::to_string(L.w) + "x" + std::to_string(L.h) +
-          " level after " + std::to_string(j) + " cycles (" +
-          (underflowed_ > 0 ? std::to_string(underflowed_) + " cells underflow to q = 0"
-           : gave_up_chasing_
-               ? "smallest q falling " + std::to_string(kChase) +
-                     " cycles in a row at relative residual > 1: q spans more than the "
-                     "corrections follow"
-               : "relative residual " + formatNumber(n) + " converging too slowly") +
-          ")";
+      rep.note = "q-space FMG gave up on the " + std::to_string(L.w) + "x" + std::to_string(L.h) +
+                 " level after " + std::to_string(j) + " cycles (" + whyGaveUp(n) + ")";
       return reason;
     }
     if (!finest && reason != StopReason::Converged && reason != StopReason::IterationLimit) {
@@ -361,7 +363,7 @@ class LinearFmg {
   const SolverOptions& opt_;
   SolverWorkspace* ws_ = nullptr;          // holds the Galerkin mode's levels between solves
   SolverWorkspace* dilated_ws_ = nullptr;  // holds the other modes' levels
-  std::vector<QLevel> levels_;  // only the finest with Galerkin coarse levels
+  std::vector<QLevel> levels_;             // only the finest with Galerkin coarse levels
   std::optional<GalerkinHierarchy> galerkin_;
   std::vector<double> coarse_ms_;
   Order order_ = Order::RedBlack;
