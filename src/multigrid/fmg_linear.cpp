@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "multigrid/attempt_monitor.hpp"
 #include "multigrid/galerkin.hpp"
 #include "multigrid/hierarchy.hpp"
 #include "solve/methods.hpp"
@@ -30,7 +31,7 @@ class LinearFmg {
  public:
   /// `attempt`: the default solver's first try (solveLinearAttempt): intermediate levels get
   /// at most kAttemptCoarseCycles, and the finest level gives up as soon as the tolerance is
-  /// out of reach (giveUp).
+  /// out of reach (multigrid/attempt_monitor.hpp).
   /// `ws` (may be null): the levels are built in its buffers (Galerkin levels updated around
   /// the cells that changed since its last problem, where few did) and handed back by the
   /// destructor.
@@ -138,67 +139,6 @@ class LinearFmg {
   }
   bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0 && negative_ == 0; }
 
-  // Attempt mode, finest level, after cycle j with stopping norm n; `recent` holds the norms,
-  // `lost` the underflowed counts and `lowest` the smallest q of the last kWindow + 1 cycles,
-  // oldest first. True when the tolerance is out of reach, so that a failed attempt costs a
-  // few cycles:
-  // - cells at q = 0 whose number has stopped falling fast: q underflows there for real (a
-  //   region q has not reached yet shrinks by more each cycle);
-  // - the smallest q falling by at least 4x in each of the last kChase cycles (correct()'s
-  //   floor allows 10x) while the norm stays above 1: the corrections chase a tail of q far
-  //   below the iterate's, about a decade per cycle, and eq. (2) holds nowhere near it. Before
-  //   this rule small_maze and large_maze spent 44 and 45 cycles on it (norms swinging
-  //   between 1 and 1e10). A tail front that converges keeps the norm below 1 (AR0500SR:
-  //   0.3 over 15 such cycles, then converged at cycle 23);
-  // - no new lowest norm for kNoise cycles, over which the norm spans more than a factor 3:
-  //   noise around a floor it cannot go below (nav2_warehouse: about 1e-4 from cycle 20 on,
-  //   which the window rule below saw at cycle 51), not a front moving through the tail of
-  //   q, whose norm stays flat (8room_000: 0.19-0.20 for 27 cycles, converged at cycle 52);
-  // - a norm that fell by less than 10% over the whole window: stagnation (nav2_warehouse
-  //   plateaus for about 10 cycles and then converges).
-  // Slow but steady convergence is not cut short: the max-norm of the relative residual is
-  // set by the tail of q, which the coarse corrections cannot resolve (it is below their
-  // rounding error) and which converges late, after wild swings (Milan_1_1024: 1e33 at cycle
-  // 6, 6e8 at cycle 16, 5e-8 at cycle 22). A 12-cycle window measured worse than 32: it gave
-  // up on 8room_000 (1357 against 554 ms) and AR0500SR (148 against 90 ms), which converge in
-  // 52 and 23 cycles, and saved less on the mazes that cannot converge.
-  static constexpr int kWindow = 32;
-  static constexpr int kChase = 8;
-  static constexpr int kNoise = 10;
-  bool noisy(int since_best, const double* recent) const {
-    if (since_best < kNoise) return false;
-    const double* w = recent + kWindow + 1 - kNoise;
-    const auto [lo, hi] = std::minmax_element(w, w + kNoise);
-    return *hi > 3.0 * *lo;
-  }
-  bool chasing(int j, const double* recent, const long long* lost, const double* lowest) const {
-    if (j <= kChase) return false;
-    for (int k = kWindow - kChase + 1; k <= kWindow; ++k) {
-      if (lost[k] != 0 || !(recent[k] > 1.0) || !(lowest[k] < 0.25 * lowest[k - 1])) return false;
-    }
-    return true;
-  }
-  bool giveUp(int j, double n, int since_best, const double* recent, const long long* lost,
-              const double* lowest) {
-    if (!attempt_) return false;
-    if (underflowed_ > 0) {
-      return j >= 3 && 10 * (lost[kWindow - 2] - underflowed_) < lost[kWindow - 2];
-    }
-    gave_up_chasing_ = chasing(j, recent, lost, lowest);
-    return gave_up_chasing_ || noisy(since_best, recent) ||
-           (j > kWindow && lost[0] == 0 && !(n < 0.9 * recent[0]));
-  }
-
-  std::string whyGaveUp(double n) const {
-    if (underflowed_ > 0) return std::to_string(underflowed_) + " cells underflow to q = 0";
-    if (gave_up_chasing_) {
-      return "smallest q falling " + std::to_string(kChase) +
-             " cycles in a row at relative residual > 1: q spans more than the corrections "
-             "follow";
-    }
-    return "relative residual " + formatNumber(n) + " converging too slowly";
-  }
-
   // Algorithm 1, line 2: "solve exactly the coarsest grid" with SOR (the paper: GS or SOR),
   // with omega for the level's own (perturbed) stencil: see stencilSorOmega.
   // When the coarsest level is the only one, it is the solve itself and stops on the criterion.
@@ -250,13 +190,9 @@ class LinearFmg {
     StopReason reason = StopReason::IterationLimit;
     double first = 0.0, n = 0.0;
     int j = 0;
-    // Attempt mode: the last norms and underflow counts (giveUp); the intermediate levels
-    // only prepare the finest one's start and get a few cycles.
-    double recent[kWindow + 1] = {};
-    long long lost[kWindow + 1] = {};
-    double lowest[kWindow + 1] = {};
-    double best = std::numeric_limits<double>::infinity();
-    int since_best = 0;
+    // Attempt mode: the finest level gives up when the tolerance is out of reach; the
+    // intermediate levels only prepare the finest one's start and get a few cycles.
+    AttemptMonitor monitor;
     const int cycles = attempt_ && !finest ? std::min(eta, kAttemptCoarseCycles) : eta;
     L.prev = L.u;         // same size: copies, never allocates
     while (j < cycles) {  // line 6
@@ -276,15 +212,7 @@ class LinearFmg {
         reason = StopReason::Converged;
         break;
       }
-      std::copy(recent + 1, recent + kWindow + 1, recent);
-      std::copy(lost + 1, lost + kWindow + 1, lost);
-      std::copy(lowest + 1, lowest + kWindow + 1, lowest);
-      recent[kWindow] = n;
-      lost[kWindow] = underflowed_;
-      lowest[kWindow] = min_q_;
-      since_best = n < best && underflowed_ == 0 ? 0 : since_best + 1;
-      if (n < best && underflowed_ == 0) best = n;
-      if (finest && giveUp(j, n, since_best, recent, lost, lowest)) {
+      if (attempt_ && finest && monitor.record(j, n, underflowed_, min_q_)) {
         gave_up_ = true;
         gave_up_underflow_ = underflowed_ > 0;
         break;
@@ -306,7 +234,7 @@ class LinearFmg {
     if (gave_up_) {
       rep.residual = n;
       rep.note = "q-space FMG gave up on the " + std::to_string(L.w) + "x" + std::to_string(L.h) +
-                 " level after " + std::to_string(j) + " cycles (" + whyGaveUp(n) + ")";
+                 " level after " + std::to_string(j) + " cycles (" + monitor.why() + ")";
       return reason;
     }
     if (!finest && reason != StopReason::Converged && reason != StopReason::IterationLimit) {
@@ -373,7 +301,6 @@ class LinearFmg {
   bool attempt_ = false;
   bool gave_up_ = false;
   bool gave_up_underflow_ = false;
-  bool gave_up_chasing_ = false;
   Clock::time_point start_;
   double setup_ms_ = 0.0;
 };
