@@ -274,6 +274,31 @@ TEST(SolveLinear, IterationLimitAndRelativeResidualUnderflow) {
   EXPECT_NEAR(qAt(s.field, 1, 0), 2.0 - std::sqrt(3.0), 1e-9);
 }
 
+// The report's max_relative_residual is computed from q (q_level.hpp); it must be the
+// residual of the exported field, also early in a solve (large residuals, cells at q = 0 in
+// the corridor, a per-cell direction field).
+TEST(SolveLinear, ReportedResidualIsTheFieldsResidual) {
+  OccupancyMap corridor;
+  corridor.cells = Grid<Occupancy>(900, 3, Occupancy::Free);
+  for (int x = 0; x < 900; ++x) corridor.cells(x, 0) = corridor.cells(x, 2) = Occupancy::Obstacle;
+  corridor.goals.push_back({0, 1});
+  Problem field_dirs = problemOf(randomBlockMap(60, 40, 0.12, 3, 6), 1.0);
+  field_dirs.direction_field = Grid<Vec2>(60, 40, Vec2{0.6, 0.8});
+  field_dirs.direction_field(10, 10) = Vec2{-1.0, 0.0};
+  const std::vector<Problem> problems = {problemOf(randomBlockMap(70, 50, 0.15, 3, 5), 0.5),
+                                         problemOf(corridor), field_dirs};
+  for (const Problem& pb : problems) {
+    for (Named n : allLinear(1e-12)) {
+      n.options.max_iterations = 4;  // stopped early on purpose
+      n.options.multigrid.max_cycles = 2;
+      const Solution s = solve(pb, n.options);
+      const double field = maxRelativeResidual(pb, s.field);
+      EXPECT_NEAR(s.report.max_relative_residual, field, 1e-12 * std::max(1.0, field))
+          << n.name << " problem " << (&pb - problems.data());
+    }
+  }
+}
+
 TEST(SolveLinear, UnreachableFreeCellsAreMinusInfinity) {
   OccupancyMap m;
   m.cells = Grid<Occupancy>(9, 5, Occupancy::Free);

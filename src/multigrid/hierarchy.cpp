@@ -47,18 +47,18 @@ void buildHierarchy(const Problem& pb, const MultigridOptions& opt, std::vector<
   }
   double eps = pb.epsilon;
   while (true) {
+    const int fw = levels[count - 1].w, fh = levels[count - 1].h;
+    if (std::max(fw, fh) <= opt.coarsest_cells || fw < 2 || fh < 2) break;
+    if (levels.size() == count) levels.emplace_back();  // may move the levels: refs after it
     const QLevel& fine = levels[count - 1];
-    if (std::max(fine.w, fine.h) <= opt.coarsest_cells || fine.w < 2 || fine.h < 2) break;
-    if (levels.size() == count) levels.emplace_back();  // may move the levels: no refs kept
     QLevel& coarse = levels[count];
-    const QLevel& f = levels[count - 1];
-    allocateLevel(coarse, f.w / 2, f.h / 2);
+    allocateLevel(coarse, fw / 2, fh / 2);
     std::vector<Vec2> cdirs;
     if (!dirs.empty()) cdirs.assign(coarse.padded(), pb.direction);
     for (int J = 1; J <= coarse.h; ++J) {
       for (int I = 1; I <= coarse.w; ++I) {
-        coarse.node[coarse.at(I, J)] = coarseNode(f, I, J, opt.coarse_mask);
-        if (!dirs.empty()) cdirs[coarse.at(I, J)] = dirs[f.at(2 * I, 2 * J)];
+        coarse.node[coarse.at(I, J)] = coarseNode(fine, I, J, opt.coarse_mask);
+        if (!dirs.empty()) cdirs[coarse.at(I, J)] = dirs[fine.at(2 * I, 2 * J)];
       }
     }
     eps = std::min(2.0 * eps, kMaxCoarseEpsilon);

@@ -108,6 +108,8 @@ Field toField(const QLevel& L) {
 
 namespace {
 
+constexpr double kNormalQ = 1e-290;  // far above the subnormals (2.2e-308)
+
 template <bool kUniform>
 double maxRelativeResidualImpl(const QLevel& L) {
   const double* __restrict u = L.u.data();
@@ -126,9 +128,14 @@ double maxRelativeResidualImpl(const QLevel& L) {
         wu = L.wu[i];
         wd = L.wd[i];
       }
-      const double sum = wl * std::max(u[i - 1], 0.0) + wr * std::max(u[i + 1], 0.0) +
-                         wu * std::max(u[i - s], 0.0) + wd * std::max(u[i + s], 0.0);
-      const double rel = std::abs(sum - c) / c;
+      const double l = std::max(u[i - 1], 0.0), r = std::max(u[i + 1], 0.0);
+      const double up = std::max(u[i - s], 0.0), dn = std::max(u[i + s], 0.0);
+      // Near underflow the products w q_nb would round to the subnormal grid; the ratios
+      // q_nb / q_c are exact to an ulp, as the field's exp(l_nb - l_c) is.
+      const double rel =
+          c >= kNormalQ
+              ? std::abs(wl * l + wr * r + wu * up + wd * dn - c) / c
+              : std::abs(wl * (l / c) + wr * (r / c) + wu * (up / c) + wd * (dn / c) - 1.0);
       if (!(rel <= worst)) worst = rel;  // keeps NaN
     }
   }

@@ -57,7 +57,7 @@ Field toField(const QLevel& level);
 /// hbvp::maxRelativeResidual(problem, toField(level)) without the field: the same sums in q
 /// (free reachable cells with q > 0; neighbours with q <= 0 count as 0, as their ln q = -inf
 /// does), equal to it up to the rounding of ln and exp (relative 1e-13). No exp per
-/// neighbour, and vectorisable: measured about a tenth of a kept 513^2 paper solve.
+/// neighbour: those were about a tenth of a kept 513^2 paper solve.
 double maxRelativeResidual(const QLevel& level);
 
 /// The paper's SOR factor, eq. (3): omega = 4 / (2 + sqrt(4 - c^2)), c = cos(pi/m) + cos(pi/n).
