@@ -36,14 +36,12 @@ class LinearFmg {
   /// the cells that changed since its last problem, where few did) and handed back by the
   /// destructor.
   LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt, SolverWorkspace* ws)
-      : opt_(opt), attempt_(attempt), start_(Clock::now()) {
+      : opt_(opt), ws_(ws), attempt_(attempt), start_(Clock::now()) {
     const MultigridOptions& mg = opt.multigrid;
     if (mg.coarse_mask == MultigridOptions::CoarseMask::Galerkin) {
       levels_.emplace_back();
-      ws_ = ws;
       buildGalerkinLevels(pb, mg, ws, levels_[0], galerkin_);
     } else {
-      dilated_ws_ = ws;
       if (ws != nullptr) levels_ = std::move(ws->dilated);
       buildHierarchy(pb, mg, levels_);
     }
@@ -53,8 +51,12 @@ class LinearFmg {
     setup_ms_ = std::chrono::duration<double>(Clock::now() - start_).count() * 1e3;
   }
   ~LinearFmg() {
-    if (ws_ != nullptr) returnGalerkinLevels(*ws_, levels_[0], galerkin_);
-    if (dilated_ws_ != nullptr) dilated_ws_->dilated = std::move(levels_);
+    if (ws_ == nullptr) return;
+    if (galerkin_) {
+      returnGalerkinLevels(*ws_, levels_[0], galerkin_);
+    } else {
+      ws_->dilated = std::move(levels_);
+    }
   }
   LinearFmg(const LinearFmg&) = delete;
   LinearFmg& operator=(const LinearFmg&) = delete;
@@ -289,9 +291,8 @@ class LinearFmg {
   static constexpr double kCoarsestTolerance = 1e-14;
 
   const SolverOptions& opt_;
-  SolverWorkspace* ws_ = nullptr;          // holds the Galerkin mode's levels between solves
-  SolverWorkspace* dilated_ws_ = nullptr;  // holds the other modes' levels
-  std::vector<QLevel> levels_;             // only the finest with Galerkin coarse levels
+  SolverWorkspace* ws_ = nullptr;  // holds the levels between solves (may be null)
+  std::vector<QLevel> levels_;     // only the finest with Galerkin coarse levels
   std::optional<GalerkinHierarchy> galerkin_;
   std::vector<double> coarse_ms_;
   Order order_ = Order::RedBlack;
