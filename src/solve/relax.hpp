@@ -1,7 +1,10 @@
 #pragma once
 // Relaxation kernels on a QLevel: lexicographic Gauss-Seidel (eq. (2)), SOR (eq. (3)) and
-// red-black Gauss-Seidel, plus the residual of (I - W) u = f. Branch-free inner loops: fixed
-// nodes are skipped by multiplying the update with a 0/1 mask, never by testing the node type.
+// red-black Gauss-Seidel, plus the residual of (I - W) u = f, the update norm and the relative
+// residual. Branch-free inner loops: fixed nodes are skipped by multiplying the update with a
+// 0/1 mask, never by testing the node type. The red-black sweep and the per-node passes run
+// eight nodes per vector (red_black_sweep.cpp, level_kernels.cpp); the scalar kernels here are
+// the lexicographic sweeps, the vector kernels' row tails and their test reference.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -98,9 +101,10 @@ inline double sweepLex(QLevel& L, double omega) {
 
 // One row of one colour of red-black GS: nodes of one colour only read nodes of the other,
 // so the loop has no dependence. Stride 2 over the nodes of the colour; fixed nodes get a zero
-// mask (no branch on the node type).
+// mask (no branch on the node type). `skip` (even) leading cells of the row are left out.
 template <bool kUniform, bool kRhs, bool kNorm>
-inline double sweepColourRow(QLevel& L, const Weights<kUniform>& w, int py, int colour) {
+inline double sweepColourRow(QLevel& L, const Weights<kUniform>& w, int py, int colour,
+                             std::ptrdiff_t skip = 0) {
   double* __restrict u = L.u.data();
   const double* __restrict f = L.f.data();
   const double* __restrict m = L.mask.data();
@@ -109,7 +113,7 @@ inline double sweepColourRow(QLevel& L, const Weights<kUniform>& w, int py, int 
   const std::ptrdiff_t e = b + L.w;
   double worst = 0.0;
   // First node of the colour in this row: padded (px + py) & 1 == colour, px starts at 1.
-  for (std::ptrdiff_t i = b + ((1 + py + colour) & 1); i < e; i += 2) {
+  for (std::ptrdiff_t i = b + skip + ((1 + py + colour) & 1); i < e; i += 2) {
     double rhs = neighbourSum<kUniform>(u, w, i, s) - u[i];
     if constexpr (kRhs) rhs += f[i];
     const double d = m[i] * rhs;
@@ -121,53 +125,44 @@ inline double sweepColourRow(QLevel& L, const Weights<kUniform>& w, int py, int 
 
 // A full red-black sweep in one pass over memory: black row y - 1 is relaxed right after red
 // row y, when all four of its red neighbours (rows y - 2, y - 1, y) are final. Same result as
-// a red pass followed by a black pass, with half the memory traffic.
-template <bool kUniform, bool kRhs, bool kNorm>
-inline double sweepRedBlack(QLevel& L) {
-  const Weights<kUniform> w(L);
+// a red pass followed by a black pass, with half the memory traffic. row(py, colour) relaxes
+// one row of one colour and returns its max |change|. Always inlined, so that the vector
+// kernels' clones (simd.hpp) keep their instruction set through it.
+template <class Row>
+[[gnu::always_inline]] inline double fusedRedBlack(int h, Row row) {
   double worst = 0.0;
-  for (int py = 1; py <= L.h + 1; ++py) {
-    if (py <= L.h) worst = std::max(worst, sweepColourRow<kUniform, kRhs, kNorm>(L, w, py, 0));
-    if (py >= 2) worst = std::max(worst, sweepColourRow<kUniform, kRhs, kNorm>(L, w, py - 1, 1));
+  for (int py = 1; py <= h + 1; ++py) {
+    if (py <= h) worst = std::max(worst, row(py, 0));
+    if (py >= 2) worst = std::max(worst, row(py - 1, 1));
   }
   return worst;
 }
 
+// The scalar red-black sweep: the reference that redBlackSweep (8 nodes per vector) is tested
+// against.
 template <bool kUniform, bool kRhs, bool kNorm>
-inline double relaxImpl(QLevel& L, Order order, double omega) {
-  if (order == Order::Lexicographic) return sweepLex<kUniform, kRhs, kNorm>(L, omega);
-  return sweepRedBlack<kUniform, kRhs, kNorm>(L);
+inline double sweepRedBlack(QLevel& L) {
+  const Weights<kUniform> w(L);
+  return fusedRedBlack(L.h, [&](int py, int colour) {
+    return sweepColourRow<kUniform, kRhs, kNorm>(L, w, py, colour);
+  });
 }
 
 }  // namespace kernel
 
+/// kernel::sweepRedBlack, eight nodes per vector (red_black_sweep.cpp); the same result.
+double redBlackSweep(QLevel& L, bool rhs, bool norm);
+
 /// One sweep over the level. kRhs: include f (coarse levels). kNorm: return max |change|.
 template <bool kRhs, bool kNorm>
 inline double relax(QLevel& L, Order order, double omega = 1.0) {
-  return L.uniform ? kernel::relaxImpl<true, kRhs, kNorm>(L, order, omega)
-                   : kernel::relaxImpl<false, kRhs, kNorm>(L, order, omega);
+  if (order == Order::RedBlack) return redBlackSweep(L, kRhs, kNorm);
+  return L.uniform ? kernel::sweepLex<true, kRhs, kNorm>(L, omega)
+                   : kernel::sweepLex<false, kRhs, kNorm>(L, omega);
 }
 
 /// r = f - (I - W) u on free nodes, 0 on fixed nodes (ghost border stays 0).
-template <bool kUniform>
-inline void residualImpl(QLevel& L) {
-  const double* __restrict u = L.u.data();
-  const double* __restrict f = L.f.data();
-  const double* __restrict m = L.mask.data();
-  double* __restrict r = L.r.data();
-  const kernel::Weights<kUniform> w(L);
-  const std::ptrdiff_t s = L.stride;
-  for (int py = 1; py <= L.h; ++py) {
-    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
-    const std::ptrdiff_t e = b + L.w;
-    for (std::ptrdiff_t i = b; i < e; ++i) {
-      r[i] = m[i] * (kernel::neighbourSum<kUniform>(u, w, i, s) + f[i] - u[i]);
-    }
-  }
-}
-inline void residual(QLevel& L) {
-  L.uniform ? residualImpl<true>(L) : residualImpl<false>(L);
-}
+void residual(QLevel& L);
 
 /// Relative residual of the solution level (f = 0): max over free reachable nodes with q > 0
 /// of |sum w q_nb - q_c| / q_c. `underflowed` counts free reachable nodes where q == 0 (or
@@ -180,40 +175,11 @@ struct RelativeResidual {
   long long negative = 0;
   double min_q = std::numeric_limits<double>::infinity();
 };
-inline RelativeResidual relativeResidual(const QLevel& L) {
-  RelativeResidual out;
-  const double* u = L.u.data();
-  for (int py = 1; py <= L.h; ++py) {
-    for (int px = 1; px <= L.w; ++px) {
-      const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(L.at(px, py));
-      if (!L.reach[i]) continue;
-      if (!(u[i] > 0.0)) {
-        ++(u[i] < 0.0 ? out.negative : out.underflowed);
-        continue;
-      }
-      const double sum =
-          L.uniform ? kernel::neighbourSum<true>(u, kernel::Weights<true>(L), i, L.stride)
-                    : kernel::neighbourSum<false>(u, kernel::Weights<false>(L), i, L.stride);
-      const double rel = std::abs(sum - u[i]) / u[i];
-      if (!(rel <= out.max)) out.max = rel;  // keeps NaN
-      out.min_q = std::min(out.min_q, u[i]);
-    }
-  }
-  return out;
-}
+RelativeResidual relativeResidual(const QLevel& L);
 
 /// max |u - prev| over the level (the update norm of a whole V-cycle), and prev = u for the
 /// next cycle: one pass instead of a copy plus a compare.
-inline double takeChange(QLevel& L) {
-  double* __restrict u = L.u.data();
-  double* __restrict prev = L.prev.data();
-  const std::size_t n = L.padded();
-  double worst = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    worst = std::max(worst, std::abs(u[i] - prev[i]));
-    prev[i] = u[i];
-  }
-  return worst;
-}
+/// NaN if any node changed by NaN.
+double takeChange(QLevel& L);
 
 }  // namespace hbvp::detail

@@ -1,0 +1,129 @@
+// The per-node passes of a QLevel besides the smoothers, eight nodes per vector: the residual
+// of (I - W) u = f, the update norm of a cycle, and the relative residual of the solution
+// level. Each reads the whole level once per cycle (per sweep, for GS and SOR); as scalar
+// loops with a running maximum they cost about a third of a Galerkin cycle on willow_garage,
+// mostly in the loop-carried maximum.
+#include <cmath>
+#include <limits>
+
+#include "solve/relax.hpp"
+#include "solve/simd.hpp"
+
+namespace hbvp::detail {
+namespace {
+
+using simd::kLanes;
+using simd::Vec;
+
+template <bool kUniform>
+[[gnu::always_inline]] inline void residualRows(QLevel& L) {
+  const double* u = L.u.data();
+  const double* f = L.f.data();
+  const double* m = L.mask.data();
+  double* r = L.r.data();
+  const kernel::Weights<kUniform> w(L);
+  const simd::Weights<kUniform> vw(L);
+  const std::ptrdiff_t s = L.stride;
+  for (int py = 1; py <= L.h; ++py) {
+    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
+    const std::ptrdiff_t e = b + L.w;
+    std::ptrdiff_t i = b;
+    for (; i + kLanes <= e; i += kLanes) {
+      const Vec sum = vw.sum(i, simd::load(u + i - 1), simd::load(u + i + 1), simd::load(u + i - s),
+                             simd::load(u + i + s));
+      simd::store(r + i, simd::load(m + i) * (sum + simd::load(f + i) - simd::load(u + i)));
+    }
+    for (; i < e; ++i) r[i] = m[i] * (kernel::neighbourSum<kUniform>(u, w, i, s) + f[i] - u[i]);
+  }
+}
+
+template <bool kUniform>
+[[gnu::always_inline]] inline RelativeResidual relativeRows(const QLevel& L) {
+  const double* u = L.u.data();
+  const unsigned char* reach = L.reach.data();
+  const kernel::Weights<kUniform> w(L);
+  const simd::Weights<kUniform> vw(L);
+  const std::ptrdiff_t s = L.stride;
+  const double inf = std::numeric_limits<double>::infinity();
+  Vec worst{}, smallest = simd::splat(inf);
+  simd::Mask nan{}, underflowed{}, negative{};  // counts are negated: a true lane is -1
+  RelativeResidual out;
+  bool scalar_nan = false;
+  for (int py = 1; py <= L.h; ++py) {
+    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
+    const std::ptrdiff_t e = b + L.w;
+    std::ptrdiff_t i = b;
+    for (; i + kLanes <= e; i += kLanes) {
+      const simd::Mask in = simd::loadFlags(reach + i);
+      const Vec c = simd::load(u + i);
+      const simd::Mask pos = in & (c > 0.0);
+      const simd::Mask neg = in & (c < 0.0);
+      underflowed += in & ~pos & ~neg;
+      negative += neg;
+      const Vec sum = vw.sum(i, simd::load(u + i - 1), simd::load(u + i + 1), simd::load(u + i - s),
+                             simd::load(u + i + s));
+      const Vec rel = pos ? simd::abs(sum - c) / c : Vec{};
+      nan |= rel != rel;
+      worst = rel > worst ? rel : worst;
+      smallest = (pos & (c < smallest)) ? c : smallest;
+    }
+    for (; i < e; ++i) {
+      if (!reach[i]) continue;
+      if (!(u[i] > 0.0)) {
+        ++(u[i] < 0.0 ? out.negative : out.underflowed);
+        continue;
+      }
+      const double rel = std::abs(kernel::neighbourSum<kUniform>(u, w, i, s) - u[i]) / u[i];
+      scalar_nan |= std::isnan(rel);
+      out.max = std::max(out.max, rel);
+      out.min_q = std::min(out.min_q, u[i]);
+    }
+  }
+  for (int k = 0; k < kLanes; ++k) {
+    out.max = std::max(out.max, worst[k]);
+    out.min_q = std::min(out.min_q, smallest[k]);
+    out.underflowed -= underflowed[k];
+    out.negative -= negative[k];
+    scalar_nan |= nan[k] != 0;
+  }
+  if (scalar_nan) out.max = std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+}  // namespace
+
+HBVP_SIMD_CLONES void residual(QLevel& L) {
+  L.uniform ? residualRows<true>(L) : residualRows<false>(L);
+}
+
+HBVP_SIMD_CLONES RelativeResidual relativeResidual(const QLevel& L) {
+  return L.uniform ? relativeRows<true>(L) : relativeRows<false>(L);
+}
+
+HBVP_SIMD_CLONES double takeChange(QLevel& L) {
+  double* u = L.u.data();
+  double* prev = L.prev.data();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(L.padded());
+  Vec worst{};
+  simd::Mask nan{};
+  std::ptrdiff_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    const Vec c = simd::load(u + i);
+    const Vec a = simd::abs(c - simd::load(prev + i));
+    nan |= a != a;
+    worst = a > worst ? a : worst;
+    simd::store(prev + i, c);
+  }
+  double out = simd::maxLane(worst);
+  bool any_nan = false;
+  for (int k = 0; k < kLanes; ++k) any_nan |= nan[k] != 0;
+  for (; i < n; ++i) {
+    const double a = std::abs(u[i] - prev[i]);
+    any_nan |= std::isnan(a);
+    out = std::max(out, a);
+    prev[i] = u[i];
+  }
+  return any_nan ? std::numeric_limits<double>::quiet_NaN() : out;
+}
+
+}  // namespace hbvp::detail

@@ -1,0 +1,88 @@
+// Red-black Gauss-Seidel on a QLevel, eight nodes per vector.
+//
+// The natural layout keeps both colours in one row, so a row of one colour is a stride-2
+// access. Instead each vector holds eight consecutive nodes of the row, all eight updates are
+// computed, and the other colour's lanes get a zero increment (their mask is multiplied by an
+// alternating 1, 0 pattern). Half the lanes are wasted, but with 8-lane vectors that is still
+// four useful updates per instruction instead of one.
+//
+// Nodes of one colour read only nodes of the other, so computing the whole row from the values
+// before the pass is exact. The row's own left and right neighbours come from registers (the
+// previous and current vectors, shifted by one lane), never from a load that overlaps the
+// vector just stored: such a load cannot be forwarded from the store and stalls until it
+// retires (an earlier in-place attempt that reloaded u[i - 1] ran 10x slower). The other two
+// neighbours are in rows that this row pass does not write.
+//
+// Per colour lane the arithmetic is the scalar kernel's, in the same order (neighbourSum,
+// minus u, plus f, times the mask), so both give the same result wherever the compiler
+// contracts them the same way.
+#include "solve/relax.hpp"
+#include "solve/simd.hpp"
+
+namespace hbvp::detail {
+namespace {
+
+using simd::kLanes;
+using simd::Vec;
+
+// One row of one colour: nodes b + first, b + first + 2, ... below b + n. Returns max |change|
+// when kNorm.
+template <bool kUniform, bool kRhs, bool kNorm>
+[[gnu::always_inline]] inline double colourRow(QLevel& L, const kernel::Weights<kUniform>& w,
+                                               const simd::Weights<kUniform>& vw, int py,
+                                               int colour) {
+  double* u = L.u.data();
+  const double* f = L.f.data();
+  const double* m = L.mask.data();
+  const std::ptrdiff_t s = L.stride;
+  const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
+  const std::ptrdiff_t n = L.w;
+  const int first = (1 + py + colour) & 1;  // as kernel::sweepColourRow
+  const Vec pick = first == 0 ? Vec{1, 0, 1, 0, 1, 0, 1, 0} : Vec{0, 1, 0, 1, 0, 1, 0, 1};
+  Vec worst{};
+  Vec prev = simd::splat(u[b - 1]);  // lane 7 is the left ghost, which no pass writes
+  std::ptrdiff_t j = 0;
+  for (; j + kLanes <= n; j += kLanes) {
+    const std::ptrdiff_t i = b + j;
+    const Vec c = simd::load(u + i);
+    // u[i + 8]: the next vector's first node or the right ghost; not written yet in this pass.
+    const Vec next = simd::splat(u[i + kLanes]);
+    const Vec left = __builtin_shuffle(prev, c, simd::Mask{7, 8, 9, 10, 11, 12, 13, 14});
+    const Vec right = __builtin_shuffle(c, next, simd::Mask{1, 2, 3, 4, 5, 6, 7, 8});
+    Vec rhs = vw.sum(i, left, right, simd::load(u + i - s), simd::load(u + i + s)) - c;
+    if constexpr (kRhs) rhs += simd::load(f + i);
+    const Vec d = (simd::load(m + i) * pick) * rhs;
+    simd::store(u + i, c + d);
+    if constexpr (kNorm) {
+      const Vec a = simd::abs(d);
+      worst = worst < a ? a : worst;
+    }
+    prev = c;  // the other colour's lanes, the only ones the next vector reads, are unchanged
+  }
+  // The last n % 8 nodes: the scalar row kernel.
+  const double tail = kernel::sweepColourRow<kUniform, kRhs, kNorm>(L, w, py, colour, j);
+  return kNorm ? std::max(simd::maxLane(worst), tail) : 0.0;
+}
+
+template <bool kUniform, bool kRhs, bool kNorm>
+[[gnu::always_inline]] inline double sweep(QLevel& L) {
+  const kernel::Weights<kUniform> w(L);
+  const simd::Weights<kUniform> vw(L);
+  return kernel::fusedRedBlack(
+      L.h, [&](int py, int colour) __attribute__((always_inline)) {
+        return colourRow<kUniform, kRhs, kNorm>(L, w, vw, py, colour);
+      });
+}
+
+}  // namespace
+
+HBVP_SIMD_CLONES double redBlackSweep(QLevel& L, bool rhs, bool norm) {
+  if (L.uniform) {
+    if (rhs) return norm ? sweep<true, true, true>(L) : sweep<true, true, false>(L);
+    return norm ? sweep<true, false, true>(L) : sweep<true, false, false>(L);
+  }
+  if (rhs) return norm ? sweep<false, true, true>(L) : sweep<false, true, false>(L);
+  return norm ? sweep<false, false, true>(L) : sweep<false, false, false>(L);
+}
+
+}  // namespace hbvp::detail

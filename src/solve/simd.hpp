@@ -1,0 +1,77 @@
+#pragma once
+// Eight-lane double vectors (GCC vector extensions) for the kernels that run once per node per
+// sweep or cycle. The files that use them compile each kernel for AVX-512, AVX2 + FMA and the
+// baseline (HBVP_SIMD_CLONES), picked once at load time, so one binary runs everywhere and uses
+// the widest vectors the CPU has. On the baseline an 8-lane operation becomes four SSE2 ones.
+#include <cstring>
+
+#include "solve/q_level.hpp"
+
+// The helpers are always inlined, so the vector-passing ABI that -Wpsabi warns about for the
+// baseline clone never applies.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#define HBVP_SIMD_CLONES \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+
+namespace hbvp::detail::simd {
+
+constexpr int kLanes = 8;
+using Vec = double __attribute__((vector_size(kLanes * sizeof(double))));
+using Mask = long long __attribute__((vector_size(kLanes * sizeof(long long))));  // 0 or -1
+using Bytes = unsigned char __attribute__((vector_size(kLanes)));
+
+[[gnu::always_inline]] inline Vec load(const double* p) {
+  Vec v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store(double* p, Vec v) {
+  std::memcpy(p, &v, sizeof v);
+}
+[[gnu::always_inline]] inline Vec splat(double x) {
+  return Vec{} + x;
+}
+/// Lanes of the eight flags at p that are non-zero.
+[[gnu::always_inline]] inline Mask loadFlags(const unsigned char* p) {
+  Bytes b;
+  std::memcpy(&b, p, sizeof b);
+  return __builtin_convertvector(b, Mask) != 0;
+}
+[[gnu::always_inline]] inline Vec abs(Vec v) {
+  return v < 0 ? -v : v;
+}
+[[gnu::always_inline]] inline double maxLane(Vec v) {
+  double m = v[0];
+  for (int k = 1; k < kLanes; ++k) m = v[k] > m ? v[k] : m;
+  return m;
+}
+
+/// The stencil weights of a level as vectors: uniform ones splatted once, per-node ones loaded.
+template <bool kUniform>
+struct Weights {
+  Vec l, r, up, dn;
+  const double* wl;
+  const double* wr;
+  const double* wu;
+  const double* wd;
+  explicit Weights(const QLevel& L)
+      : l(splat(L.s.left)),
+        r(splat(L.s.right)),
+        up(splat(L.s.up)),
+        dn(splat(L.s.down)),
+        wl(L.wl.data()),
+        wr(L.wr.data()),
+        wu(L.wu.data()),
+        wd(L.wd.data()) {}
+  /// Weighted neighbour sum of eq. (2) at padded index i, in kernel::neighbourSum's order.
+  [[gnu::always_inline]] Vec sum(std::ptrdiff_t i, Vec L, Vec R, Vec U, Vec D) const {
+    if constexpr (kUniform) {
+      return l * L + r * R + up * U + dn * D;
+    } else {
+      return load(wl + i) * L + load(wr + i) * R + load(wu + i) * U + load(wd + i) * D;
+    }
+  }
+};
+
+}  // namespace hbvp::detail::simd

@@ -1,0 +1,196 @@
+// The vector kernels of a QLevel (solve/red_black_sweep.cpp, solve/level_kernels.cpp) against
+// plain scalar loops, on levels whose rows are shorter than, equal to and longer than one
+// vector, with uniform and per-node stencils, with and without a right-hand side. Core tests:
+// no files on disk.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "solve/relax.hpp"
+#include "solve_support.hpp"
+
+namespace hbvp {
+namespace {
+
+using detail::QLevel;
+
+// A random-block level with eps = 1.2 (so left and right weights differ), random u in [0, 1)
+// on free nodes and random f; per-node weights when `per_node`.
+QLevel randomLevel(int w, int h, bool per_node, std::uint64_t seed) {
+  Problem pb = testing::problemOf(testing::randomBlockMap(w, h, 0.15, 2, seed), 1.2, {0.6, 0.8});
+  if (per_node) {
+    pb.direction_field = Grid<Vec2>(w, h);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> angle(0.0, 6.283185307179586);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const double a = angle(rng);
+        pb.direction_field(x, y) = {std::cos(a), std::sin(a)};
+      }
+    }
+  }
+  QLevel L = detail::makeFineLevel(pb);
+  EXPECT_EQ(L.uniform, !per_node);
+  std::mt19937_64 rng(seed + 17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (std::size_t i = 0; i < L.padded(); ++i) {
+    if (L.mask[i] != 0.0) L.u[i] = unit(rng);
+    L.f[i] = L.mask[i] * (unit(rng) - 0.5) * 0.1;
+  }
+  return L;
+}
+
+double maxDifference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+double neighbourSum(const QLevel& L, std::size_t i) {
+  const std::size_t s = static_cast<std::size_t>(L.stride);
+  if (L.uniform) {
+    return L.s.left * L.u[i - 1] + L.s.right * L.u[i + 1] + L.s.up * L.u[i - s] +
+           L.s.down * L.u[i + s];
+  }
+  return L.wl[i] * L.u[i - 1] + L.wr[i] * L.u[i + 1] + L.wu[i] * L.u[i - s] + L.wd[i] * L.u[i + s];
+}
+
+const std::vector<std::pair<int, int>> kSizes = {{1, 1},  {3, 5},   {7, 4},  {8, 8},  {9, 3},
+                                                 {16, 9}, {17, 17}, {31, 6}, {64, 5}, {65, 33}};
+
+// Rounding differences only: the vector clones may contract a * b + c into one FMA where the
+// baseline scalar code does not.
+constexpr double kRounding = 1e-14;
+
+// The scalar red-black kernel that the vector one replaces.
+double scalarSweep(QLevel& L, bool rhs, bool norm) {
+  using detail::kernel::sweepRedBlack;
+  if (L.uniform) {
+    if (rhs) return norm ? sweepRedBlack<true, true, true>(L) : sweepRedBlack<true, true, false>(L);
+    return norm ? sweepRedBlack<true, false, true>(L) : sweepRedBlack<true, false, false>(L);
+  }
+  if (rhs) return norm ? sweepRedBlack<false, true, true>(L) : sweepRedBlack<false, true, false>(L);
+  return norm ? sweepRedBlack<false, false, true>(L) : sweepRedBlack<false, false, false>(L);
+}
+
+TEST(LevelKernels, RedBlackSweepMatchesTheScalarKernel) {
+  for (const auto& [w, h] : kSizes) {
+    for (bool per_node : {false, true}) {
+      const QLevel start = randomLevel(w, h, per_node, static_cast<std::uint64_t>(w * 100 + h));
+      const bool any_free =
+          std::any_of(start.mask.begin(), start.mask.end(), [](double m) { return m != 0.0; });
+      for (bool rhs : {false, true}) {
+        QLevel vec = start;
+        QLevel ref = start;
+        for (int sweep = 0; sweep < 4; ++sweep) {
+          const bool norm = sweep % 2 == 0;
+          const double nv = detail::redBlackSweep(vec, rhs, norm);
+          const double nr = scalarSweep(ref, rhs, norm);
+          EXPECT_NEAR(nv, nr, kRounding) << w << "x" << h << " per_node " << per_node;
+          if (norm) {
+            EXPECT_EQ(nv > 0.0, any_free) << w << "x" << h;
+          } else {
+            EXPECT_EQ(nv, 0.0);
+          }
+        }
+        EXPECT_LE(maxDifference(vec.u, ref.u), kRounding) << w << "x" << h;
+        // Fixed nodes and the ghost border are never written.
+        for (std::size_t i = 0; i < vec.padded(); ++i) {
+          if (start.mask[i] == 0.0) {
+            ASSERT_EQ(vec.u[i], start.u[i]) << i;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(LevelKernels, ResidualIsFMinusTheOperator) {
+  for (const auto& [w, h] : kSizes) {
+    for (bool per_node : {false, true}) {
+      QLevel L = randomLevel(w, h, per_node, static_cast<std::uint64_t>(w + 7 * h));
+      detail::residual(L);
+      for (int py = 1; py <= L.h; ++py) {
+        for (int px = 1; px <= L.w; ++px) {
+          const std::size_t i = L.at(px, py);
+          const double want = L.mask[i] * (neighbourSum(L, i) + L.f[i] - L.u[i]);
+          ASSERT_NEAR(L.r[i], want, kRounding) << w << "x" << h << " at " << px << "," << py;
+        }
+      }
+    }
+  }
+}
+
+TEST(LevelKernels, RelativeResidualCountsAndMaximum) {
+  for (const auto& [w, h] : kSizes) {
+    for (bool per_node : {false, true}) {
+      QLevel L = randomLevel(w, h, per_node, static_cast<std::uint64_t>(3 * w + h));
+      // Some free reachable nodes underflowed, some overshot below 0, one is tiny.
+      int k = 0;
+      for (std::size_t i = 0; i < L.padded(); ++i) {
+        if (!L.reach[i] || L.node[i] != Node::Free) continue;
+        if (k % 7 == 3) L.u[i] = 0.0;
+        if (k % 11 == 5) L.u[i] = -1e-9;
+        if (k == 1) L.u[i] = 1e-300;
+        ++k;
+      }
+      detail::RelativeResidual want;
+      for (int py = 1; py <= L.h; ++py) {
+        for (int px = 1; px <= L.w; ++px) {
+          const std::size_t i = L.at(px, py);
+          if (!L.reach[i]) continue;
+          if (!(L.u[i] > 0.0)) {
+            ++(L.u[i] < 0.0 ? want.negative : want.underflowed);
+            continue;
+          }
+          want.max = std::max(want.max, std::abs(neighbourSum(L, i) - L.u[i]) / L.u[i]);
+          want.min_q = std::min(want.min_q, L.u[i]);
+        }
+      }
+      const detail::RelativeResidual got = detail::relativeResidual(L);
+      EXPECT_EQ(got.underflowed, want.underflowed) << w << "x" << h;
+      EXPECT_EQ(got.negative, want.negative) << w << "x" << h;
+      EXPECT_EQ(got.min_q, want.min_q) << w << "x" << h;
+      EXPECT_NEAR(got.max, want.max, kRounding * std::max(1.0, want.max)) << w << "x" << h;
+    }
+  }
+}
+
+TEST(LevelKernels, RelativeResidualAndChangeReportNaN) {
+  QLevel L = randomLevel(33, 9, false, 5);
+  L.prev = L.u;
+  std::size_t free_node = 0;
+  for (std::size_t i = 0; i < L.padded(); ++i) {
+    if (L.reach[i] && L.node[i] == Node::Free) free_node = i;
+  }
+  ASSERT_NE(free_node, 0u);
+  L.u[free_node - 1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(detail::relativeResidual(L).max));
+  EXPECT_TRUE(std::isnan(detail::takeChange(L)));
+}
+
+TEST(LevelKernels, TakeChangeIsTheMaxUpdateAndCopies) {
+  for (const auto& [w, h] : kSizes) {
+    QLevel L = randomLevel(w, h, false, static_cast<std::uint64_t>(w * h));
+    std::vector<double> old = L.u;
+    L.prev = old;
+    std::mt19937_64 rng(static_cast<std::uint64_t>(w));
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    double want = 0.0;
+    for (double& v : L.u) {
+      const double d = unit(rng) * 1e-3;
+      v += d;
+      want = std::max(want, std::abs(d));
+    }
+    const double got = detail::takeChange(L);
+    EXPECT_NEAR(got, want, 1e-15) << w << "x" << h;
+    EXPECT_EQ(L.prev, L.u);
+  }
+}
+
+}  // namespace
+}  // namespace hbvp
