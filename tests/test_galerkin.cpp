@@ -75,7 +75,7 @@ TEST(Galerkin, CoarseOperatorIsTheClassicalNinePointStencil) {
   const float expect[9] = {-1.f / 16, -2.f / 16, -1.f / 16, -2.f / 16, 12.f / 16,
                            -2.f / 16, -1.f / 16, -2.f / 16, -1.f / 16};
   const std::size_t C = G.at(8, 8);
-  for (int k = 0; k < 9; ++k) EXPECT_NEAR(G.a[9 * C + k], expect[k], 1e-7) << "slot " << k;
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(G.coef(k, C), expect[k], 1e-7) << "slot " << k;
 }
 
 // For eps = 0, R = P^T and A is symmetric, so every coarse operator is symmetric; with
@@ -92,12 +92,12 @@ TEST(Galerkin, CoarseOperatorsSymmetricForEpsZeroAndPositiveDiagonals) {
           const std::size_t C = G.at(I, J);
           if (G.dinv[C] == 0.0) continue;
           ++live;
-          EXPECT_GT(G.a[9 * C + 4], 0.0f) << "eps " << eps << " level " << level;
+          EXPECT_GT(G.coef(4, C), 0.0f) << "eps " << eps << " level " << level;
           if (eps != 0.0) continue;
           for (int k = 0; k < 9; ++k) {
             const std::size_t D =
                 C + static_cast<std::size_t>((k % 3 - 1) + (k / 3 - 1) * G.stride);
-            EXPECT_NEAR(G.a[9 * C + k], G.a[9 * D + (8 - k)], 1e-6 * G.a[9 * C + 4])
+            EXPECT_NEAR(G.coef(k, C), G.coef((8 - k), D), 1e-6 * G.coef(4, C))
                 << "level " << level << " at " << I << "," << J << " slot " << k;
           }
         }
@@ -105,6 +105,56 @@ TEST(Galerkin, CoarseOperatorsSymmetricForEpsZeroAndPositiveDiagonals) {
       EXPECT_GT(live, 0);
       G = detail::coarsenGalerkin(G);
     }
+  }
+}
+
+// The vector kernels of a Galerkin level (galerkin_smooth.cpp) against plain loops over the 9
+// coefficients: one lexicographic Gauss-Seidel sweep and the residual, on levels whose rows are
+// shorter and longer than one vector, for random u and f.
+TEST(Galerkin, SmoothAndResidualMatchPlainLoops) {
+  for (const auto& [w, h] : {std::pair{9, 7}, std::pair{34, 18}, std::pair{70, 41}}) {
+    const detail::QLevel fine = detail::makeFineLevel(
+        testing::problemOf(testing::randomBlockMap(w, h, 0.15, 3, 9), 0.8, {0.6, 0.8}));
+    GalerkinLevel G = detail::coarsenQLevel(fine);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(w));
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int J = 1; J <= G.h; ++J) {
+      for (int I = 1; I <= G.w; ++I) {
+        const std::size_t C = G.at(I, J);
+        const bool live = G.dinv[C] != 0.0;
+        G.u[C] = live ? unit(rng) : 0.0;
+        G.f[C] = live ? unit(rng) : 0.0;
+      }
+    }
+    auto au = [&](const std::vector<double>& u, std::size_t C, bool with_west_and_centre) {
+      double sum = 0.0;
+      for (int k = 0; k < 9; ++k) {
+        if (!with_west_and_centre && (k == 3 || k == 4)) continue;
+        const std::size_t D = C + static_cast<std::size_t>((k % 3 - 1) + (k / 3 - 1) * G.stride);
+        sum += G.coef(k, C) * u[D];
+      }
+      return sum;
+    };
+    detail::galerkinResidual(G);
+    for (int J = 1; J <= G.h; ++J) {
+      for (int I = 1; I <= G.w; ++I) {
+        const std::size_t C = G.at(I, J);
+        const double want = G.dinv[C] != 0.0 ? G.f[C] - au(G.u, C, true) : 0.0;
+        ASSERT_NEAR(G.r[C], want, 1e-13) << w << "x" << h << " at " << I << "," << J;
+      }
+    }
+    std::vector<double> ref = G.u;
+    for (int J = 1; J <= G.h; ++J) {
+      for (int I = 1; I <= G.w; ++I) {
+        const std::size_t C = G.at(I, J);
+        const double rest = G.f[C] - au(ref, C, false);
+        ref[C] = (rest - G.coef(3, C) * ref[C - 1]) * G.dinv[C];
+      }
+    }
+    detail::galerkinSmooth(G);
+    double diff = 0.0;
+    for (std::size_t i = 0; i < ref.size(); ++i) diff = std::max(diff, std::abs(G.u[i] - ref[i]));
+    EXPECT_LT(diff, 1e-13) << w << "x" << h;
   }
 }
 
@@ -128,7 +178,7 @@ TEST(Galerkin, BandedLuSolvesTheCoarsestLevel) {
         double au = 0.0;
         for (int k = 0; k < 9; ++k) {
           const std::size_t D = C + static_cast<std::size_t>((k % 3 - 1) + (k / 3 - 1) * G.stride);
-          au += G.a[9 * C + k] * u[D];
+          au += G.coef(k, C) * u[D];
         }
         EXPECT_NEAR(au, f[C], 1e-10) << w << "x" << h << " at " << I << "," << J;
       }

@@ -41,7 +41,7 @@ enum TransferSlot : int {
 struct GalerkinLevel {
   int w = 0, h = 0;             // interior nodes
   std::ptrdiff_t stride = 0;    // w + 2
-  std::vector<float> a;         // 9 per padded node; rows and columns of dead nodes are 0
+  std::vector<float> a;         // 9 planes of padded() nodes (coef); dead rows/columns are 0
   std::vector<double> dinv;     // 1 / a_centre on live nodes, 0 on dead nodes and ghosts
   std::vector<double> u, f, r;  // padded, ghosts 0
   std::vector<double> b;        // FMG only: the restricted right-hand side of the full problem
@@ -52,6 +52,10 @@ struct GalerkinLevel {
            static_cast<std::size_t>(px);
   }
   std::size_t padded() const { return static_cast<std::size_t>(stride) * (h + 2); }
+  /// Coefficient k (kDx / kDy order, 4 = centre) of node i. One plane per k, so that a row of
+  /// one coefficient is contiguous for the vector smoother (galerkin_smooth.cpp).
+  float& coef(int k, std::size_t i) { return a[static_cast<std::size_t>(k) * padded() + i]; }
+  float coef(int k, std::size_t i) const { return a[static_cast<std::size_t>(k) * padded() + i]; }
 };
 
 /// An inclusive rectangle of nodes in padded coordinates (GalerkinHierarchy::update).
@@ -140,6 +144,11 @@ void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinS
 /// The same into a new level (the tests).
 GalerkinLevel coarsenQLevel(const QLevel& fine);
 GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);
+
+/// Kernels of a Galerkin level (galerkin_smooth.cpp): one lexicographic Gauss-Seidel sweep of
+/// A u = f, and r = f - A u on live nodes (0 on dead nodes and ghosts).
+void galerkinSmooth(GalerkinLevel& L);
+void galerkinResidual(GalerkinLevel& L);
 
 void factorCoarsest(const GalerkinLevel& L, BandedLu& lu);
 void solveBanded(BandedLu& lu, const std::vector<double>& f, std::vector<double>& u);

@@ -137,47 +137,15 @@ void GalerkinHierarchy::update(const QLevel& fine, CoarseBox changed, int pre_sm
   factorCoarsest(levels_.back(), coarsest_);
 }
 
-// Lexicographic Gauss-Seidel. One pass streams the 9 coefficients of each node once (a
-// four-colour sweep, the 9-point analogue of red-black, reads each cache line of the
-// coefficients about twice and measured 3x slower); only the west neighbour is on the
-// dependency chain.
+// Lexicographic Gauss-Seidel (galerkin_smooth.cpp). One pass streams the 9 coefficients of each
+// node once (a four-colour sweep, the 9-point analogue of red-black, reads each cache line of
+// the coefficients about twice and measured 3x slower as a scalar loop).
 void GalerkinHierarchy::smooth(GalerkinLevel& L) {
-  double* u = L.u.data();
-  const float* __restrict a = L.a.data();
-  const double* __restrict f = L.f.data();
-  const double* __restrict d = L.dinv.data();
-  const std::ptrdiff_t s = L.stride;
-  for (int y = 1; y <= L.h; ++y) {
-    double west = u[y * s];
-    for (int x = 1; x <= L.w; ++x) {
-      const std::ptrdiff_t i = y * s + x;
-      const float* c = a + 9 * i;
-      const double rest =
-          f[i] - (c[0] * u[i - s - 1] + c[1] * u[i - s] + c[2] * u[i - s + 1] + c[5] * u[i + 1] +
-                  c[6] * u[i + s - 1] + c[7] * u[i + s] + c[8] * u[i + s + 1]);
-      west = (rest - c[3] * west) * d[i];
-      u[i] = west;
-    }
-  }
+  galerkinSmooth(L);
 }
 
 void GalerkinHierarchy::residual(GalerkinLevel& L) {
-  const double* __restrict u = L.u.data();
-  const float* __restrict a = L.a.data();
-  const double* __restrict f = L.f.data();
-  const double* __restrict d = L.dinv.data();
-  double* __restrict r = L.r.data();
-  const std::ptrdiff_t s = L.stride;
-  for (int y = 1; y <= L.h; ++y) {
-    for (int x = 1; x <= L.w; ++x) {
-      const std::ptrdiff_t i = y * s + x;
-      const float* c = a + 9 * i;
-      const double au = c[0] * u[i - s - 1] + c[1] * u[i - s] + c[2] * u[i - s + 1] +
-                        c[3] * u[i - 1] + c[4] * u[i] + c[5] * u[i + 1] + c[6] * u[i + s - 1] +
-                        c[7] * u[i + s] + c[8] * u[i + s + 1];
-      r[i] = d[i] != 0.0 ? f[i] - au : 0.0;
-    }
-  }
+  galerkinResidual(L);
 }
 
 void GalerkinHierarchy::solveCoarsest() {

@@ -175,8 +175,7 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
     for (int J = J0; J <= J1; ++J) {
       for (int I = I0; I <= I1; ++I) {
         const std::size_t C = G.at(I, J);
-        std::fill(G.a.begin() + static_cast<std::ptrdiff_t>(9 * C),
-                  G.a.begin() + static_cast<std::ptrdiff_t>(9 * C + 9), 0.0f);
+        for (int k = 0; k < 9; ++k) G.coef(k, C) = 0.0f;
         G.dinv[C] = 0.0;
       }
     }
@@ -278,9 +277,9 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
       double sum = 0.0;
       for (double v : acc) sum += std::abs(v);
       if (acc[4] > 1e-6 * sum) {
-        for (int k = 0; k < 9; ++k)
-          G.a[static_cast<std::size_t>(9 * C + k)] = static_cast<float>(acc[k]);
-        G.dinv[static_cast<std::size_t>(C)] = 1.0 / static_cast<double>(G.a[9 * C + 4]);
+        const auto c = static_cast<std::size_t>(C);
+        for (int k = 0; k < 9; ++k) G.coef(k, c) = static_cast<float>(acc[k]);
+        G.dinv[c] = 1.0 / static_cast<double>(G.coef(4, c));
       }
     }
   }
@@ -290,7 +289,9 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
       const std::ptrdiff_t C = J * cs + I;
       for (int k = 0; k < 9; ++k) {
         const std::ptrdiff_t D = C + kDx(k) + kDy(k) * cs;
-        if (k != 4 && G.dinv[static_cast<std::size_t>(D)] == 0.0) G.a[9 * C + k] = 0.0f;
+        if (k != 4 && G.dinv[static_cast<std::size_t>(D)] == 0.0) {
+          G.coef(k, static_cast<std::size_t>(C)) = 0.0f;
+        }
       }
     }
   }
@@ -327,10 +328,11 @@ void coarsenQLevel(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
 
 void coarsenGalerkin(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
                      const CoarseBox* box) {
-  const float* a = L.a.data();
   const double* d = L.dinv.data();
   auto live = [d](std::ptrdiff_t i) { return d[i] != 0.0; };
-  auto op = [a](std::ptrdiff_t i, int k) { return static_cast<double>(a[9 * i + k]); };
+  auto op = [&L](std::ptrdiff_t i, int k) {
+    return static_cast<double>(L.coef(k, static_cast<std::size_t>(i)));
+  };
   const FineView<decltype(op), decltype(live)> F{L.w, L.h, L.stride, op, live};
   coarsen(F, G, scratch, box);
 }
@@ -376,7 +378,7 @@ void factorCoarsest(const GalerkinLevel& L, BandedLu& lu) {
       for (int k = 0; k < 9; ++k) {
         const int nx = x + kDx(k), ny = y + kDy(k);
         if (nx < 1 || nx > L.w || ny < 1 || ny > L.h) continue;
-        entry(i, index(nx, ny)) += L.a[9 * C + k];
+        entry(i, index(nx, ny)) += L.coef(k, C);
       }
     }
   }

@@ -1,0 +1,134 @@
+// Lexicographic Gauss-Seidel and the residual on a Galerkin level (9-point operator), eight
+// nodes per vector.
+//
+// Gauss-Seidel in lexicographic order is a recurrence along each row:
+//   u_x = (rest_x - a3_x u_(x-1)) d_x,   rest_x = f_x - (the 7 neighbours other than west),
+// where the rows above are final and the east and south neighbours still hold their old
+// values. rest, A_x = rest_x d_x and B_x = -a3_x d_x do not depend on the recurrence, so they
+// are computed for 8 nodes at once; u_x = A_x + B_x u_(x-1) is then solved for the 8 nodes by
+// a prefix scan (three steps that compose the affine maps 1, 2 and 4 nodes apart), and only
+// the last node of each vector is carried to the next. As a scalar loop the recurrence costs
+// a multiply-add and a multiply per node in sequence and was about a quarter of a default
+// solve on the 1000^2-class maps. The scan only reassociates the recurrence: |B| < 1, so it
+// changes u by rounding only.
+#include <cstring>
+
+#include "multigrid/galerkin.hpp"
+#include "solve/simd.hpp"
+
+namespace hbvp::detail {
+namespace {
+
+using simd::kLanes;
+using simd::Mask;
+using simd::Vec;
+using Floats = float __attribute__((vector_size(kLanes * sizeof(float))));
+
+[[gnu::always_inline]] inline Vec loadCoef(const float* p) {
+  Floats f;
+  std::memcpy(&f, p, sizeof f);
+  return __builtin_convertvector(f, Vec);
+}
+
+// Lanes shifted up by S (lane k takes lane k - S), the first S lanes from `fill`.
+template <int S>
+[[gnu::always_inline]] inline Vec shiftUp(Vec v, Vec fill) {
+  if constexpr (S == 1) {
+    return __builtin_shuffle(fill, v, Mask{7, 8, 9, 10, 11, 12, 13, 14});
+  } else if constexpr (S == 2) {
+    return __builtin_shuffle(fill, v, Mask{6, 7, 8, 9, 10, 11, 12, 13});
+  } else {
+    static_assert(S == 4);
+    return __builtin_shuffle(fill, v, Mask{4, 5, 6, 7, 8, 9, 10, 11});
+  }
+}
+
+// One scan step: node k's map now reaches back to node k - 2S (or to the vector's start).
+template <int S>
+[[gnu::always_inline]] inline void compose(Vec& A, Vec& B) {
+  A += B * shiftUp<S>(A, Vec{});
+  B *= shiftUp<S>(B, simd::splat(1.0));
+}
+
+// The 9 coefficient planes of a level, offset to padded index 0.
+struct Planes {
+  const float* k[9];
+  explicit Planes(const GalerkinLevel& L) {
+    for (int j = 0; j < 9; ++j) k[j] = L.a.data() + static_cast<std::size_t>(j) * L.padded();
+  }
+};
+
+}  // namespace
+
+HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L) {
+  double* u = L.u.data();
+  const double* f = L.f.data();
+  const double* d = L.dinv.data();
+  const Planes c(L);
+  const std::ptrdiff_t s = L.stride;
+  for (int y = 1; y <= L.h; ++y) {
+    const std::ptrdiff_t b = y * s + 1, e = b + L.w;
+    double west = u[b - 1];
+    std::ptrdiff_t i = b;
+    for (; i + kLanes <= e; i += kLanes) {
+      const double* n = u + i - s;
+      const double* so = u + i + s;
+      // The same sum as the scalar tail below, in the same order.
+      const Vec sum =
+          loadCoef(c.k[0] + i) * simd::load(n - 1) + loadCoef(c.k[1] + i) * simd::load(n) +
+          loadCoef(c.k[2] + i) * simd::load(n + 1) + loadCoef(c.k[5] + i) * simd::load(u + i + 1) +
+          loadCoef(c.k[6] + i) * simd::load(so - 1) + loadCoef(c.k[7] + i) * simd::load(so) +
+          loadCoef(c.k[8] + i) * simd::load(so + 1);
+      const Vec dv = simd::load(d + i);
+      Vec A = (simd::load(f + i) - sum) * dv;
+      Vec B = -(loadCoef(c.k[3] + i) * dv);
+      compose<1>(A, B);
+      compose<2>(A, B);
+      compose<4>(A, B);
+      const Vec x = A + B * simd::splat(west);
+      simd::store(u + i, x);
+      west = x[kLanes - 1];
+    }
+    for (; i < e; ++i) {
+      const double rest =
+          f[i] - (c.k[0][i] * u[i - s - 1] + c.k[1][i] * u[i - s] + c.k[2][i] * u[i - s + 1] +
+                  c.k[5][i] * u[i + 1] + c.k[6][i] * u[i + s - 1] + c.k[7][i] * u[i + s] +
+                  c.k[8][i] * u[i + s + 1]);
+      west = (rest - c.k[3][i] * west) * d[i];
+      u[i] = west;
+    }
+  }
+}
+
+HBVP_SIMD_CLONES void galerkinResidual(GalerkinLevel& L) {
+  const double* u = L.u.data();
+  const double* f = L.f.data();
+  const double* d = L.dinv.data();
+  double* r = L.r.data();
+  const Planes c(L);
+  const std::ptrdiff_t s = L.stride;
+  for (int y = 1; y <= L.h; ++y) {
+    const std::ptrdiff_t b = y * s + 1, e = b + L.w;
+    std::ptrdiff_t i = b;
+    for (; i + kLanes <= e; i += kLanes) {
+      const double* n = u + i - s;
+      const double* so = u + i + s;
+      const Vec au =
+          loadCoef(c.k[0] + i) * simd::load(n - 1) + loadCoef(c.k[1] + i) * simd::load(n) +
+          loadCoef(c.k[2] + i) * simd::load(n + 1) + loadCoef(c.k[3] + i) * simd::load(u + i - 1) +
+          loadCoef(c.k[4] + i) * simd::load(u + i) + loadCoef(c.k[5] + i) * simd::load(u + i + 1) +
+          loadCoef(c.k[6] + i) * simd::load(so - 1) + loadCoef(c.k[7] + i) * simd::load(so) +
+          loadCoef(c.k[8] + i) * simd::load(so + 1);
+      const Vec live = simd::load(d + i);
+      simd::store(r + i, live != 0.0 ? simd::load(f + i) - au : Vec{});
+    }
+    for (; i < e; ++i) {
+      const double au = c.k[0][i] * u[i - s - 1] + c.k[1][i] * u[i - s] + c.k[2][i] * u[i - s + 1] +
+                        c.k[3][i] * u[i - 1] + c.k[4][i] * u[i] + c.k[5][i] * u[i + 1] +
+                        c.k[6][i] * u[i + s - 1] + c.k[7][i] * u[i + s] + c.k[8][i] * u[i + s + 1];
+      r[i] = d[i] != 0.0 ? f[i] - au : 0.0;
+    }
+  }
+}
+
+}  // namespace hbvp::detail
