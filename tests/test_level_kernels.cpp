@@ -109,6 +109,33 @@ TEST(LevelKernels, RedBlackSweepMatchesTheScalarKernel) {
   }
 }
 
+// Several sweeps in one pass (each sweep two rows behind the previous one) are the sweeps one
+// after the other; the norm is the last sweep's.
+TEST(LevelKernels, PipelinedSweepsMatchSweepsInTurn) {
+  for (const auto& [w, h] : kSizes) {
+    for (bool per_node : {false, true}) {
+      const QLevel start = randomLevel(w, h, per_node, static_cast<std::uint64_t>(w + 31 * h));
+      for (bool rhs : {false, true}) {
+        for (int sweeps : {2, 3, 4, 7}) {
+          QLevel vec = start;
+          QLevel ref = start;
+          const double nv = detail::redBlackSweep(vec, rhs, true, sweeps);
+          double nr = 0.0;
+          for (int k = 0; k < sweeps; ++k) nr = scalarSweep(ref, rhs, true);
+          EXPECT_NEAR(nv, nr, kRounding) << w << "x" << h << " sweeps " << sweeps;
+          EXPECT_LE(maxDifference(vec.u, ref.u), kRounding)
+              << w << "x" << h << " sweeps " << sweeps;
+          QLevel times = start;
+          detail::relaxTimes<false>(times, detail::Order::RedBlack, rhs ? 0 : sweeps);
+          if (!rhs) {
+            EXPECT_EQ(times.u, vec.u);
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(LevelKernels, ResidualIsFMinusTheOperator) {
   for (const auto& [w, h] : kSizes) {
     for (bool per_node : {false, true}) {

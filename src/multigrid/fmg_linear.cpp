@@ -199,9 +199,9 @@ class LinearFmg {
     L.prev = L.u;         // same size: copies, never allocates
     while (j < cycles) {  // line 6
       ++j;
-      for (int a = 0; a < mg.pre_smooth; ++a) relax<false, false>(L, order_);   // line 7
-      coarseCorrection(k);                                                      // lines 8-11
-      for (int a = 0; a < mg.post_smooth; ++a) relax<false, false>(L, order_);  // line 12
+      relaxTimes<false>(L, order_, mg.pre_smooth);   // line 7
+      coarseCorrection(k);                           // lines 8-11
+      relaxTimes<false>(L, order_, mg.post_smooth);  // line 12
       const double update = takeChange(L);
       if (j == 1) first = update;
       n = norm(k, update);
@@ -274,8 +274,8 @@ class LinearFmg {
   void vcycle(int k) {
     QLevel& L = levels_[k];
     const MultigridOptions& mg = opt_.multigrid;
-    for (int a = 0; a < mg.pre_smooth; ++a) relax<true, false>(L, order_);  // line 1
-    if (k + 1 < static_cast<int>(levels_.size())) {                         // lines 2-4
+    relaxTimes<true>(L, order_, mg.pre_smooth);      // line 1
+    if (k + 1 < static_cast<int>(levels_.size())) {  // lines 2-4
       QLevel& C = levels_[k + 1];
       residual(L);                             // line 5
       restrictResidual(L, C);                  // line 6
@@ -283,7 +283,7 @@ class LinearFmg {
       vcycle(k + 1);                           // line 8
       prolongAdd(C, L);                        // line 10
     }
-    for (int a = 0; a < mg.post_smooth; ++a) relax<true, false>(L, order_);  // line 11
+    relaxTimes<true>(L, order_, mg.post_smooth);  // line 11
   }
 
   static constexpr int kCoarsestSweeps = 100000;

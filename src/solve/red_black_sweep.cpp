@@ -65,24 +65,26 @@ template <bool kUniform, bool kRhs, bool kNorm>
 }
 
 template <bool kUniform, bool kRhs, bool kNorm>
-[[gnu::always_inline]] inline double sweep(QLevel& L) {
+[[gnu::always_inline]] inline double sweep(QLevel& L, int sweeps) {
   const kernel::Weights<kUniform> w(L);
   const simd::Weights<kUniform> vw(L);
   return kernel::fusedRedBlack(
-      L.h, [&](int py, int colour) __attribute__((always_inline)) {
-        return colourRow<kUniform, kRhs, kNorm>(L, w, vw, py, colour);
+      L.h, sweeps, [&](int py, int colour, bool last) __attribute__((always_inline)) {
+        return last ? colourRow<kUniform, kRhs, kNorm>(L, w, vw, py, colour)
+                    : colourRow<kUniform, kRhs, false>(L, w, vw, py, colour);
       });
 }
 
 }  // namespace
 
-HBVP_SIMD_CLONES double redBlackSweep(QLevel& L, bool rhs, bool norm) {
+HBVP_SIMD_CLONES double redBlackSweep(QLevel& L, bool rhs, bool norm, int sweeps) {
+  const int n = sweeps;
   if (L.uniform) {
-    if (rhs) return norm ? sweep<true, true, true>(L) : sweep<true, true, false>(L);
-    return norm ? sweep<true, false, true>(L) : sweep<true, false, false>(L);
+    if (rhs) return norm ? sweep<true, true, true>(L, n) : sweep<true, true, false>(L, n);
+    return norm ? sweep<true, false, true>(L, n) : sweep<true, false, false>(L, n);
   }
-  if (rhs) return norm ? sweep<false, true, true>(L) : sweep<false, true, false>(L);
-  return norm ? sweep<false, false, true>(L) : sweep<false, false, false>(L);
+  if (rhs) return norm ? sweep<false, true, true>(L, n) : sweep<false, true, false>(L, n);
+  return norm ? sweep<false, false, true>(L, n) : sweep<false, false, false>(L, n);
 }
 
 }  // namespace hbvp::detail

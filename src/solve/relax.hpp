@@ -123,17 +123,26 @@ inline double sweepColourRow(QLevel& L, const Weights<kUniform>& w, int py, int 
   return worst;
 }
 
-// A full red-black sweep in one pass over memory: black row y - 1 is relaxed right after red
-// row y, when all four of its red neighbours (rows y - 2, y - 1, y) are final. Same result as
-// a red pass followed by a black pass, with half the memory traffic. row(py, colour) relaxes
-// one row of one colour and returns its max |change|. Always inlined, so that the vector
-// kernels' clones (simd.hpp) keep their instruction set through it.
+// `sweeps` full red-black sweeps in one pass over memory. Within a sweep, black row y - 1 is
+// relaxed right after red row y, when all four of its red neighbours (rows y - 2, y - 1, y)
+// are final; sweep k + 1 follows sweep k two rows behind, when the black rows around its red
+// row are final in sweep k and not yet needed by it. Every node sees the same neighbour values
+// as in one sweep after the other, so the result is the same, but the level streams through
+// the cache once instead of `sweeps` times (a 2S + 3 row window stays in cache).
+// row(py, colour, last) relaxes one row of one colour and returns its max |change| (wanted
+// only when `last`, the final sweep). Always inlined, so that the vector kernels' clones
+// (simd.hpp) keep their instruction set through it.
 template <class Row>
-[[gnu::always_inline]] inline double fusedRedBlack(int h, Row row) {
+[[gnu::always_inline]] inline double fusedRedBlack(int h, int sweeps, Row row) {
   double worst = 0.0;
-  for (int py = 1; py <= h + 1; ++py) {
-    if (py <= h) worst = std::max(worst, row(py, 0));
-    if (py >= 2) worst = std::max(worst, row(py - 1, 1));
+  for (int t = 1; t <= h + 1 + 2 * (sweeps - 1); ++t) {
+    for (int k = 0; k < sweeps; ++k) {
+      const int py = t - 2 * k;  // sweep k's red row at step t
+      if (py < 1) break;         // sweep k and the later ones have not started
+      const bool last = k + 1 == sweeps;
+      if (py <= h) worst = std::max(worst, row(py, 0, last));
+      if (py >= 2 && py <= h + 1) worst = std::max(worst, row(py - 1, 1, last));
+    }
   }
   return worst;
 }
@@ -143,15 +152,16 @@ template <class Row>
 template <bool kUniform, bool kRhs, bool kNorm>
 inline double sweepRedBlack(QLevel& L) {
   const Weights<kUniform> w(L);
-  return fusedRedBlack(L.h, [&](int py, int colour) {
+  return fusedRedBlack(L.h, 1, [&](int py, int colour, bool) {
     return sweepColourRow<kUniform, kRhs, kNorm>(L, w, py, colour);
   });
 }
 
 }  // namespace kernel
 
-/// kernel::sweepRedBlack, eight nodes per vector (red_black_sweep.cpp); the same result.
-double redBlackSweep(QLevel& L, bool rhs, bool norm);
+/// `sweeps` times kernel::sweepRedBlack, eight nodes per vector, in one pass over memory
+/// (red_black_sweep.cpp); the same result. With `norm`, max |change| of the last sweep.
+double redBlackSweep(QLevel& L, bool rhs, bool norm, int sweeps = 1);
 
 /// One sweep over the level. kRhs: include f (coarse levels). kNorm: return max |change|.
 template <bool kRhs, bool kNorm>
@@ -159,6 +169,17 @@ inline double relax(QLevel& L, Order order, double omega = 1.0) {
   if (order == Order::RedBlack) return redBlackSweep(L, kRhs, kNorm);
   return L.uniform ? kernel::sweepLex<true, kRhs, kNorm>(L, omega)
                    : kernel::sweepLex<false, kRhs, kNorm>(L, omega);
+}
+
+/// `count` sweeps without the norm (the smoothing steps of a V-cycle).
+template <bool kRhs>
+inline void relaxTimes(QLevel& L, Order order, int count) {
+  if (count <= 0) return;
+  if (order == Order::RedBlack) {
+    redBlackSweep(L, kRhs, false, count);
+    return;
+  }
+  for (int a = 0; a < count; ++a) relax<kRhs, false>(L, order);
 }
 
 /// r = f - (I - W) u on free nodes, 0 on fixed nodes (ghost border stays 0).
