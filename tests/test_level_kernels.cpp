@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "multigrid/hierarchy.hpp"
 #include "solve/relax.hpp"
 #include "solve_support.hpp"
 
@@ -147,6 +148,34 @@ TEST(LevelKernels, ResidualIsFMinusTheOperator) {
           const double want = L.mask[i] * (neighbourSum(L, i) + L.f[i] - L.u[i]);
           ASSERT_NEAR(L.r[i], want, kRounding) << w << "x" << h << " at " << px << "," << py;
         }
+      }
+    }
+  }
+}
+
+// Bilinear prolongation (eq. (8)) of a random coarse field onto the free nodes of the fine
+// level, against the interpolation written out per fine node.
+TEST(LevelKernels, ProlongationIsBilinear) {
+  for (const auto& [w, h] : kSizes) {
+    if (w < 2 || h < 2) continue;
+    QLevel fine = randomLevel(w, h, false, static_cast<std::uint64_t>(5 * w + h));
+    QLevel coarse = detail::allocateLevel(w / 2, h / 2);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(h));
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int J = 1; J <= coarse.h; ++J) {
+      for (int I = 1; I <= coarse.w; ++I) coarse.u[coarse.at(I, J)] = unit(rng);
+    }
+    const std::vector<double> before = fine.u;
+    detail::prolongAdd(coarse, fine);
+    auto e = [&](int I, int J) { return coarse.u[coarse.at(I, J)]; };
+    for (int Y = 1; Y <= fine.h; ++Y) {
+      for (int X = 1; X <= fine.w; ++X) {
+        // Fine (X, Y) lies at coarse (X / 2, Y / 2); half-way between coarse nodes when odd.
+        const int I0 = X / 2, I1 = (X + 1) / 2, J0 = Y / 2, J1 = (Y + 1) / 2;
+        const double v = 0.25 * (e(I0, J0) + e(I1, J0) + e(I0, J1) + e(I1, J1));
+        const std::size_t i = fine.at(X, Y);
+        ASSERT_NEAR(fine.u[i], before[i] + fine.mask[i] * v, kRounding)
+            << w << "x" << h << " at " << X << "," << Y;
       }
     }
   }

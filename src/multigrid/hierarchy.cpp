@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "solve/simd.hpp"
+
 namespace hbvp::detail {
 namespace {
 
@@ -84,7 +86,12 @@ void restrictResidual(const QLevel& fine, QLevel& coarse) {
   }
 }
 
-void prolongAdd(const QLevel& coarse, QLevel& fine) {
+// Bilinear P (eq. (8)), row by row: the coarse rows under fine row Y blended first,
+// t(I) = wa e(I, Y/2) + wb e(I, Y/2 + 1), then v(X) = (t(X/2) + t((X+1)/2)) / 2, which is t
+// itself at even X. Eight fine nodes per vector from five t values: the averages of
+// neighbouring t for the odd X, interleaved with t for the even X.
+HBVP_SIMD_CLONES void prolongAdd(const QLevel& coarse, QLevel& fine) {
+  using simd::Vec;
   const double* e = coarse.u.data();
   for (int Y = 1; Y <= fine.h; ++Y) {
     // Fine row Y lies on coarse row Y/2 (even) or between rows (Y-1)/2 and (Y+1)/2 (odd).
@@ -94,9 +101,23 @@ void prolongAdd(const QLevel& coarse, QLevel& fine) {
     const double wb = (Y & 1) ? 0.5 : 0.0;
     double* u = fine.u.data() + fine.at(0, Y);
     const double* m = fine.mask.data() + fine.at(0, Y);
-    for (int X = 1; X <= fine.w; ++X) {
-      const int I0 = X >> 1, I1 = (X + 1) >> 1;  // equal for even X
-      const double v = 0.5 * (wa * (ea[I0] + ea[I1]) + wb * (eb[I0] + eb[I1]));
+    auto t = [&](int I) { return wa * ea[I] + wb * eb[I]; };
+    const Vec va = simd::splat(wa), vb = simd::splat(wb);
+    int X = 1;
+    // 16 fine nodes X .. X + 15 (X odd) from t(m) .. t(m + 8), m = (X - 1) / 2 <= the right
+    // ghost of the coarse row.
+    for (; X + 15 <= fine.w; X += 16) {
+      const int c = (X - 1) >> 1;
+      const Vec T = va * simd::load(ea + c) + vb * simd::load(eb + c);
+      const Vec Tn = va * simd::load(ea + c + 1) + vb * simd::load(eb + c + 1);
+      const Vec avg = 0.5 * (T + Tn);  // odd X; even X take Tn
+      const Vec lo = __builtin_shuffle(avg, Tn, simd::Mask{0, 8, 1, 9, 2, 10, 3, 11});
+      const Vec hi = __builtin_shuffle(avg, Tn, simd::Mask{4, 12, 5, 13, 6, 14, 7, 15});
+      simd::store(u + X, simd::load(u + X) + simd::load(m + X) * lo);
+      simd::store(u + X + 8, simd::load(u + X + 8) + simd::load(m + X + 8) * hi);
+    }
+    for (; X <= fine.w; ++X) {
+      const double v = 0.5 * (t(X >> 1) + t((X + 1) >> 1));  // I0 == I1 for even X
       u[X] += m[X] * v;
     }
   }
