@@ -181,6 +181,31 @@ TEST(LevelKernels, ProlongationIsBilinear) {
   }
 }
 
+// Full-weighting restriction of a random fine residual, times the coarse scaling 4, on the
+// coarse free nodes, against the 3 x 3 stencil written out.
+TEST(LevelKernels, RestrictionIsFullWeighting) {
+  for (const auto& [w, h] : kSizes) {
+    if (w < 2 || h < 2) continue;
+    QLevel fine = randomLevel(w, h, false, static_cast<std::uint64_t>(w + 3 * h));
+    detail::residual(fine);  // random r on free nodes, 0 on fixed nodes and ghosts
+    Problem pb = testing::problemOf(testing::randomBlockMap(w / 2, h / 2, 0.2, 1, 3));
+    QLevel coarse = detail::makeFineLevel(pb);  // a coarse level with fixed nodes of its own
+    detail::restrictResidual(fine, coarse);
+    auto r = [&](int X, int Y) { return fine.r[fine.at(X, Y)]; };
+    for (int J = 1; J <= coarse.h; ++J) {
+      for (int I = 1; I <= coarse.w; ++I) {
+        const int X = 2 * I, Y = 2 * J;
+        const double sum = 4.0 * r(X, Y) +
+                           2.0 * (r(X - 1, Y) + r(X + 1, Y) + r(X, Y - 1) + r(X, Y + 1)) +
+                           r(X - 1, Y - 1) + r(X + 1, Y - 1) + r(X - 1, Y + 1) + r(X + 1, Y + 1);
+        const std::size_t c = coarse.at(I, J);
+        ASSERT_NEAR(coarse.f[c], coarse.mask[c] * 0.25 * sum, kRounding)
+            << w << "x" << h << " at " << I << "," << J;
+      }
+    }
+  }
+}
+
 TEST(LevelKernels, RelativeResidualCountsAndMaximum) {
   for (const auto& [w, h] : kSizes) {
     for (bool per_node : {false, true}) {

@@ -71,17 +71,37 @@ void buildHierarchy(const Problem& pb, const MultigridOptions& opt, std::vector<
   levels.resize(count);
 }
 
-void restrictResidual(const QLevel& fine, QLevel& coarse) {
+// Full weighting R = [1 2 1; 2 4 2; 1 2 1] / 16 (times the factor 4 of the coarse scaling),
+// separated: each fine column of the three rows under coarse row J blended first,
+// v(x) = r(x, 2J - 1) + 2 r(x, 2J) + r(x, 2J + 1), then f(I) = (v(2I - 1) + 2 v(2I) +
+// v(2I + 1)) / 4 for eight coarse nodes per vector (the even and odd v split by shuffles).
+HBVP_SIMD_CLONES void restrictResidual(const QLevel& fine, QLevel& coarse) {
+  using simd::Mask;
+  using simd::Vec;
   const double* r = fine.r.data();
   const std::ptrdiff_t s = fine.stride;
   for (int J = 1; J <= coarse.h; ++J) {
-    for (int I = 1; I <= coarse.w; ++I) {
-      const std::ptrdiff_t c = static_cast<std::ptrdiff_t>(fine.at(2 * I, 2 * J));
-      // R of the paper: [1 2 1; 2 4 2; 1 2 1] / 16, times the factor 4 of the coarse scaling.
-      const double sum = 4.0 * r[c] + 2.0 * (r[c - 1] + r[c + 1] + r[c - s] + r[c + s]) +
-                         (r[c - s - 1] + r[c - s + 1] + r[c + s - 1] + r[c + s + 1]);
-      const std::size_t ci = coarse.at(I, J);
-      coarse.f[ci] = coarse.mask[ci] * 0.25 * sum;
+    const double* mid = r + fine.at(0, 2 * J);
+    auto v = [&](std::ptrdiff_t x) { return mid[x - s] + 2.0 * mid[x] + mid[x + s]; };
+    auto vv = [&](std::ptrdiff_t x) {
+      return simd::load(mid + x - s) + 2.0 * simd::load(mid + x) + simd::load(mid + x + s);
+    };
+    double* f = coarse.f.data() + coarse.at(0, J);
+    const double* m = coarse.mask.data() + coarse.at(0, J);
+    int I = 1;
+    // Coarse I .. I + 7 read fine x = 2I - 1 .. 2I + 15 <= 2 coarse.w + 1 <= fine.w + 1.
+    for (; I + 7 <= coarse.w; I += 8) {
+      const std::ptrdiff_t x = 2 * I - 1;
+      const Vec A = vv(x), B = vv(x + 8);
+      const Vec even = __builtin_shuffle(A, B, Mask{0, 2, 4, 6, 8, 10, 12, 14});
+      const Vec odd = __builtin_shuffle(A, B, Mask{1, 3, 5, 7, 9, 11, 13, 15});
+      const Vec next =
+          __builtin_shuffle(even, simd::splat(v(x + 16)), Mask{1, 2, 3, 4, 5, 6, 7, 8});
+      simd::store(f + I, simd::load(m + I) * (0.25 * (even + 2.0 * odd + next)));
+    }
+    for (; I <= coarse.w; ++I) {
+      const std::ptrdiff_t x = 2 * I;
+      f[I] = m[I] * (0.25 * (v(x - 1) + 2.0 * v(x) + v(x + 1)));
     }
   }
 }
