@@ -62,10 +62,11 @@ template <bool kUniform>
       negative += neg;
       const Vec sum = vw.sum(i, simd::load(u + i - 1), simd::load(u + i + 1), simd::load(u + i - s),
                              simd::load(u + i + s));
-      const Vec rel = pos ? simd::abs(sum - c) / c : Vec{};
+      const Vec rel = simd::select(pos, simd::abs(sum - c) / c, Vec{});
       nan |= rel != rel;
       worst = rel > worst ? rel : worst;
-      smallest = (pos & (c < smallest)) ? c : smallest;
+      const Vec q = simd::select(pos, c, simd::splat(inf));
+      smallest = q < smallest ? q : smallest;
     }
     for (; i < e; ++i) {
       if (!reach[i]) continue;

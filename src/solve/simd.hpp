@@ -11,15 +11,18 @@
 // baseline clone never applies.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
+// Defined empty, one clone for the compiler's own -march (to inspect one instruction set's code,
+// e.g. with -Wvector-operation-performance).
+#ifndef HBVP_SIMD_CLONES
 #define HBVP_SIMD_CLONES \
   __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
 
 namespace hbvp::detail::simd {
 
 constexpr int kLanes = 8;
 using Vec = double __attribute__((vector_size(kLanes * sizeof(double))));
 using Mask = long long __attribute__((vector_size(kLanes * sizeof(long long))));  // 0 or -1
-using Bytes = unsigned char __attribute__((vector_size(kLanes)));
 
 [[gnu::always_inline]] inline Vec load(const double* p) {
   Vec v;
@@ -32,11 +35,19 @@ using Bytes = unsigned char __attribute__((vector_size(kLanes)));
 [[gnu::always_inline]] inline Vec splat(double x) {
   return Vec{} + x;
 }
-/// Lanes of the eight flags at p that are non-zero.
+/// Lanes of the eight flags at p that are non-zero: the eight bytes as one word, each lane
+/// testing its own byte (a broadcast and a test; a byte-to-lane conversion is scalarised).
 [[gnu::always_inline]] inline Mask loadFlags(const unsigned char* p) {
-  Bytes b;
-  std::memcpy(&b, p, sizeof b);
-  return __builtin_convertvector(b, Mask) != 0;
+  long long word;
+  std::memcpy(&word, p, sizeof word);
+  const Mask bytes{0xff,           0xff00,           0xff0000,           0xff000000,
+                   0xff00000000LL, 0xff0000000000LL, 0xff000000000000LL, -0x100000000000000LL};
+  return ((Mask{} + word) & bytes) != 0;
+}
+/// Lanes of a where m is set, of b elsewhere, by bits. A ?: whose condition is not itself a
+/// comparison is expanded lane by lane (GCC 12), so combined masks select through this.
+[[gnu::always_inline]] inline Vec select(Mask m, Vec a, Vec b) {
+  return reinterpret_cast<Vec>((reinterpret_cast<Mask>(a) & m) | (reinterpret_cast<Mask>(b) & ~m));
 }
 [[gnu::always_inline]] inline Vec abs(Vec v) {
   return v < 0 ? -v : v;
