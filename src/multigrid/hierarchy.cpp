@@ -82,8 +82,10 @@ HBVP_SIMD_CLONES void restrictResidual(const QLevel& fine, QLevel& coarse) {
   const std::ptrdiff_t s = fine.stride;
   for (int J = 1; J <= coarse.h; ++J) {
     const double* mid = r + fine.at(0, 2 * J);
-    auto v = [&](std::ptrdiff_t x) { return mid[x - s] + 2.0 * mid[x] + mid[x + s]; };
-    auto vv = [&](std::ptrdiff_t x) {
+    auto v = [&](std::ptrdiff_t x) __attribute__((always_inline)) {
+      return mid[x - s] + 2.0 * mid[x] + mid[x + s];
+    };
+    auto vv = [&](std::ptrdiff_t x) __attribute__((always_inline)) {
       return simd::load(mid + x - s) + 2.0 * simd::load(mid + x) + simd::load(mid + x + s);
     };
     double* f = coarse.f.data() + coarse.at(0, J);
@@ -121,7 +123,9 @@ HBVP_SIMD_CLONES void prolongAdd(const QLevel& coarse, QLevel& fine) {
     const double wb = (Y & 1) ? 0.5 : 0.0;
     double* u = fine.u.data() + fine.at(0, Y);
     const double* m = fine.mask.data() + fine.at(0, Y);
-    auto t = [&](int I) { return wa * ea[I] + wb * eb[I]; };
+    auto t = [&](int I) __attribute__((always_inline)) {
+      return wa * ea[I] + wb * eb[I];
+    };
     const Vec va = simd::splat(wa), vb = simd::splat(wb);
     int X = 1;
     // 16 fine nodes X .. X + 15 (X odd) from t(m) .. t(m + 8), m = (X - 1) / 2 <= the right

@@ -11,6 +11,10 @@
 // baseline clone never applies.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
+// Helpers and lambdas inside these kernels must be always_inline: GCC lowers the vector
+// operations of each function for that function's own target before the ordinary inliner
+// runs, so a helper compiled for the baseline arrives in the AVX-512 clone as scalar code.
+//
 // Defined empty, one clone for the compiler's own -march (to inspect one instruction set's code,
 // e.g. with -Wvector-operation-performance).
 #ifndef HBVP_SIMD_CLONES
