@@ -32,7 +32,7 @@ Problem openProblem(int w, int h, double eps, int wall = -1) {
 }
 
 float slot(const GalerkinLevel& G, const std::vector<float>& t, int I, int J, int s) {
-  return t[static_cast<std::size_t>(detail::kTransfer) * G.at(I, J) + static_cast<std::size_t>(s)];
+  return GalerkinLevel::plane(t, G.padded(), s)[G.at(I, J)];
 }
 
 // In the open, operator-dependent interpolation of I - W (eps = 0) is bilinear interpolation.
@@ -155,6 +155,68 @@ TEST(Galerkin, SmoothAndResidualMatchPlainLoops) {
     double diff = 0.0;
     for (std::size_t i = 0; i < ref.size(); ++i) diff = std::max(diff, std::abs(G.u[i] - ref[i]));
     EXPECT_LT(diff, 1e-13) << w << "x" << h;
+  }
+}
+
+// The vector transfers (galerkin_cycle.cpp) against the slot weights applied per node:
+// restriction of a random fine residual and prolongation of a random coarse correction.
+TEST(Galerkin, TransfersMatchPlainLoops) {
+  for (const auto& [w, h] : {std::pair{9, 7}, std::pair{37, 18}, std::pair{70, 41}}) {
+    const detail::QLevel fine = detail::makeFineLevel(
+        testing::problemOf(testing::randomBlockMap(w, h, 0.15, 3, 4), 0.8, {0.6, 0.8}));
+    const GalerkinLevel G = detail::coarsenQLevel(fine);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(h));
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    std::vector<double> r(fine.padded(), 0.0), e(G.padded(), 0.0), u(fine.padded(), 0.0);
+    for (int y = 1; y <= fine.h; ++y) {
+      for (int x = 1; x <= fine.w; ++x) {
+        r[fine.at(x, y)] = fine.mask[fine.at(x, y)] * unit(rng);
+        u[fine.at(x, y)] = unit(rng);
+      }
+    }
+    for (int J = 1; J <= G.h; ++J) {
+      for (int I = 1; I <= G.w; ++I) e[G.at(I, J)] = G.dinv[G.at(I, J)] != 0.0 ? unit(rng) : 0.0;
+    }
+    auto R = [&](int I, int J, int s) { return static_cast<double>(slot(G, G.rt, I, J, s)); };
+    auto P = [&](int I, int J, int s) { return static_cast<double>(slot(G, G.p, I, J, s)); };
+    auto rf = [&](int x, int y) { return r[fine.at(x, y)]; };
+    std::vector<double> out(G.padded(), 0.0);
+    detail::galerkinRestrict(r.data(), fine.stride, G, out);
+    for (int J = 1; J <= G.h; ++J) {
+      for (int I = 1; I <= G.w; ++I) {
+        const int X = 2 * I, Y = 2 * J;
+        const double v =
+            R(I, J, detail::kCoincident) * rf(X, Y) + R(I, J, detail::kH0) * rf(X + 1, Y) +
+            R(I - 1, J, detail::kH1) * rf(X - 1, Y) + R(I, J, detail::kV0) * rf(X, Y + 1) +
+            R(I, J - 1, detail::kV1) * rf(X, Y - 1) + R(I, J, detail::kD00) * rf(X + 1, Y + 1) +
+            R(I - 1, J, detail::kD10) * rf(X - 1, Y + 1) +
+            R(I, J - 1, detail::kD01) * rf(X + 1, Y - 1) +
+            R(I - 1, J - 1, detail::kD11) * rf(X - 1, Y - 1);
+        const double want = G.dinv[G.at(I, J)] != 0.0 ? v : 0.0;
+        ASSERT_NEAR(out[G.at(I, J)], want, 1e-13) << w << "x" << h << " at " << I << "," << J;
+      }
+    }
+    const std::vector<double> before = u;
+    detail::galerkinProlongAdd(G, e, u.data(), fine.stride, fine.w, fine.h);
+    auto E = [&](int I, int J) { return e[G.at(I, J)]; };
+    for (int Y = 1; Y <= fine.h; ++Y) {
+      for (int X = 1; X <= fine.w; ++X) {
+        const int I = X / 2, J = Y / 2;
+        double v = 0.0;
+        if (X % 2 == 0 && Y % 2 == 0) {
+          v = P(I, J, detail::kCoincident) * E(I, J);
+        } else if (Y % 2 == 0) {
+          v = P(I, J, detail::kH0) * E(I, J) + P(I, J, detail::kH1) * E(I + 1, J);
+        } else if (X % 2 == 0) {
+          v = P(I, J, detail::kV0) * E(I, J) + P(I, J, detail::kV1) * E(I, J + 1);
+        } else {
+          v = P(I, J, detail::kD00) * E(I, J) + P(I, J, detail::kD10) * E(I + 1, J) +
+              P(I, J, detail::kD01) * E(I, J + 1) + P(I, J, detail::kD11) * E(I + 1, J + 1);
+        }
+        const std::size_t i = fine.at(X, Y);
+        ASSERT_NEAR(u[i], before[i] + v, 1e-13) << w << "x" << h << " at " << X << "," << Y;
+      }
+    }
   }
 }
 

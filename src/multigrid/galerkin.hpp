@@ -21,8 +21,9 @@
 namespace hbvp::detail {
 
 /// The transfer weights between a coarse node C = (I, J) and the fine nodes it "owns":
-/// fine (2I, 2J), (2I + 1, 2J), (2I, 2J + 1) and (2I + 1, 2J + 1). Indexed by the coarse
-/// padded index, kTransfer floats per node. Float, like the coarse operators: the coarse
+/// fine (2I, 2J), (2I + 1, 2J), (2I, 2J + 1) and (2I + 1, 2J + 1). kTransfer planes, one per
+/// slot, each indexed by the coarse padded index (GalerkinLevel::plane), so that the vector
+/// transfers read a row of one slot contiguously. Float, like the coarse operators: the coarse
 /// levels only compute a correction, so rounding them to 7 digits changes the convergence
 /// factor, not the solution, and halves the memory they stream (and first touch) per cycle.
 enum TransferSlot : int {
@@ -47,6 +48,10 @@ struct GalerkinLevel {
   std::vector<double> b;        // FMG only: the restricted right-hand side of the full problem
   std::vector<float> p;         // prolongation from this level to the finer one (TransferSlot)
   std::vector<float> rt;        // restriction from the finer level to this one (TransferSlot)
+  /// Slot `slot` of the transfer weights t (p or rt): padded() floats from there.
+  static const float* plane(const std::vector<float>& t, std::size_t padded, int slot) {
+    return t.data() + static_cast<std::size_t>(slot) * padded;
+  }
   std::size_t at(int px, int py) const {
     return static_cast<std::size_t>(py) * static_cast<std::size_t>(stride) +
            static_cast<std::size_t>(px);

@@ -3,18 +3,71 @@
 #include <algorithm>
 #include <chrono>
 
+#include <cstring>
+
 #include "multigrid/galerkin.hpp"
 #include "solve/relax.hpp"
+#include "solve/simd.hpp"
 
 namespace hbvp::detail {
 
-void galerkinRestrict(const double* r, std::ptrdiff_t fs, const GalerkinLevel& G,
-                      std::vector<double>& out) {
-  const float* t = G.rt.data();
+namespace {
+
+using simd::Mask;
+using simd::Vec;
+using Floats = float __attribute__((vector_size(simd::kLanes * sizeof(float))));
+
+[[gnu::always_inline]] inline Vec loadWeights(const float* p) {
+  Floats f;
+  std::memcpy(&f, p, sizeof f);
+  return __builtin_convertvector(f, Vec);
+}
+
+// The fine values of row `row` at columns b + 2k (odd of the node pairs), b + 2k + 1 and
+// b + 2k + 2, k = 0..7: the 17 values from b split by shuffles.
+struct Columns {
+  Vec left, centre, right;
+};
+[[gnu::always_inline]] inline Columns columns(const double* row, std::ptrdiff_t b) {
+  const Vec A = simd::load(row + b), B = simd::load(row + b + 8);
+  Columns c;
+  c.left = __builtin_shuffle(A, B, Mask{0, 2, 4, 6, 8, 10, 12, 14});
+  c.centre = __builtin_shuffle(A, B, Mask{1, 3, 5, 7, 9, 11, 13, 15});
+  c.right = __builtin_shuffle(c.left, simd::splat(row[b + 16]), Mask{1, 2, 3, 4, 5, 6, 7, 8});
+  return c;
+}
+
+}  // namespace
+
+// out(C) = sum of the 9 fine residuals around 2C, each weighted by the restriction slot that
+// maps it to C; eight coarse nodes per vector (fine columns split into even and odd).
+HBVP_SIMD_CLONES void galerkinRestrict(const double* r, std::ptrdiff_t fs, const GalerkinLevel& G,
+                                       std::vector<double>& out) {
+  const std::size_t n = G.padded();
+  const float* t[kTransfer];
+  for (int k = 0; k < kTransfer; ++k) t[k] = GalerkinLevel::plane(G.rt, n, k);
+  auto w = [&](std::ptrdiff_t C, int slot) __attribute__((always_inline)) {
+    return static_cast<double>(t[slot][C]);
+  };
+  auto vw = [&](std::ptrdiff_t C, int slot) __attribute__((always_inline)) {
+    return loadWeights(t[slot] + C);
+  };
   const std::ptrdiff_t cs = G.stride;
-  auto w = [t](std::ptrdiff_t C, int slot) { return static_cast<double>(t[kTransfer * C + slot]); };
   for (int J = 1; J <= G.h; ++J) {
-    for (int I = 1; I <= G.w; ++I) {
+    int I = 1;
+    // Coarse I .. I + 7 read fine columns 2I - 1 .. 2I + 15 <= 2 G.w + 1 <= fw + 1.
+    for (; I + 7 <= G.w; I += 8) {
+      const std::ptrdiff_t C = J * cs + I;
+      const std::ptrdiff_t b = 2 * J * fs + 2 * I - 1;
+      const Columns mid = columns(r, b), dn = columns(r, b + fs), up = columns(r, b - fs);
+      // The scalar loop's order below.
+      const Vec v =
+          vw(C, kCoincident) * mid.centre + vw(C, kH0) * mid.right + vw(C - 1, kH1) * mid.left +
+          vw(C, kV0) * dn.centre + vw(C - cs, kV1) * up.centre + vw(C, kD00) * dn.right +
+          vw(C - 1, kD10) * dn.left + vw(C - cs, kD01) * up.right + vw(C - cs - 1, kD11) * up.left;
+      simd::store(out.data() + C, simd::load(G.dinv.data() + C) != 0.0 ? v : Vec{});
+    }
+    for (; I <= G.w; ++I) {
       const std::ptrdiff_t C = J * cs + I;
       const std::ptrdiff_t c = 2 * J * fs + 2 * I;  // fine node under C; its 3 x 3 footprint
       // is inside the fine padded array (2I + 1 <= fw + 1, 2J + 1 <= fh + 1).
@@ -31,56 +84,96 @@ namespace {
 
 // u += v, or with kFloor (the solution level) u = max(u + v, u / 10): see correct().
 template <bool kFloor>
-inline void addTo(double& u, double v) {
+[[gnu::always_inline]] inline void addTo(double& u, double v) {
   if constexpr (kFloor) {
     u = std::max(u + v, 0.1 * u);
   } else {
     u += v;
   }
 }
-
 template <bool kFloor>
-void prolongAddImpl(const GalerkinLevel& G, const std::vector<double>& e, double* u,
-                    std::ptrdiff_t fs, int fw, int fh) {
-  const float* p = G.p.data();
+[[gnu::always_inline]] inline void addTo(double* u, Vec v) {
+  Vec x = simd::load(u);
+  if constexpr (kFloor) {
+    const Vec added = x + v, floor = 0.1 * x;
+    x = added < floor ? floor : added;
+  } else {
+    x += v;
+  }
+  simd::store(u, x);
+}
+
+// Fine row Y gets P e: the coincident and edge slots on a coarse row (even Y), the edge and
+// centre slots between two (odd Y). Sixteen fine nodes X = 2c + 1 .. 2c + 16 per step: the odd
+// X from coarse c .. c + 7, the even X from c + 1 .. c + 8, interleaved by shuffles.
+template <bool kFloor>
+[[gnu::always_inline]] inline void prolongAddImpl(const GalerkinLevel& G,
+                                                  const std::vector<double>& e, double* u,
+                                                  std::ptrdiff_t fs, int fw, int fh) {
+  const std::size_t n = G.padded();
+  const float* p[kTransfer];
+  for (int k = 0; k < kTransfer; ++k) p[k] = GalerkinLevel::plane(G.p, n, k);
   const double* E = e.data();
   const std::ptrdiff_t cs = G.stride;
+  auto vp = [&](std::ptrdiff_t C, int slot) __attribute__((always_inline)) {
+    return loadWeights(p[slot] + C);
+  };
+  auto store16 = [&](double* at, Vec odd, Vec even) __attribute__((always_inline)) {
+    addTo<kFloor>(at, __builtin_shuffle(odd, even, Mask{0, 8, 1, 9, 2, 10, 3, 11}));
+    addTo<kFloor>(at + 8, __builtin_shuffle(odd, even, Mask{4, 12, 5, 13, 6, 14, 7, 15}));
+  };
   for (int Y = 1; Y <= fh; ++Y) {
     const int J = Y >> 1;
     double* row = u + Y * fs;
     const std::ptrdiff_t C0 = J * cs;
+    int X = 1;  // the vector part; coarse indices up to (X + 15) / 2 <= the right ghost
     if ((Y & 1) == 0) {
       // Fine row on coarse row J: coincident nodes (even X) and horizontal edges (odd X).
-      for (int I = 1; 2 * I <= fw; ++I) {
-        const std::ptrdiff_t C = C0 + I;
-        addTo<kFloor>(row[2 * I], p[kTransfer * C + kCoincident] * E[C]);
+      for (; X + 15 <= fw; X += 16) {
+        const std::ptrdiff_t C = C0 + ((X - 1) >> 1);
+        const Vec ec = simd::load(E + C), ee = simd::load(E + C + 1);
+        store16(row + X, vp(C, kH0) * ec + vp(C, kH1) * ee, vp(C + 1, kCoincident) * ee);
       }
-      for (int I = 0; 2 * I + 1 <= fw; ++I) {
+      for (int I = (X + 1) >> 1; 2 * I <= fw; ++I) {
         const std::ptrdiff_t C = C0 + I;
-        addTo<kFloor>(row[2 * I + 1],
-                      p[kTransfer * C + kH0] * E[C] + p[kTransfer * C + kH1] * E[C + 1]);
+        addTo<kFloor>(row[2 * I], p[kCoincident][C] * E[C]);
+      }
+      for (int I = (X - 1) >> 1; 2 * I + 1 <= fw; ++I) {
+        const std::ptrdiff_t C = C0 + I;
+        addTo<kFloor>(row[2 * I + 1], p[kH0][C] * E[C] + p[kH1][C] * E[C + 1]);
       }
     } else {
       // Fine row between coarse rows J and J + 1: vertical edges and cell centres.
-      for (int I = 1; 2 * I <= fw; ++I) {
-        const std::ptrdiff_t C = C0 + I;
-        addTo<kFloor>(row[2 * I],
-                      p[kTransfer * C + kV0] * E[C] + p[kTransfer * C + kV1] * E[C + cs]);
+      for (; X + 15 <= fw; X += 16) {
+        const std::ptrdiff_t C = C0 + ((X - 1) >> 1);
+        const Vec ec = simd::load(E + C), ee = simd::load(E + C + 1);
+        const Vec en = simd::load(E + C + cs), ene = simd::load(E + C + cs + 1);
+        const Vec centre =
+            vp(C, kD00) * ec + vp(C, kD10) * ee + vp(C, kD01) * en + vp(C, kD11) * ene;
+        store16(row + X, centre, vp(C + 1, kV0) * ee + vp(C + 1, kV1) * ene);
       }
-      for (int I = 0; 2 * I + 1 <= fw; ++I) {
+      for (int I = (X + 1) >> 1; 2 * I <= fw; ++I) {
         const std::ptrdiff_t C = C0 + I;
-        const float* w = p + kTransfer * C;
-        addTo<kFloor>(row[2 * I + 1], w[kD00] * E[C] + w[kD10] * E[C + 1] + w[kD01] * E[C + cs] +
-                                          w[kD11] * E[C + cs + 1]);
+        addTo<kFloor>(row[2 * I], p[kV0][C] * E[C] + p[kV1][C] * E[C + cs]);
+      }
+      for (int I = (X - 1) >> 1; 2 * I + 1 <= fw; ++I) {
+        const std::ptrdiff_t C = C0 + I;
+        addTo<kFloor>(row[2 * I + 1], p[kD00][C] * E[C] + p[kD10][C] * E[C + 1] +
+                                          p[kD01][C] * E[C + cs] + p[kD11][C] * E[C + cs + 1]);
       }
     }
   }
 }
 
+HBVP_SIMD_CLONES void prolongFloor(const GalerkinLevel& G, const std::vector<double>& e, double* u,
+                                   std::ptrdiff_t fs, int fw, int fh) {
+  prolongAddImpl<true>(G, e, u, fs, fw, fh);
+}
+
 }  // namespace
 
-void galerkinProlongAdd(const GalerkinLevel& G, const std::vector<double>& e, double* u,
-                        std::ptrdiff_t fs, int fw, int fh) {
+HBVP_SIMD_CLONES void galerkinProlongAdd(const GalerkinLevel& G, const std::vector<double>& e,
+                                         double* u, std::ptrdiff_t fs, int fw, int fh) {
   prolongAddImpl<false>(G, e, u, fs, fw, fh);
 }
 
@@ -182,7 +275,7 @@ void GalerkinHierarchy::correct(QLevel& fine) {
   // error, and a plain add leaves q < 0 there. q > 0 on every reachable cell is what the
   // relative criterion (and ln q) needs, so a correction may shrink q at most tenfold; near
   // convergence corrections are small relative to q and the floor never acts.
-  prolongAddImpl<true>(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h);
+  prolongFloor(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h);
 }
 
 void GalerkinHierarchy::fmgStart(QLevel& fine, int cycles, std::vector<double>& ms) {

@@ -49,6 +49,14 @@ void lineWeights(const View& F, int x, int y, int along, int across, float& w0, 
   }
 }
 
+// The kTransfer slots of one coarse node in the slot planes of a transfer vector.
+template <class T>  // float or const float
+struct TransferRef {
+  T* at;              // slot 0 of the node
+  std::size_t plane;  // floats per slot plane
+  T& operator[](int slot) const { return at[static_cast<std::size_t>(slot) * plane]; }
+};
+
 // Operator-dependent interpolation (Dendy's black-box multigrid): a fine node on a coarse
 // line takes the weights of its stencil collapsed onto that line, a fine node in a coarse
 // cell the stencil-weighted mean of its already interpolated neighbours. Near a wall the
@@ -59,12 +67,15 @@ void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, const Coars
   // Pass 1 writes the coincident and edge slots, pass 2 the centre slots from them.
   const int I0 = std::max(box.x0, 0), I1 = std::min(box.x1, cw);
   const int J0 = std::max(box.y0, 0), J1 = std::min(box.y1, ch);
-  if (whole) p.assign(static_cast<std::size_t>(kTransfer) * cs * (ch + 2), 0.0f);
-  auto slot = [&](std::ptrdiff_t C) { return p.data() + kTransfer * C; };
+  const std::size_t plane = static_cast<std::size_t>(cs) * static_cast<std::size_t>(ch + 2);
+  if (whole) p.assign(static_cast<std::size_t>(kTransfer) * plane, 0.0f);
+  auto slot = [&](std::ptrdiff_t C) { return TransferRef<float>{p.data() + C, plane}; };
   for (int J = J0; J <= J1; ++J) {
     for (int I = I0; I <= I1; ++I) {
-      float* w = slot(J * cs + I);
-      if (!whole) std::fill(w, w + kTransfer, 0.0f);
+      const TransferRef<float> w = slot(J * cs + I);
+      if (!whole) {
+        for (int k = 0; k < kTransfer; ++k) w[k] = 0.0f;
+      }
       const int X = 2 * I, Y = 2 * J;
       if (F.inside(X, Y) && F.live(F.at(X, Y))) w[kCoincident] = 1.0f;
       lineWeights(F, X + 1, Y, 1, 3, w[kH0], w[kH1]);  // on coarse row J
@@ -79,16 +90,16 @@ void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, const Coars
       const std::ptrdiff_t f = F.at(X, Y);
       const double centre = F.op(f, 4);
       if (!(centre > 0.0)) continue;
-      const float* c = slot(C);
-      const float* e = slot(C + 1);
-      const float* n = slot(C + cs);
-      const float* ne = slot(C + cs + 1);
+      const TransferRef<float> c = slot(C);
+      const TransferRef<float> e = slot(C + 1);
+      const TransferRef<float> n = slot(C + cs);
+      const TransferRef<float> ne = slot(C + cs + 1);
       // Neighbours of the cell-centre node: corners are coincident nodes, sides are edges.
       const double d00 = F.op(f, 0) * c[kCoincident] + F.op(f, 1) * c[kH0] + F.op(f, 3) * c[kV0];
       const double d10 = F.op(f, 2) * e[kCoincident] + F.op(f, 1) * c[kH1] + F.op(f, 5) * e[kV0];
       const double d01 = F.op(f, 6) * n[kCoincident] + F.op(f, 7) * n[kH0] + F.op(f, 3) * c[kV1];
       const double d11 = F.op(f, 8) * ne[kCoincident] + F.op(f, 7) * n[kH1] + F.op(f, 5) * e[kV1];
-      float* w = slot(C);
+      const TransferRef<float> w = slot(C);
       w[kD00] = static_cast<float>(-d00 / centre);
       w[kD10] = static_cast<float>(-d10 / centre);
       w[kD01] = static_cast<float>(-d01 / centre);
@@ -101,8 +112,8 @@ void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, const Coars
 // owner(g) + (dx, dy), owner(g) = (gx >> 1, gy >> 1), dx, dy in {0, 1}, index dy * 2 + dx; 0
 // where g's parity has no such target. A fixed shape keeps the R A P loops free of branches.
 using PBlock = std::array<float, 4>;
-inline PBlock pblock(const float* p, std::ptrdiff_t cs, int gx, int gy) {
-  const float* o = p + kTransfer * ((gy >> 1) * cs + (gx >> 1));
+inline PBlock pblock(const float* p, std::size_t plane, std::ptrdiff_t cs, int gx, int gy) {
+  const TransferRef<const float> o{p + (gy >> 1) * cs + (gx >> 1), plane};
   switch ((gx & 1) + 2 * (gy & 1)) {
     case 0:
       return {o[kCoincident], 0.0f, 0.0f, 0.0f};
@@ -117,8 +128,12 @@ inline PBlock pblock(const float* p, std::ptrdiff_t cs, int gx, int gy) {
 
 // The 9 restriction weights from fine nodes 2C + (a, b) to coarse node C, index
 // (b + 1) * 3 + (a + 1), a, b in {-1, 0, 1}.
-inline void restrictionWeights(const float* rt, std::ptrdiff_t C, std::ptrdiff_t cs, double r[9]) {
-  auto at = [&](std::ptrdiff_t o, int s) { return static_cast<double>(rt[kTransfer * o + s]); };
+inline void restrictionWeights(const float* rt, std::size_t plane, std::ptrdiff_t C,
+                               std::ptrdiff_t cs, double r[9]) {
+  auto at = [&](std::ptrdiff_t o, int s) {
+    return static_cast<double>(
+        rt[static_cast<std::size_t>(s) * plane + static_cast<std::size_t>(o)]);
+  };
   r[0] = at(C - cs - 1, kD11);
   r[1] = at(C - cs, kV1);
   r[2] = at(C - cs, kD01);
@@ -200,7 +215,7 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
   auto fillP = [&](int gy) {
     PBlock* row = pRow(gy);
     for (int gx = fx0 - 1; gx <= std::min(fx1 + 1, F.w + 1); ++gx) {
-      row[gx] = pblock(G.p.data(), cs, gx, gy);
+      row[gx] = pblock(G.p.data(), G.padded(), cs, gx, gy);
     }
   };
   // Fine node (fx, fy) of parity (PX, PY): the owner offsets of its neighbours are constants,
@@ -256,7 +271,7 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
     for (int I = I0; I <= I1; ++I) {
       const std::ptrdiff_t C = J * cs + I;
       double r[9];
-      restrictionWeights(G.rt.data(), C, cs, r);
+      restrictionWeights(G.rt.data(), G.padded(), C, cs, r);
       double acc[9] = {};
       for (int b = -1; b <= 1; ++b) {
         const double* row = apRow(2 * J + b);
