@@ -83,9 +83,9 @@ inline std::vector<KernelRow> measureKernels(int n) {
     o.tolerance = 1e-300;  // never met: exactly max_iterations sweeps
     o.max_iterations = n >= 1025 ? 10 : 30;
     const Solution s = solve(pb, o);
-    // Red-black runs two stride-2 passes, each touching every cache line of u and its colour
-    // mask: twice the lexicographic traffic.
-    const double bytes = sw.m == Method::GsRedBlack ? 2.0 * kSweepBytes : kSweepBytes;
+    // Red-black relaxes black row y - 1 right after red row y (kernel::fusedRedBlack), so it
+    // streams u and the mask once per sweep, as the lexicographic sweep does.
+    const double bytes = kSweepBytes;
     KernelRow r{n,
                 sw.name,
                 s.report.per_level.back().time_ms * 1e6 / (s.report.iterations * cells),
