@@ -63,8 +63,8 @@ double neighbourSum(const QLevel& L, std::size_t i) {
 const std::vector<std::pair<int, int>> kSizes = {{1, 1},  {3, 5},   {7, 4},  {8, 8},  {9, 3},
                                                  {16, 9}, {17, 17}, {31, 6}, {64, 5}, {65, 33}};
 
-// Rounding differences only: the vector clones may contract a * b + c into one FMA where the
-// baseline scalar code does not.
+// Rounding differences only, should the compiler contract a * b + c into one FMA in one of the
+// two (hbvp_core is built without; this test's own scalar loops may be built with).
 constexpr double kRounding = 1e-14;
 
 // The scalar red-black kernel that the vector one replaces.

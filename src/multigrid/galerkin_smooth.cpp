@@ -56,6 +56,22 @@ struct Planes {
   explicit Planes(const GalerkinLevel& L) {
     for (int j = 0; j < 9; ++j) k[j] = L.a.data() + static_cast<std::size_t>(j) * L.padded();
   }
+  /// sum_k a_k u_(i + offset k) for 8 nodes from i, k in order; without the west and centre
+  /// terms (3, 4) unless kAll. The same sums, in the same order, as the scalar tails.
+  template <bool kAll>
+  [[gnu::always_inline]] Vec apply(const double* u, std::ptrdiff_t i, std::ptrdiff_t s) const {
+    const double* n = u + i - s;
+    const double* so = u + i + s;
+    Vec sum = loadCoef(k[0] + i) * simd::load(n - 1) + loadCoef(k[1] + i) * simd::load(n) +
+              loadCoef(k[2] + i) * simd::load(n + 1);
+    if constexpr (kAll) {
+      sum =
+          sum + loadCoef(k[3] + i) * simd::load(u + i - 1) + loadCoef(k[4] + i) * simd::load(u + i);
+    }
+    return sum + loadCoef(k[5] + i) * simd::load(u + i + 1) +
+           loadCoef(k[6] + i) * simd::load(so - 1) + loadCoef(k[7] + i) * simd::load(so) +
+           loadCoef(k[8] + i) * simd::load(so + 1);
+  }
 };
 
 }  // namespace
@@ -71,14 +87,7 @@ HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L) {
     double west = u[b - 1];
     std::ptrdiff_t i = b;
     for (; i + kLanes <= e; i += kLanes) {
-      const double* n = u + i - s;
-      const double* so = u + i + s;
-      // The same sum as the scalar tail below, in the same order.
-      const Vec sum =
-          loadCoef(c.k[0] + i) * simd::load(n - 1) + loadCoef(c.k[1] + i) * simd::load(n) +
-          loadCoef(c.k[2] + i) * simd::load(n + 1) + loadCoef(c.k[5] + i) * simd::load(u + i + 1) +
-          loadCoef(c.k[6] + i) * simd::load(so - 1) + loadCoef(c.k[7] + i) * simd::load(so) +
-          loadCoef(c.k[8] + i) * simd::load(so + 1);
+      const Vec sum = c.apply<false>(u, i, s);
       const Vec dv = simd::load(d + i);
       Vec A = (simd::load(f + i) - sum) * dv;
       Vec B = -(loadCoef(c.k[3] + i) * dv);
@@ -111,14 +120,7 @@ HBVP_SIMD_CLONES void galerkinResidual(GalerkinLevel& L) {
     const std::ptrdiff_t b = y * s + 1, e = b + L.w;
     std::ptrdiff_t i = b;
     for (; i + kLanes <= e; i += kLanes) {
-      const double* n = u + i - s;
-      const double* so = u + i + s;
-      const Vec au =
-          loadCoef(c.k[0] + i) * simd::load(n - 1) + loadCoef(c.k[1] + i) * simd::load(n) +
-          loadCoef(c.k[2] + i) * simd::load(n + 1) + loadCoef(c.k[3] + i) * simd::load(u + i - 1) +
-          loadCoef(c.k[4] + i) * simd::load(u + i) + loadCoef(c.k[5] + i) * simd::load(u + i + 1) +
-          loadCoef(c.k[6] + i) * simd::load(so - 1) + loadCoef(c.k[7] + i) * simd::load(so) +
-          loadCoef(c.k[8] + i) * simd::load(so + 1);
+      const Vec au = c.apply<true>(u, i, s);
       const Vec live = simd::load(d + i);
       simd::store(r + i, live != 0.0 ? simd::load(f + i) - au : Vec{});
     }

@@ -128,8 +128,8 @@ HBVP_SIMD_CLONES void prolongAdd(const QLevel& coarse, QLevel& fine) {
     };
     const Vec va = simd::splat(wa), vb = simd::splat(wb);
     int X = 1;
-    // 16 fine nodes X .. X + 15 (X odd) from t(m) .. t(m + 8), m = (X - 1) / 2 <= the right
-    // ghost of the coarse row.
+    // 16 fine nodes X .. X + 15 (X odd) from t(c) .. t(c + 8), c = (X - 1) / 2; c + 8 is at
+    // most the right ghost of the coarse row.
     for (; X + 15 <= fine.w; X += 16) {
       const int c = (X - 1) >> 1;
       const Vec T = va * simd::load(ea + c) + vb * simd::load(eb + c);

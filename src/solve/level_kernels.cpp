@@ -1,8 +1,8 @@
 // The per-node passes of a QLevel besides the smoothers, eight nodes per vector: the residual
 // of (I - W) u = f, the update norm of a cycle, and the relative residual of the solution
-// level. Each reads the whole level once per cycle (per sweep, for GS and SOR); as scalar
-// loops with a running maximum they cost about a third of a Galerkin cycle on willow_garage,
-// mostly in the loop-carried maximum.
+// level. Each reads the whole level once per cycle (per sweep, for GS and SOR). As scalar
+// loops they were about a fifth of a default solve on willow_garage (perf), much of it a
+// running maximum that the compiler kept in memory.
 #include <cmath>
 #include <limits>
 

@@ -14,8 +14,8 @@
 // neighbours are in rows that this row pass does not write.
 //
 // Per colour lane the arithmetic is the scalar kernel's, in the same order (neighbourSum,
-// minus u, plus f, times the mask), so both give the same result wherever the compiler
-// contracts them the same way.
+// minus u, plus f, times the mask), so both give the same result (hbvp_core is built without
+// contraction into FMA).
 #include "solve/relax.hpp"
 #include "solve/simd.hpp"
 

@@ -189,7 +189,8 @@ void residual(QLevel& L);
 /// of |sum w q_nb - q_c| / q_c. `underflowed` counts free reachable nodes where q == 0 (or
 /// NaN), whose relative residual is undefined (q underflowed, or the iteration has not reached
 /// them yet); `negative` those where q < 0 (an overshoot of a coarse correction in the tail
-/// of q, which later cycles remove). `min_q` is the smallest q > 0 there.
+/// of q, which later cycles remove). `min_q` is the smallest q > 0 there. `max` is NaN if any
+/// node's relative residual is.
 struct RelativeResidual {
   double max = 0.0;
   long long underflowed = 0;

@@ -1,8 +1,9 @@
 #pragma once
 // Eight-lane double vectors (GCC vector extensions) for the kernels that run once per node per
-// sweep or cycle. The files that use them compile each kernel for AVX-512, AVX2 + FMA and the
-// baseline (HBVP_SIMD_CLONES), picked once at load time, so one binary runs everywhere and uses
-// the widest vectors the CPU has. On the baseline an 8-lane operation becomes four SSE2 ones.
+// sweep or cycle. The files that use them compile each kernel for AVX-512 (x86-64-v4), AVX2
+// (x86-64-v3) and the baseline (HBVP_SIMD_CLONES), picked once at load time, so one binary runs
+// everywhere and uses the widest vectors the CPU has. On the baseline an 8-lane operation
+// becomes four SSE2 ones. hbvp_core is built with -ffp-contract=off, so all clones round alike.
 #include <cstring>
 
 #include "solve/q_level.hpp"
