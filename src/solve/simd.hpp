@@ -18,9 +18,14 @@
 //
 // Defined empty, one clone for the compiler's own -march (to inspect one instruction set's code,
 // e.g. with -Wvector-operation-performance).
+// Elsewhere than x86-64 the kernels are compiled once, for the compiler's target.
 #ifndef HBVP_SIMD_CLONES
+#if defined(__x86_64__)
 #define HBVP_SIMD_CLONES \
   __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define HBVP_SIMD_CLONES
+#endif
 #endif
 
 namespace hbvp::detail::simd {
