@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-#include <cstring>
-
 #include "multigrid/galerkin.hpp"
 #include "solve/relax.hpp"
 #include "solve/simd.hpp"
@@ -15,13 +13,6 @@ namespace {
 
 using simd::Mask;
 using simd::Vec;
-using Floats = float __attribute__((vector_size(simd::kLanes * sizeof(float))));
-
-[[gnu::always_inline]] inline Vec loadWeights(const float* p) {
-  Floats f;
-  std::memcpy(&f, p, sizeof f);
-  return __builtin_convertvector(f, Vec);
-}
 
 // The fine values of row `row` at columns b + 2k (odd of the node pairs), b + 2k + 1 and
 // b + 2k + 2, k = 0..7: the 17 values from b split by shuffles.
@@ -50,7 +41,7 @@ HBVP_SIMD_CLONES void galerkinRestrict(const double* r, std::ptrdiff_t fs, const
     return static_cast<double>(t[slot][C]);
   };
   auto vw = [&](std::ptrdiff_t C, int slot) __attribute__((always_inline)) {
-    return loadWeights(t[slot] + C);
+    return simd::loadFloats(t[slot] + C);
   };
   const std::ptrdiff_t cs = G.stride;
   for (int J = 1; J <= G.h; ++J) {
@@ -116,7 +107,7 @@ template <bool kFloor>
   const double* E = e.data();
   const std::ptrdiff_t cs = G.stride;
   auto vp = [&](std::ptrdiff_t C, int slot) __attribute__((always_inline)) {
-    return loadWeights(p[slot] + C);
+    return simd::loadFloats(p[slot] + C);
   };
   auto store16 = [&](double* at, Vec odd, Vec even) __attribute__((always_inline)) {
     addTo<kFloor>(at, __builtin_shuffle(odd, even, Mask{0, 8, 1, 9, 2, 10, 3, 11}));

@@ -11,8 +11,6 @@
 // a multiply-add and a multiply per node in sequence and was about a quarter of a default
 // solve on the 1000^2-class maps. The scan only reassociates the recurrence: |B| < 1, so it
 // changes u by rounding only.
-#include <cstring>
-
 #include "multigrid/galerkin.hpp"
 #include "solve/simd.hpp"
 
@@ -20,15 +18,9 @@ namespace hbvp::detail {
 namespace {
 
 using simd::kLanes;
+using simd::loadFloats;
 using simd::Mask;
 using simd::Vec;
-using Floats = float __attribute__((vector_size(kLanes * sizeof(float))));
-
-[[gnu::always_inline]] inline Vec loadCoef(const float* p) {
-  Floats f;
-  std::memcpy(&f, p, sizeof f);
-  return __builtin_convertvector(f, Vec);
-}
 
 // Lanes shifted up by S (lane k takes lane k - S), the first S lanes from `fill`.
 template <int S>
@@ -62,15 +54,15 @@ struct Planes {
   [[gnu::always_inline]] Vec apply(const double* u, std::ptrdiff_t i, std::ptrdiff_t s) const {
     const double* n = u + i - s;
     const double* so = u + i + s;
-    Vec sum = loadCoef(k[0] + i) * simd::load(n - 1) + loadCoef(k[1] + i) * simd::load(n) +
-              loadCoef(k[2] + i) * simd::load(n + 1);
+    Vec sum = loadFloats(k[0] + i) * simd::load(n - 1) + loadFloats(k[1] + i) * simd::load(n) +
+              loadFloats(k[2] + i) * simd::load(n + 1);
     if constexpr (kAll) {
-      sum =
-          sum + loadCoef(k[3] + i) * simd::load(u + i - 1) + loadCoef(k[4] + i) * simd::load(u + i);
+      sum = sum + loadFloats(k[3] + i) * simd::load(u + i - 1) +
+            loadFloats(k[4] + i) * simd::load(u + i);
     }
-    return sum + loadCoef(k[5] + i) * simd::load(u + i + 1) +
-           loadCoef(k[6] + i) * simd::load(so - 1) + loadCoef(k[7] + i) * simd::load(so) +
-           loadCoef(k[8] + i) * simd::load(so + 1);
+    return sum + loadFloats(k[5] + i) * simd::load(u + i + 1) +
+           loadFloats(k[6] + i) * simd::load(so - 1) + loadFloats(k[7] + i) * simd::load(so) +
+           loadFloats(k[8] + i) * simd::load(so + 1);
   }
 };
 
@@ -90,7 +82,7 @@ HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L) {
       const Vec sum = c.apply<false>(u, i, s);
       const Vec dv = simd::load(d + i);
       Vec A = (simd::load(f + i) - sum) * dv;
-      Vec B = -(loadCoef(c.k[3] + i) * dv);
+      Vec B = -(loadFloats(c.k[3] + i) * dv);
       compose<1>(A, B);
       compose<2>(A, B);
       compose<4>(A, B);

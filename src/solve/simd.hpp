@@ -42,6 +42,13 @@ using Mask = long long __attribute__((vector_size(kLanes * sizeof(long long))));
 [[gnu::always_inline]] inline void store(double* p, Vec v) {
   std::memcpy(p, &v, sizeof v);
 }
+/// Eight floats at p, widened (the Galerkin levels store their coefficients as float).
+[[gnu::always_inline]] inline Vec loadFloats(const float* p) {
+  using Floats = float __attribute__((vector_size(kLanes * sizeof(float))));
+  Floats f;
+  std::memcpy(&f, p, sizeof f);
+  return __builtin_convertvector(f, Vec);
+}
 [[gnu::always_inline]] inline Vec splat(double x) {
   return Vec{} + x;
 }
