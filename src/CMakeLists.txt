@@ -15,7 +15,9 @@ target_link_libraries(hbvp_core PUBLIC hbvp::build_settings)
 # The vector kernels are compiled for AVX2/AVX-512 too (src/solve/simd.hpp); without
 # contraction into FMA every clone rounds as the baseline build does, so a solve gives the same
 # field and the same cycle count on every x86-64 machine.
-target_compile_options(hbvp_core PRIVATE -ffp-contract=off)
+# -Wno-psabi: the vector helpers are always inlined, so the ABI for passing 64-byte vectors
+# that GCC notes for the baseline clone never applies (a pragma does not silence the note).
+target_compile_options(hbvp_core PRIVATE -ffp-contract=off -Wno-psabi)
 set_target_properties(hbvp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # hbvp::io: map readers and result writers, a thin layer over Debian's libraries.

@@ -8,10 +8,6 @@
 
 #include "solve/q_level.hpp"
 
-// The helpers are always inlined, so the vector-passing ABI that -Wpsabi warns about for the
-// baseline clone never applies.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
 // Helpers and lambdas inside these kernels must be always_inline: GCC lowers the vector
 // operations of each function for that function's own target before the ordinary inliner
 // runs, so a helper compiled for the baseline arrives in the AVX-512 clone as scalar code.
