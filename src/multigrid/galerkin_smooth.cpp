@@ -64,6 +64,15 @@ struct Planes {
            loadFloats(k[6] + i) * simd::load(so - 1) + loadFloats(k[7] + i) * simd::load(so) +
            loadFloats(k[8] + i) * simd::load(so + 1);
   }
+  /// The same sum for node i alone (the row tails).
+  template <bool kAll>
+  double apply1(const double* u, std::ptrdiff_t i, std::ptrdiff_t s) const {
+    const double* n = u + i - s;
+    const double* so = u + i + s;
+    double sum = k[0][i] * n[-1] + k[1][i] * n[0] + k[2][i] * n[1];
+    if constexpr (kAll) sum = sum + k[3][i] * u[i - 1] + k[4][i] * u[i];
+    return sum + k[5][i] * u[i + 1] + k[6][i] * so[-1] + k[7][i] * so[0] + k[8][i] * so[1];
+  }
 };
 
 }  // namespace
@@ -91,10 +100,7 @@ HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L) {
       west = x[kLanes - 1];
     }
     for (; i < e; ++i) {
-      const double rest =
-          f[i] - (c.k[0][i] * u[i - s - 1] + c.k[1][i] * u[i - s] + c.k[2][i] * u[i - s + 1] +
-                  c.k[5][i] * u[i + 1] + c.k[6][i] * u[i + s - 1] + c.k[7][i] * u[i + s] +
-                  c.k[8][i] * u[i + s + 1]);
+      const double rest = f[i] - c.apply1<false>(u, i, s);
       west = (rest - c.k[3][i] * west) * d[i];
       u[i] = west;
     }
@@ -117,10 +123,7 @@ HBVP_SIMD_CLONES void galerkinResidual(GalerkinLevel& L) {
       simd::store(r + i, live != 0.0 ? simd::load(f + i) - au : Vec{});
     }
     for (; i < e; ++i) {
-      const double au = c.k[0][i] * u[i - s - 1] + c.k[1][i] * u[i - s] + c.k[2][i] * u[i - s + 1] +
-                        c.k[3][i] * u[i - 1] + c.k[4][i] * u[i] + c.k[5][i] * u[i + 1] +
-                        c.k[6][i] * u[i + s - 1] + c.k[7][i] * u[i + s] + c.k[8][i] * u[i + s + 1];
-      r[i] = d[i] != 0.0 ? f[i] - au : 0.0;
+      r[i] = d[i] != 0.0 ? f[i] - c.apply1<true>(u, i, s) : 0.0;
     }
   }
 }

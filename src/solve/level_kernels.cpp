@@ -29,8 +29,7 @@ template <bool kUniform>
     const std::ptrdiff_t e = b + L.w;
     std::ptrdiff_t i = b;
     for (; i + kLanes <= e; i += kLanes) {
-      const Vec sum = vw.sum(i, simd::load(u + i - 1), simd::load(u + i + 1), simd::load(u + i - s),
-                             simd::load(u + i + s));
+      const Vec sum = vw.sumAt(u, i, s);
       simd::store(r + i, simd::load(m + i) * (sum + simd::load(f + i) - simd::load(u + i)));
     }
     for (; i < e; ++i) r[i] = m[i] * (kernel::neighbourSum<kUniform>(u, w, i, s) + f[i] - u[i]);
@@ -60,8 +59,7 @@ template <bool kUniform>
       const simd::Mask neg = in & (c < 0.0);
       underflowed += in & ~pos & ~neg;
       negative += neg;
-      const Vec sum = vw.sum(i, simd::load(u + i - 1), simd::load(u + i + 1), simd::load(u + i - s),
-                             simd::load(u + i + s));
+      const Vec sum = vw.sumAt(u, i, s);
       const Vec rel = simd::select(pos, simd::abs(sum - c) / c, Vec{});
       nan |= rel != rel;
       worst = rel > worst ? rel : worst;

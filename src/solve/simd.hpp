@@ -96,6 +96,10 @@ struct Weights {
       return load(wl + i) * L + load(wr + i) * R + load(wu + i) * U + load(wd + i) * D;
     }
   }
+  /// The same with the four neighbours loaded from u (passes that do not write u).
+  [[gnu::always_inline]] Vec sumAt(const double* u, std::ptrdiff_t i, std::ptrdiff_t s) const {
+    return sum(i, load(u + i - 1), load(u + i + 1), load(u + i - s), load(u + i + s));
+  }
 };
 
 }  // namespace hbvp::detail::simd
