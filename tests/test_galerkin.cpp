@@ -110,7 +110,8 @@ TEST(Galerkin, CoarseOperatorsSymmetricForEpsZeroAndPositiveDiagonals) {
 
 // The vector kernels of a Galerkin level (galerkin_smooth.cpp) against plain loops over the 9
 // coefficients: one lexicographic Gauss-Seidel sweep and the residual, on levels whose rows are
-// shorter and longer than one vector, for random u and f.
+// shorter and longer than one vector, for random u and f; several sweeps in one pass against
+// the sweeps in turn.
 TEST(Galerkin, SmoothAndResidualMatchPlainLoops) {
   for (const auto& [w, h] : {std::pair{9, 7}, std::pair{34, 18}, std::pair{70, 41}}) {
     const detail::QLevel fine = detail::makeFineLevel(
@@ -151,10 +152,18 @@ TEST(Galerkin, SmoothAndResidualMatchPlainLoops) {
         ref[C] = (rest - G.coef(3, C) * ref[C - 1]) * G.dinv[C];
       }
     }
+    const GalerkinLevel before = G;
     detail::galerkinSmooth(G);
     double diff = 0.0;
     for (std::size_t i = 0; i < ref.size(); ++i) diff = std::max(diff, std::abs(G.u[i] - ref[i]));
     EXPECT_LT(diff, 1e-13) << w << "x" << h;
+    // Several sweeps in one pass (rows pipelined) equal the sweeps one after the other.
+    for (const int sweeps : {2, 3, 4}) {
+      GalerkinLevel one = before, fused = before;
+      for (int k = 0; k < sweeps; ++k) detail::galerkinSmooth(one);
+      detail::galerkinSmooth(fused, sweeps);
+      EXPECT_EQ(fused.u, one.u) << w << "x" << h << ", " << sweeps << " sweeps";
+    }
   }
 }
 

@@ -10,8 +10,10 @@
 #include <random>
 #include <vector>
 
+#include "hbvp/reachability.hpp"
 #include "multigrid/hierarchy.hpp"
 #include "solve/relax.hpp"
+#include "solve/simd.hpp"
 #include "solve_support.hpp"
 
 namespace hbvp {
@@ -270,6 +272,98 @@ TEST(LevelKernels, TakeChangeIsTheMaxUpdateAndCopies) {
     const double got = detail::takeChange(L);
     EXPECT_NEAR(got, want, 1e-15) << w << "x" << h;
     EXPECT_EQ(L.prev, L.u);
+  }
+}
+
+// Units in the last place of |x|: the spacing of doubles there.
+double ulp(double x) {
+  const double a = std::abs(x);
+  return std::nextafter(a, std::numeric_limits<double>::infinity()) - a;
+}
+
+TEST(LevelKernels, VectorLogIsWithinTwoUlpOfStdLog) {
+  std::vector<double> xs = {1.0,
+                            0.5,
+                            2.0,
+                            0.7071067811865475,
+                            0.7071067811865476,
+                            1.4142135623730950,
+                            1.4142135623730951,
+                            1.4142135623730954,
+                            std::nextafter(1.0, 0.0),
+                            std::nextafter(1.0, 2.0),
+                            std::numeric_limits<double>::min(),
+                            std::nextafter(std::numeric_limits<double>::min(), 0.0),
+                            std::numeric_limits<double>::denorm_min(),
+                            1e-310,
+                            1e-300};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> exponent(-744.0, 0.5);  // e^-744: subnormal
+  std::uniform_real_distribution<double> near_one(-1e-6, 1e-6);
+  for (int k = 0; k < 40000; ++k) xs.push_back(std::exp(exponent(rng)));
+  for (int k = 0; k < 4000; ++k) xs.push_back(1.0 + near_one(rng));
+  while (xs.size() % detail::simd::kLanes != 0) xs.push_back(1.0);
+  for (std::size_t i = 0; i < xs.size(); i += detail::simd::kLanes) {
+    const detail::simd::Vec got = detail::simd::log(detail::simd::load(xs.data() + i));
+    for (int k = 0; k < detail::simd::kLanes; ++k) {
+      const double x = xs[i + static_cast<std::size_t>(k)], want = std::log(x);
+      // std::log is within an ulp of the exact value; simd::log claims 2.
+      ASSERT_LE(std::abs(got[k] - want), 3.0 * ulp(want)) << "x = " << x;
+    }
+  }
+}
+
+TEST(LevelKernels, ToFieldIsLnQOnReachedCells) {
+  for (const auto& [w, h] : kSizes) {
+    QLevel L = randomLevel(w, h, false, static_cast<std::uint64_t>(5 * w + h));
+    // Some reached nodes underflowed to 0, some overshot below 0, some are subnormal.
+    int k = 0;
+    for (std::size_t i = 0; i < L.padded(); ++i) {
+      if (L.node[i] != Node::Free) continue;
+      if (k % 7 == 3) L.u[i] = 0.0;
+      if (k % 11 == 5) L.u[i] = -1e-9;
+      if (k % 13 == 2) L.u[i] = 3e-320;
+      ++k;
+    }
+    const Field f = detail::toField(L);
+    ASSERT_EQ(f.width(), w);
+    ASSERT_EQ(f.height(), h);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = L.at(x + 1, y + 1);
+        const double got = f.log_q(x, y);
+        if (L.node[i] == Node::Goal) {
+          EXPECT_EQ(got, 0.0);
+        } else if (!L.reach[i] || !(L.u[i] > 0.0)) {
+          EXPECT_EQ(got, -std::numeric_limits<double>::infinity()) << x << "," << y;
+        } else {
+          const double want = std::log(L.u[i]);
+          EXPECT_LE(std::abs(got - want), 3.0 * ulp(want)) << x << "," << y;
+        }
+      }
+    }
+  }
+}
+
+TEST(LevelKernels, ReachabilityMatchesTheProblemsFloodFill) {
+  // Dense blocks leave pockets cut off from the goal; two goals, one of them in a pocket of
+  // its own on some seeds.
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const int w = 20 + static_cast<int>(seed) * 7, h = 9 + static_cast<int>(seed) * 3;
+    Problem pb = testing::problemOf(testing::randomBlockMap(w, h, 0.45, 3, seed));
+    pb.nodes(static_cast<int>(seed) % w, h - 1) = Node::Goal;
+    const QLevel L = detail::makeFineLevel(pb);
+    const Grid<std::uint8_t> want = reachableFromGoals(pb);
+    long long reached = 0;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = L.at(x + 1, y + 1);
+        const bool free_reached = want(x, y) != 0 && pb.nodes(x, y) == Node::Free;
+        ASSERT_EQ(L.reach[i] != 0, free_reached) << "seed " << seed << " at " << x << "," << y;
+        reached += free_reached;
+      }
+    }
+    EXPECT_GT(reached, 0) << "seed " << seed;
   }
 }
 

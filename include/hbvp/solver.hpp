@@ -55,6 +55,15 @@ struct MultigridOptions {
   /// the tolerance; it gives up within a few cycles when cells underflow (q < 1e-308) or the
   /// tail of q converges too slowly, and the log-space solver runs. false: log space only.
   bool linear_first = true;
+  /// Paper mode only, with Dilated or Galerkin coarse levels (not Injection, the paper line
+  /// by line): local relaxation at the goal (docs/solvers.md). A goal of a few cells is a
+  /// point source of q that no coarse grid resolves, so the FMG start and each coarse-grid
+  /// correction leave their largest error next to it. `goal_sweeps` Gauss-Seidel sweeps over
+  /// the free cells within `goal_radius` cells of the goal follow each FMG interpolation and
+  /// precede each coarse-grid correction of the solution levels. 0: none. Goal regions whose
+  /// boundary has more than 64 cells get none.
+  int goal_sweeps = 8;
+  int goal_radius = 8;    // cells (Chebyshev distance)
   void validate() const;  // throws InputError naming field, value and rule
 };
 

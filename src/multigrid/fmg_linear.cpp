@@ -8,6 +8,7 @@
 
 #include "multigrid/attempt_monitor.hpp"
 #include "multigrid/galerkin.hpp"
+#include "multigrid/goal_relaxation.hpp"
 #include "multigrid/hierarchy.hpp"
 #include "solve/methods.hpp"
 #include "solve/relax.hpp"
@@ -44,6 +45,10 @@ class LinearFmg {
     } else {
       if (ws != nullptr) levels_ = std::move(ws->dilated);
       buildHierarchy(pb, mg, levels_);
+    }
+    local_sweeps_ = mg.coarse_mask == MultigridOptions::CoarseMask::Injection ? 0 : mg.goal_sweeps;
+    if (local_sweeps_ > 0) {
+      for (QLevel& L : levels_) findGoalNeighbourhood(L, mg.goal_radius, L.near_goal);
     }
     order_ = opt.multigrid.smoother == MultigridOptions::Smoother::Lexicographic
                  ? Order::Lexicographic
@@ -100,6 +105,7 @@ class LinearFmg {
       // Galerkin operators one V-cycle per level already gives the next level a start at
       // discretisation accuracy), then the finest level to the tolerance.
       galerkin_->fmgStart(levels_[0], kGalerkinFmgCycles, coarse_ms_);
+      relaxNearGoal(levels_[0]);
       for (std::size_t g = 0; g < coarse_ms_.size(); ++g) {
         LevelReport& lr = rep.per_level[static_cast<std::size_t>(N - 1) - g];
         lr.iterations = g + 1 == coarse_ms_.size() ? 1 : kGalerkinFmgCycles;
@@ -187,7 +193,10 @@ class LinearFmg {
     QLevel& L = levels_[k];
     const MultigridOptions& mg = opt_.multigrid;
     const bool finest = k == 0;
-    if (from_coarse) prolongSolution(levels_[k + 1], L);  // line 5
+    if (from_coarse) {
+      prolongSolution(levels_[k + 1], L);  // line 5
+      relaxNearGoal(L);
+    }
     const int eta = finest ? std::min(mg.max_cycles, opt_.max_iterations) : mg.max_cycles;
     StopReason reason = StopReason::IterationLimit;
     double first = 0.0, n = 0.0;
@@ -199,7 +208,8 @@ class LinearFmg {
     L.prev = L.u;         // same size: copies, never allocates
     while (j < cycles) {  // line 6
       ++j;
-      relaxTimes<false>(L, order_, mg.pre_smooth);   // line 7
+      relaxTimes<false>(L, order_, mg.pre_smooth);  // line 7
+      relaxNearGoal(L);
       coarseCorrection(k);                           // lines 8-11
       relaxTimes<false>(L, order_, mg.post_smooth);  // line 12
       const double update = takeChange(L);
@@ -266,6 +276,11 @@ class LinearFmg {
     prolongAdd(C, L);                        // line 11
   }
 
+  // Local relaxation at the goal (goal_relaxation.hpp); none with the paper's injection.
+  void relaxNearGoal(QLevel& L) {
+    if (local_sweeps_ > 0) relaxGoalNeighbourhood(L, L.near_goal, local_sweeps_);
+  }
+
   int levelCount() const {
     return static_cast<int>(levels_.size() + (galerkin_ ? galerkin_->size() : 0));
   }
@@ -296,6 +311,7 @@ class LinearFmg {
   std::optional<GalerkinHierarchy> galerkin_;
   std::vector<double> coarse_ms_;
   Order order_ = Order::RedBlack;
+  int local_sweeps_ = 0;  // MultigridOptions::goal_sweeps, 0 with CoarseMask::Injection
   long long underflowed_ = 0;
   long long negative_ = 0;
   double min_q_ = 0.0;
@@ -328,6 +344,10 @@ SolverOptions attemptOptions(const SolverOptions& options, MultigridOptions::Coa
   o.multigrid.smoother = MultigridOptions::Smoother::RedBlack;
   o.multigrid.coarsest_cells = kAttemptCoarsestCells;
   o.multigrid.max_cycles = kAttemptCycles;
+  // The relative residual is settled in the far tail of q, not at the goal: measured on the
+  // 16 shared maps, local relaxation at the goal saved no cycle (and its changed rounding
+  // cost Milan_1_1024 7 of its chaotic early cycles).
+  o.multigrid.goal_sweeps = 0;
   o.criterion = StopCriterion::RelativeResidual;
   // Half the tolerance: the field's residual is re-evaluated from ln q, which may round up.
   o.tolerance = 0.5 * options.tolerance;

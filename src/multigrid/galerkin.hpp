@@ -118,7 +118,7 @@ class GalerkinHierarchy {
 
  private:
   void vcycle(std::size_t l);  // levels_[l].u from zero or an initial guess, rhs levels_[l].f
-  void smooth(GalerkinLevel& L);
+  void smooth(GalerkinLevel& L, int sweeps);
   void residual(GalerkinLevel& L);
   void solveCoarsest();
 
@@ -150,9 +150,10 @@ void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinS
 GalerkinLevel coarsenQLevel(const QLevel& fine);
 GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);
 
-/// Kernels of a Galerkin level (galerkin_smooth.cpp): one lexicographic Gauss-Seidel sweep of
-/// A u = f, and r = f - A u on live nodes (0 on dead nodes and ghosts).
-void galerkinSmooth(GalerkinLevel& L);
+/// Kernels of a Galerkin level (galerkin_smooth.cpp): `sweeps` lexicographic Gauss-Seidel
+/// sweeps of A u = f (in one pass over memory), and r = f - A u on live nodes (0 on dead
+/// nodes and ghosts).
+void galerkinSmooth(GalerkinLevel& L, int sweeps = 1);
 void galerkinResidual(GalerkinLevel& L);
 
 void factorCoarsest(const GalerkinLevel& L, BandedLu& lu);

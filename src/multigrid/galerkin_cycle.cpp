@@ -224,8 +224,8 @@ void GalerkinHierarchy::update(const QLevel& fine, CoarseBox changed, int pre_sm
 // Lexicographic Gauss-Seidel (galerkin_smooth.cpp). One pass streams the 9 coefficients of each
 // node once (a four-colour sweep, the 9-point analogue of red-black, reads each cache line of
 // the coefficients about twice and measured 3x slower as a scalar loop).
-void GalerkinHierarchy::smooth(GalerkinLevel& L) {
-  galerkinSmooth(L);
+void GalerkinHierarchy::smooth(GalerkinLevel& L, int sweeps) {
+  if (sweeps > 0) galerkinSmooth(L, sweeps);
 }
 
 void GalerkinHierarchy::residual(GalerkinLevel& L) {
@@ -248,13 +248,13 @@ void GalerkinHierarchy::vcycle(std::size_t l) {
   }
   GalerkinLevel& L = levels_[l];
   GalerkinLevel& C = levels_[l + 1];
-  for (int a = 0; a < pre_; ++a) smooth(L);
+  smooth(L, pre_);
   residual(L);
   galerkinRestrict(L.r.data(), L.stride, C, C.f);
   std::fill(C.u.begin(), C.u.end(), 0.0);
   vcycle(l + 1);
   galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h);
-  for (int a = 0; a < post_; ++a) smooth(L);
+  smooth(L, post_);
 }
 
 void GalerkinHierarchy::correct(QLevel& fine) {

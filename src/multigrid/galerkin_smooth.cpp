@@ -77,13 +77,13 @@ struct Planes {
 
 }  // namespace
 
-HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L) {
+HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps) {
   double* u = L.u.data();
   const double* f = L.f.data();
   const double* d = L.dinv.data();
   const Planes c(L);
   const std::ptrdiff_t s = L.stride;
-  for (int y = 1; y <= L.h; ++y) {
+  auto row = [&](int y) __attribute__((always_inline)) {
     const std::ptrdiff_t b = y * s + 1, e = b + L.w;
     double west = u[b - 1];
     std::ptrdiff_t i = b;
@@ -103,6 +103,17 @@ HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L) {
       const double rest = f[i] - c.apply1<false>(u, i, s);
       west = (rest - c.k[3][i] * west) * d[i];
       u[i] = west;
+    }
+  };
+  // Sweep k + 1 relaxes row y - 1 right after sweep k relaxed row y: rows y - 2 .. y then
+  // hold exactly what sweep k + 1 would see one sweep after the other (a 9-point row reads
+  // only its own row and the two beside it), so the result is the same and the level streams
+  // through the cache once per call instead of once per sweep.
+  for (int t = 1; t <= L.h + sweeps - 1; ++t) {
+    for (int k = 0; k < sweeps; ++k) {
+      const int y = t - k;
+      if (y < 1) break;
+      if (y <= L.h) row(y);
     }
   }
 }

@@ -1,8 +1,9 @@
 // The per-node passes of a QLevel besides the smoothers, eight nodes per vector: the residual
-// of (I - W) u = f, the update norm of a cycle, and the relative residual of the solution
-// level. Each reads the whole level once per cycle (per sweep, for GS and SOR). As scalar
-// loops they were about a fifth of a default solve on willow_garage (perf), much of it a
+// of (I - W) u = f, the update norm of a cycle, the relative residual of the solution level,
+// and its field ln q. Each reads the whole level once per cycle (per sweep, for GS and SOR). As
+// scalar loops they were about a fifth of a default solve on willow_garage (perf), much of it a
 // running maximum that the compiler kept in memory.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -123,6 +124,48 @@ HBVP_SIMD_CLONES double takeChange(QLevel& L) {
     prev[i] = u[i];
   }
   return any_nan ? std::numeric_limits<double>::quiet_NaN() : out;
+}
+
+HBVP_SIMD_CLONES Field toField(const QLevel& L) {
+  // As Field::fromQ, without the intermediate grid of q: the output is the one fresh array.
+  // std::log per node was a tenth of a kept 513^2 paper solve; simd::log runs 8 per vector,
+  // the row tails through the same function (padded with 1), so every node rounds alike.
+  Field field{Grid<double>(L.w, L.h)};
+  const double ninf = -std::numeric_limits<double>::infinity();
+  const auto* node = reinterpret_cast<const unsigned char*>(L.node.data());
+  const unsigned char* reach = L.reach.data();
+  const double* u = L.u.data();
+  constexpr auto kGoal = static_cast<long long>(Node::Goal);
+  for (int y = 0; y < L.h; ++y) {
+    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, y + 1));
+    double* out = &field.log_q(0, y);
+    for (int x = 0; x < L.w; x += kLanes) {
+      const std::ptrdiff_t i = b + x;
+      const int n = std::min(kLanes, L.w - x);
+      Vec q = simd::splat(1.0);
+      simd::Mask keep{}, goal{};
+      if (n == kLanes) {
+        q = simd::load(u + i);
+        keep = simd::loadBytes(reach + i) != 0;
+        goal = simd::loadBytes(node + i) == kGoal;
+      } else {
+        for (int k = 0; k < n; ++k) {
+          q[k] = u[i + k];
+          keep[k] = reach[i + k] != 0 ? -1 : 0;
+          goal[k] = node[i + k] == kGoal ? -1 : 0;
+        }
+      }
+      // Goals hold q = 1 (ln q = 0); free cells not reached and cells with q <= 0 get -inf.
+      const Vec l = simd::log(q);
+      const Vec v = simd::select(goal, Vec{}, simd::select(keep & (q > 0.0), l, simd::splat(ninf)));
+      if (n == kLanes) {
+        simd::store(out + x, v);
+      } else {
+        for (int k = 0; k < n; ++k) out[x + k] = v[k];
+      }
+    }
+  }
+  return field;
 }
 
 }  // namespace hbvp::detail

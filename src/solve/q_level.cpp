@@ -1,6 +1,8 @@
 #include "solve/q_level.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -10,12 +12,19 @@
 namespace hbvp::detail {
 
 void allocateLevel(QLevel& L, int w, int h) {
+  const bool same_shape = L.w == w && L.h == h && L.r.size() == L.padded();
   L.w = w;
   L.h = h;
   L.stride = w + 2;
   const std::size_t n = L.padded();
-  for (std::vector<double>* a : {&L.u, &L.f, &L.r, &L.prev, &L.mask}) {
-    a->assign(n, 0.0);
+  for (std::vector<double>* a : {&L.u, &L.f, &L.mask}) a->assign(n, 0.0);
+  // Scratch whose interior every pass writes before it reads it (residual() writes r on
+  // every interior node, and prev is copied from u before takeChange), and whose ghosts no
+  // pass writes: a level of the same shape keeps them as they are (0.2 ms of a kept 513^2
+  // solve).
+  if (!same_shape) {
+    L.r.assign(n, 0.0);
+    L.prev.assign(n, 0.0);
   }
   L.node.assign(n, Node::Obstacle);
   L.reach.assign(n, 0);
@@ -27,6 +36,80 @@ QLevel allocateLevel(int w, int h) {
   return L;
 }
 
+namespace {
+
+std::uint32_t findRoot(std::vector<NodeRun>& runs, std::uint32_t r) {
+  while (runs[r].parent != r) {
+    runs[r].parent = runs[runs[r].parent].parent;  // path halving
+    r = runs[r].parent;
+  }
+  return r;
+}
+
+// Marks L.reach on the free nodes 4-connected to the goals in L.goals by connected-component
+// labelling of runs: the free runs of each row, joined (union-find) with the runs of the row
+// above that they overlap, then every component next to a goal marked. Linear in the nodes
+// with a small constant (one byte loop per row, work per run otherwise), where a flood fill
+// tests four neighbours per node and, on random-block maps, pushes most of them: measured
+// 2.7 ns per node for a scanline fill at 513^2.
+void markReachable(QLevel& L) {
+  std::vector<NodeRun>& runs = L.runs;
+  std::vector<std::uint32_t>& first = L.row_runs;  // first run of each padded row
+  runs.clear();
+  first.assign(static_cast<std::size_t>(L.h) + 2, 0);
+  const Node* node = L.node.data();
+  for (int py = 1; py <= L.h; ++py) {
+    first[static_cast<std::size_t>(py)] = static_cast<std::uint32_t>(runs.size());
+    const Node* row = node + L.at(0, py);
+    for (int px = 1; px <= L.w; ++px) {
+      if (row[px] != Node::Free) continue;
+      const int lo = px;
+      while (row[px + 1] == Node::Free) ++px;  // the right ghost stops it
+      const auto r = static_cast<std::uint32_t>(runs.size());
+      runs.push_back({lo, px, r, 0});
+    }
+  }
+  first[static_cast<std::size_t>(L.h) + 1] = static_cast<std::uint32_t>(runs.size());
+  for (int py = 2; py <= L.h; ++py) {  // join each row's runs with the overlapping ones above
+    std::uint32_t a = first[static_cast<std::size_t>(py) - 1];
+    std::uint32_t c = first[static_cast<std::size_t>(py)];
+    const std::uint32_t a_end = c, c_end = first[static_cast<std::size_t>(py) + 1];
+    while (a < a_end && c < c_end) {
+      if (runs[a].lo <= runs[c].hi && runs[c].lo <= runs[a].hi) {
+        const std::uint32_t ra = findRoot(runs, a), rc = findRoot(runs, c);
+        if (ra != rc) runs[std::max(ra, rc)].parent = std::min(ra, rc);
+      }
+      if (runs[a].hi < runs[c].hi) {
+        ++a;
+      } else {
+        ++c;
+      }
+    }
+  }
+  // The components next to a goal: the run holding each free 4-neighbour of a goal.
+  const std::size_t s = static_cast<std::size_t>(L.stride);
+  for (const std::size_t g : L.goals) {
+    for (const std::size_t j : {g - 1, g + 1, g - s, g + s}) {  // ghosts are Obstacle
+      if (node[j] != Node::Free) continue;
+      const int px = static_cast<int>(j % s), py = static_cast<int>(j / s);
+      const auto b = runs.begin() + first[static_cast<std::size_t>(py)];
+      const auto e = runs.begin() + first[static_cast<std::size_t>(py) + 1];
+      const auto it = std::upper_bound(b, e, px, [](int x, const NodeRun& r) { return x < r.lo; });
+      runs[findRoot(runs, static_cast<std::uint32_t>(it - 1 - runs.begin()))].reached = 1;
+    }
+  }
+  std::uint8_t* reach = L.reach.data();
+  for (int py = 1; py <= L.h; ++py) {
+    for (std::uint32_t r = first[static_cast<std::size_t>(py)];
+         r < first[static_cast<std::size_t>(py) + 1]; ++r) {
+      if (runs[findRoot(runs, r)].reached == 0) continue;
+      std::fill(reach + L.at(runs[r].lo, py), reach + L.at(runs[r].hi, py) + 1, std::uint8_t{1});
+    }
+  }
+}
+
+}  // namespace
+
 void finishLevel(QLevel& L, double epsilon, Vec2 direction,
                  const std::vector<Vec2>& direction_field) {
   L.epsilon = epsilon;
@@ -37,39 +120,35 @@ void finishLevel(QLevel& L, double epsilon, Vec2 direction,
     for (std::vector<double>* a : {&L.wl, &L.wr, &L.wu, &L.wd}) a->assign(n, 0.0);
   }
   for (int py = 1; py <= L.h; ++py) {
-    for (int px = 1; px <= L.w; ++px) {
-      const std::size_t i = L.at(px, py);
-      const bool is_free = L.node[i] == Node::Free;
-      const double m = is_free ? 1.0 : 0.0;
-      L.mask[i] = m;
+    const std::size_t b = L.at(1, py);
+    for (std::size_t i = b; i < b + static_cast<std::size_t>(L.w); ++i) {  // vectorised
+      L.mask[i] = L.node[i] == Node::Free ? 1.0 : 0.0;
       L.u[i] = L.node[i] == Node::Goal ? 1.0 : 0.0;
-      if (!L.uniform && is_free) {
-        const Stencil s = stencilFor(epsilon, direction_field[i]);
-        L.wl[i] = s.left;
-        L.wr[i] = s.right;
-        L.wu[i] = s.up;
-        L.wd[i] = s.down;
-      }
     }
+    if (L.uniform) continue;
+    for (std::size_t i = b; i < b + static_cast<std::size_t>(L.w); ++i) {
+      if (L.node[i] != Node::Free) continue;
+      const Stencil s = stencilFor(epsilon, direction_field[i]);
+      L.wl[i] = s.left;
+      L.wr[i] = s.right;
+      L.wu[i] = s.up;
+      L.wd[i] = s.down;
+    }
+  }
+  // The goals (memchr: they are few, and it scans 32 or 64 nodes per step).
+  L.goals.clear();
+  const auto* first = reinterpret_cast<const unsigned char*>(L.node.data());
+  const unsigned char* end = first + n;
+  for (const void* p = first;
+       (p = std::memchr(p, static_cast<int>(Node::Goal),
+                        static_cast<std::size_t>(end - static_cast<const unsigned char*>(p)))) !=
+       nullptr;
+       p = static_cast<const unsigned char*>(p) + 1) {
+    L.goals.push_back(static_cast<std::size_t>(static_cast<const unsigned char*>(p) - first));
   }
   // Reachability on this level: free nodes 4-connected to a goal (the rest keep q = 0).
-  std::vector<std::size_t>& stack = L.stack;
-  stack.clear();
   std::fill(L.reach.begin(), L.reach.end(), std::uint8_t{0});
-  for (std::size_t i = 0; i < n; ++i) {
-    if (L.node[i] == Node::Goal) stack.push_back(i);
-  }
-  const std::ptrdiff_t offs[4] = {1, -1, L.stride, -L.stride};
-  while (!stack.empty()) {
-    const std::size_t i = stack.back();
-    stack.pop_back();
-    for (std::ptrdiff_t o : offs) {
-      const std::size_t j = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + o);
-      if (L.node[j] != Node::Free || L.reach[j]) continue;  // ghosts are Obstacle
-      L.reach[j] = 1;
-      stack.push_back(j);
-    }
-  }
+  markReachable(L);
 }
 
 void makeFineLevel(const Problem& pb, QLevel& L) {
@@ -90,21 +169,6 @@ QLevel makeFineLevel(const Problem& pb) {
   QLevel L;
   makeFineLevel(pb, L);
   return L;
-}
-
-Field toField(const QLevel& L) {
-  // As Field::fromQ, without the intermediate grid of q: the output is the one fresh array.
-  Field f{Grid<double>(L.w, L.h)};
-  const double ninf = -std::numeric_limits<double>::infinity();
-  for (int y = 0; y < L.h; ++y) {
-    for (int x = 0; x < L.w; ++x) {
-      const std::size_t i = L.at(x + 1, y + 1);
-      const bool keep = L.node[i] == Node::Goal || L.reach[i];
-      const double q = keep ? L.u[i] : 0.0;
-      f.log_q(x, y) = q > 0.0 ? std::log(q) : ninf;
-    }
-  }
-  return f;
 }
 
 namespace {

@@ -15,22 +15,32 @@
 
 namespace hbvp::detail {
 
+/// A run of free nodes of one row (finishLevel's connected-component labelling).
+struct NodeRun {
+  int lo, hi;            // first and last padded column
+  std::uint32_t parent;  // union-find
+  std::uint8_t reached;  // on a root: its component touches a goal
+};
+
 struct QLevel {
-  int w = 0;                           // interior cells per row
-  int h = 0;                           // interior rows
-  std::ptrdiff_t stride = 0;           // w + 2
-  double epsilon = 0.0;                // eps used for this level's stencil
-  bool uniform = true;                 // one stencil for every cell (else the w* arrays hold it)
-  Stencil s;                           // the uniform stencil
-  std::vector<double> u;               // unknown (q or e), padded, ghost border = 0
-  std::vector<double> f;               // right-hand side, padded (0 on the finest level)
-  std::vector<double> r;               // residual scratch, padded, ghost border = 0
-  std::vector<double> prev;            // copy of u, for the update norm over a V-cycle
-  std::vector<double> mask;            // 1.0 on free nodes, 0.0 on fixed nodes and ghosts
-  std::vector<double> wl, wr, wu, wd;  // per-node weights when !uniform (0 on fixed nodes)
-  std::vector<Node> node;              // padded; ghosts are Obstacle
-  std::vector<std::uint8_t> reach;     // padded; 1 on free nodes 4-connected to a goal
-  std::vector<std::size_t> stack;      // finishLevel's scratch, kept with the level
+  int w = 0;                            // interior cells per row
+  int h = 0;                            // interior rows
+  std::ptrdiff_t stride = 0;            // w + 2
+  double epsilon = 0.0;                 // eps used for this level's stencil
+  bool uniform = true;                  // one stencil for every cell (else the w* arrays hold it)
+  Stencil s;                            // the uniform stencil
+  std::vector<double> u;                // unknown (q or e), padded, ghost border = 0
+  std::vector<double> f;                // right-hand side, padded (0 on the finest level)
+  std::vector<double> r;                // residual scratch, padded, ghost border = 0
+  std::vector<double> prev;             // copy of u, for the update norm over a V-cycle
+  std::vector<double> mask;             // 1.0 on free nodes, 0.0 on fixed nodes and ghosts
+  std::vector<double> wl, wr, wu, wd;   // per-node weights when !uniform (0 on fixed nodes)
+  std::vector<Node> node;               // padded; ghosts are Obstacle
+  std::vector<std::uint8_t> reach;      // padded; 1 on free nodes 4-connected to a goal
+  std::vector<std::size_t> goals;       // padded indices of the goal nodes (finishLevel)
+  std::vector<NodeRun> runs;            // finishLevel's scratch, kept with the level
+  std::vector<std::uint32_t> row_runs;  // finishLevel's scratch: first run of each row
+  std::vector<std::size_t> near_goal;   // free nodes next to a point goal (goal_relaxation.hpp)
 
   std::size_t at(int px, int py) const {
     return static_cast<std::size_t>(py) * static_cast<std::size_t>(stride) +

@@ -65,6 +65,45 @@ using Mask = long long __attribute__((vector_size(kLanes * sizeof(long long))));
 [[gnu::always_inline]] inline Vec abs(Vec v) {
   return v < 0 ? -v : v;
 }
+/// The eight bytes at p, one per lane (0..255).
+[[gnu::always_inline]] inline Mask loadBytes(const unsigned char* p) {
+  long long word;
+  std::memcpy(&word, p, sizeof word);
+  return ((Mask{} + word) >> Mask{0, 8, 16, 24, 32, 40, 48, 56}) & 0xff;
+}
+
+/// ln x for finite x > 0, subnormals included (other lanes: unspecified), within 2 ulp of
+/// the exact value. x = 2^e m with m in [sqrt(1/2), sqrt(2)), and with f = m - 1 (exact) and
+/// s = f / (2 + f), ln m = 2 atanh s = f - (f^2/2 - s (f^2/2 + R)), R = sum_k 2 s^2k / (2k + 1)
+/// for k = 1..10: the truncation is below 1e-18 relative, as s^2 <= 0.0295. e ln 2 is added
+/// in two parts, ln2_hi having 33 bits so that e ln2_hi is exact.
+[[gnu::always_inline]] inline Vec log(Vec x) {
+  const Mask tiny = x < 0x1p-1022;  // subnormal: scale into the normal range first
+  x = select(tiny, x * 0x1p54, x);
+  const Mask bits = reinterpret_cast<Mask>(x);
+  Mask e = (bits >> 52) - 1023 - (tiny & 54);
+  Vec m = reinterpret_cast<Vec>((bits & 0x000fffffffffffffLL) | 0x3ff0000000000000LL);
+  const Mask big = m > 1.4142135623730951;
+  m = select(big, 0.5 * m, m);
+  e -= big;  // big lanes are -1
+  const Vec f = m - 1.0;
+  const Vec s = f / (2.0 + f);
+  const Vec z = s * s;
+  Vec r = 2.0 / 21 * z + 2.0 / 19;  // Horner in z
+  r = r * z + 2.0 / 17;
+  r = r * z + 2.0 / 15;
+  r = r * z + 2.0 / 13;
+  r = r * z + 2.0 / 11;
+  r = r * z + 2.0 / 9;
+  r = r * z + 2.0 / 7;
+  r = r * z + 2.0 / 5;
+  r = (r * z + 2.0 / 3) * z;
+  const Vec hfsq = 0.5 * f * f;
+  const Vec k = __builtin_convertvector(e, Vec);
+  constexpr double kLn2Hi = 0x1.62e42feep-1, kLn2Lo = 0x1.a39ef35793c76p-33;
+  return k * kLn2Hi - ((hfsq - (s * (hfsq + r) + k * kLn2Lo)) - f);
+}
+
 [[gnu::always_inline]] inline double maxLane(Vec v) {
   double m = v[0];
   for (int k = 1; k < kLanes; ++k) m = v[k] > m ? v[k] : m;

@@ -70,6 +70,14 @@ void MultigridOptions::validate() const {
   if (max_cycles < 1) {
     throw InputError("multigrid.max_cycles = " + std::to_string(max_cycles) + ": must be >= 1");
   }
+  if (goal_sweeps < 0 || goal_sweeps > 100) {
+    throw InputError("multigrid.goal_sweeps = " + std::to_string(goal_sweeps) +
+                     ": must lie in [0, 100]");
+  }
+  if (goal_radius < 1 || goal_radius > 64) {
+    throw InputError("multigrid.goal_radius = " + std::to_string(goal_radius) +
+                     ": must lie in [1, 64] cells");
+  }
   if (coarsest_cells < 2) {
     throw InputError("multigrid.coarsest_cells = " + std::to_string(coarsest_cells) +
                      ": must be >= 2");
