@@ -31,7 +31,7 @@ Problem openProblem(int w, int h, double eps, int wall = -1) {
   return makeProblem(map, {}, po);
 }
 
-float slot(const GalerkinLevel& G, const std::vector<float>& t, int I, int J, int s) {
+float slot(const GalerkinLevel& G, const detail::LevelArray<float>& t, int I, int J, int s) {
   return GalerkinLevel::plane(t, G.padded(), s)[G.at(I, J)];
 }
 
@@ -127,7 +127,7 @@ TEST(Galerkin, SmoothAndResidualMatchPlainLoops) {
         G.f[C] = live ? unit(rng) : 0.0;
       }
     }
-    auto au = [&](const std::vector<double>& u, std::size_t C, bool with_west_and_centre) {
+    auto au = [&](const detail::LevelArray<double>& u, std::size_t C, bool with_west_and_centre) {
       double sum = 0.0;
       for (int k = 0; k < 9; ++k) {
         if (!with_west_and_centre && (k == 3 || k == 4)) continue;
@@ -144,7 +144,7 @@ TEST(Galerkin, SmoothAndResidualMatchPlainLoops) {
         ASSERT_NEAR(G.r[C], want, 1e-13) << w << "x" << h << " at " << I << "," << J;
       }
     }
-    std::vector<double> ref = G.u;
+    detail::LevelArray<double> ref = G.u;
     for (int J = 1; J <= G.h; ++J) {
       for (int I = 1; I <= G.w; ++I) {
         const std::size_t C = G.at(I, J);
@@ -176,7 +176,7 @@ TEST(Galerkin, TransfersMatchPlainLoops) {
     const GalerkinLevel G = detail::coarsenQLevel(fine);
     std::mt19937_64 rng(static_cast<std::uint64_t>(h));
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    std::vector<double> r(fine.padded(), 0.0), e(G.padded(), 0.0), u(fine.padded(), 0.0);
+    detail::LevelArray<double> r(fine.padded(), 0.0), e(G.padded(), 0.0), u(fine.padded(), 0.0);
     for (int y = 1; y <= fine.h; ++y) {
       for (int x = 1; x <= fine.w; ++x) {
         r[fine.at(x, y)] = fine.mask[fine.at(x, y)] * unit(rng);
@@ -189,7 +189,7 @@ TEST(Galerkin, TransfersMatchPlainLoops) {
     auto R = [&](int I, int J, int s) { return static_cast<double>(slot(G, G.rt, I, J, s)); };
     auto P = [&](int I, int J, int s) { return static_cast<double>(slot(G, G.p, I, J, s)); };
     auto rf = [&](int x, int y) { return r[fine.at(x, y)]; };
-    std::vector<double> out(G.padded(), 0.0);
+    detail::LevelArray<double> out(G.padded(), 0.0);
     detail::galerkinRestrict(r.data(), fine.stride, G, out);
     for (int J = 1; J <= G.h; ++J) {
       for (int I = 1; I <= G.w; ++I) {
@@ -205,7 +205,7 @@ TEST(Galerkin, TransfersMatchPlainLoops) {
         ASSERT_NEAR(out[G.at(I, J)], want, 1e-13) << w << "x" << h << " at " << I << "," << J;
       }
     }
-    const std::vector<double> before = u;
+    const detail::LevelArray<double> before = u;
     detail::galerkinProlongAdd(G, e, u.data(), fine.stride, fine.w, fine.h);
     auto E = [&](int I, int J) { return e[G.at(I, J)]; };
     for (int Y = 1; Y <= fine.h; ++Y) {
@@ -237,7 +237,7 @@ TEST(Galerkin, BandedLuSolvesTheCoarsestLevel) {
     GalerkinLevel G = detail::coarsenQLevel(fine);
     detail::BandedLu lu;
     detail::factorCoarsest(G, lu);
-    std::vector<double> f(G.padded(), 0.0), u(G.padded(), 0.0);
+    detail::LevelArray<double> f(G.padded(), 0.0), u(G.padded(), 0.0);
     for (int J = 1; J <= G.h; ++J)
       for (int I = 1; I <= G.w; ++I)
         f[G.at(I, J)] = G.dinv[G.at(I, J)] != 0.0 ? std::sin(3.0 * I + 7.0 * J) : 0.0;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
@@ -47,7 +48,8 @@ QLevel randomLevel(int w, int h, bool per_node, std::uint64_t seed) {
   return L;
 }
 
-double maxDifference(const std::vector<double>& a, const std::vector<double>& b) {
+template <class A, class B>
+double maxDifference(const A& a, const B& b) {
   double d = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
   return d;
@@ -167,7 +169,7 @@ TEST(LevelKernels, ProlongationIsBilinear) {
     for (int J = 1; J <= coarse.h; ++J) {
       for (int I = 1; I <= coarse.w; ++I) coarse.u[coarse.at(I, J)] = unit(rng);
     }
-    const std::vector<double> before = fine.u;
+    const detail::LevelArray<double> before = fine.u;
     detail::prolongAdd(coarse, fine);
     auto e = [&](int I, int J) { return coarse.u[coarse.at(I, J)]; };
     for (int Y = 1; Y <= fine.h; ++Y) {
@@ -259,7 +261,7 @@ TEST(LevelKernels, RelativeResidualAndChangeReportNaN) {
 TEST(LevelKernels, TakeChangeIsTheMaxUpdateAndCopies) {
   for (const auto& [w, h] : kSizes) {
     QLevel L = randomLevel(w, h, false, static_cast<std::uint64_t>(w * h));
-    std::vector<double> old = L.u;
+    detail::LevelArray<double> old = L.u;
     L.prev = old;
     std::mt19937_64 rng(static_cast<std::uint64_t>(w));
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -364,6 +366,22 @@ TEST(LevelKernels, ReachabilityMatchesTheProblemsFloodFill) {
       }
     }
     EXPECT_GT(reached, 0) << "seed " << seed;
+  }
+}
+
+TEST(LevelKernels, LevelArraysOfAMiBAndMoreAreHugePageAligned) {
+  for (const std::size_t n : {std::size_t{10}, std::size_t{100000}, std::size_t{131072},
+                              std::size_t{400000}, std::size_t{3000000}}) {
+    detail::LevelArray<double> a(n, 1.5);
+    const auto address = reinterpret_cast<std::uintptr_t>(a.data());
+    if (n * sizeof(double) >= (std::size_t{1} << 20)) {
+      EXPECT_EQ(address % (std::size_t{2} << 20), 0u) << n;
+    }
+    a.resize(2 * n, 2.5);  // reallocates: the old block is freed with its own size
+    EXPECT_EQ(a[n - 1], 1.5);
+    EXPECT_EQ(a[2 * n - 1], 2.5);
+    const detail::LevelArray<double> copy = a;
+    EXPECT_EQ(copy, a);
   }
 }
 

@@ -40,16 +40,16 @@ enum TransferSlot : int {
 };
 
 struct GalerkinLevel {
-  int w = 0, h = 0;             // interior nodes
-  std::ptrdiff_t stride = 0;    // w + 2
-  std::vector<float> a;         // 9 planes of padded() nodes (coef); dead rows/columns are 0
-  std::vector<double> dinv;     // 1 / a_centre on live nodes, 0 on dead nodes and ghosts
-  std::vector<double> u, f, r;  // padded, ghosts 0
-  std::vector<double> b;        // FMG only: the restricted right-hand side of the full problem
-  std::vector<float> p;         // prolongation from this level to the finer one (TransferSlot)
-  std::vector<float> rt;        // restriction from the finer level to this one (TransferSlot)
+  int w = 0, h = 0;            // interior nodes
+  std::ptrdiff_t stride = 0;   // w + 2
+  LevelArray<float> a;         // 9 planes of padded() nodes (coef); dead rows/columns are 0
+  LevelArray<double> dinv;     // 1 / a_centre on live nodes, 0 on dead nodes and ghosts
+  LevelArray<double> u, f, r;  // padded, ghosts 0
+  LevelArray<double> b;        // FMG only: the restricted right-hand side of the full problem
+  LevelArray<float> p;         // prolongation from this level to the finer one (TransferSlot)
+  LevelArray<float> rt;        // restriction from the finer level to this one (TransferSlot)
   /// Slot `slot` of the transfer weights t (p or rt): padded() floats from there.
-  static const float* plane(const std::vector<float>& t, std::size_t padded, int slot) {
+  static const float* plane(const LevelArray<float>& t, std::size_t padded, int slot) {
     return t.data() + static_cast<std::size_t>(slot) * padded;
   }
   std::size_t at(int px, int py) const {
@@ -133,9 +133,9 @@ class GalerkinHierarchy {
 // `fs`, fw x fh interior) and its coarse level. Exposed for the tests.
 /// out = R fine_r on live coarse nodes, 0 elsewhere.
 void galerkinRestrict(const double* fine_r, std::ptrdiff_t fs, const GalerkinLevel& coarse,
-                      std::vector<double>& out);
+                      LevelArray<double>& out);
 /// fine_u += P e (P is 0 on fixed fine nodes).
-void galerkinProlongAdd(const GalerkinLevel& coarse, const std::vector<double>& e, double* fine_u,
+void galerkinProlongAdd(const GalerkinLevel& coarse, const LevelArray<double>& e, double* fine_u,
                         std::ptrdiff_t fs, int fw, int fh);
 
 /// P, R and A_c = R A P of the coarse level of `fine` (the problem's level, whose operator is
@@ -157,6 +157,6 @@ void galerkinSmooth(GalerkinLevel& L, int sweeps = 1);
 void galerkinResidual(GalerkinLevel& L);
 
 void factorCoarsest(const GalerkinLevel& L, BandedLu& lu);
-void solveBanded(BandedLu& lu, const std::vector<double>& f, std::vector<double>& u);
+void solveBanded(BandedLu& lu, const LevelArray<double>& f, LevelArray<double>& u);
 
 }  // namespace hbvp::detail

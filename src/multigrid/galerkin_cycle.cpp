@@ -33,7 +33,7 @@ struct Columns {
 // out(C) = sum of the 9 fine residuals around 2C, each weighted by the restriction slot that
 // maps it to C; eight coarse nodes per vector (fine columns split into even and odd).
 HBVP_SIMD_CLONES void galerkinRestrict(const double* r, std::ptrdiff_t fs, const GalerkinLevel& G,
-                                       std::vector<double>& out) {
+                                       LevelArray<double>& out) {
   const std::size_t n = G.padded();
   const float* t[kTransfer];
   for (int k = 0; k < kTransfer; ++k) t[k] = GalerkinLevel::plane(G.rt, n, k);
@@ -99,7 +99,7 @@ template <bool kFloor>
 // X from coarse c .. c + 7, the even X from c + 1 .. c + 8, interleaved by shuffles.
 template <bool kFloor>
 [[gnu::always_inline]] inline void prolongAddImpl(const GalerkinLevel& G,
-                                                  const std::vector<double>& e, double* u,
+                                                  const LevelArray<double>& e, double* u,
                                                   std::ptrdiff_t fs, int fw, int fh) {
   const std::size_t n = G.padded();
   const float* p[kTransfer];
@@ -156,14 +156,14 @@ template <bool kFloor>
   }
 }
 
-HBVP_SIMD_CLONES void prolongFloor(const GalerkinLevel& G, const std::vector<double>& e, double* u,
+HBVP_SIMD_CLONES void prolongFloor(const GalerkinLevel& G, const LevelArray<double>& e, double* u,
                                    std::ptrdiff_t fs, int fw, int fh) {
   prolongAddImpl<true>(G, e, u, fs, fw, fh);
 }
 
 }  // namespace
 
-HBVP_SIMD_CLONES void galerkinProlongAdd(const GalerkinLevel& G, const std::vector<double>& e,
+HBVP_SIMD_CLONES void galerkinProlongAdd(const GalerkinLevel& G, const LevelArray<double>& e,
                                          double* u, std::ptrdiff_t fs, int fw, int fh) {
   prolongAddImpl<false>(G, e, u, fs, fw, fh);
 }

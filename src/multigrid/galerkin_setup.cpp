@@ -63,7 +63,7 @@ struct TransferRef {
 // weights sum to less than 1, which is the absorption the coarse grid could not see.
 template <class View>
 void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, const CoarseBox& box,
-                   bool whole, std::vector<float>& p) {
+                   bool whole, LevelArray<float>& p) {
   // Pass 1 writes the coincident and edge slots, pass 2 the centre slots from them.
   const int I0 = std::max(box.x0, 0), I1 = std::min(box.x1, cw);
   const int J0 = std::max(box.y0, 0), J1 = std::min(box.y1, ch);
@@ -185,7 +185,7 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
   if (whole) {
     G.a.assign(9 * n, 0.0f);
     G.dinv.assign(n, 0.0);
-    for (std::vector<double>* v : {&G.u, &G.f, &G.r}) v->assign(n, 0.0);
+    for (LevelArray<double>* v : {&G.u, &G.f, &G.r}) v->assign(n, 0.0);
   } else {
     for (int J = J0; J <= J1; ++J) {
       for (int I = I0; I <= I1; ++I) {
@@ -411,7 +411,7 @@ void factorCoarsest(const GalerkinLevel& L, BandedLu& lu) {
   }
 }
 
-void solveBanded(BandedLu& lu, const std::vector<double>& f, std::vector<double>& u) {
+void solveBanded(BandedLu& lu, const LevelArray<double>& f, LevelArray<double>& u) {
   const int width = 2 * lu.band + 1;
   auto entry = [&](int i, int j) {
     return lu.lu[static_cast<std::size_t>(i) * width + (j - i + lu.band)];

@@ -17,7 +17,7 @@ void allocateLevel(QLevel& L, int w, int h) {
   L.h = h;
   L.stride = w + 2;
   const std::size_t n = L.padded();
-  for (std::vector<double>* a : {&L.u, &L.f, &L.mask}) a->assign(n, 0.0);
+  for (LevelArray<double>* a : {&L.u, &L.f, &L.mask}) a->assign(n, 0.0);
   // Scratch whose interior every pass writes before it reads it (residual() writes r on
   // every interior node, and prev is copied from u before takeChange), and whose ghosts no
   // pass writes: a level of the same shape keeps them as they are (0.2 ms of a kept 513^2
@@ -117,7 +117,7 @@ void finishLevel(QLevel& L, double epsilon, Vec2 direction,
   L.s = stencilFor(epsilon, direction);
   const std::size_t n = L.padded();
   if (!L.uniform) {
-    for (std::vector<double>* a : {&L.wl, &L.wr, &L.wu, &L.wd}) a->assign(n, 0.0);
+    for (LevelArray<double>* a : {&L.wl, &L.wr, &L.wu, &L.wd}) a->assign(n, 0.0);
   }
   for (int py = 1; py <= L.h; ++py) {
     const std::size_t b = L.at(1, py);

@@ -12,6 +12,7 @@
 
 #include "hbvp/field.hpp"
 #include "hbvp/problem.hpp"
+#include "solve/level_memory.hpp"
 
 namespace hbvp::detail {
 
@@ -29,14 +30,14 @@ struct QLevel {
   double epsilon = 0.0;                 // eps used for this level's stencil
   bool uniform = true;                  // one stencil for every cell (else the w* arrays hold it)
   Stencil s;                            // the uniform stencil
-  std::vector<double> u;                // unknown (q or e), padded, ghost border = 0
-  std::vector<double> f;                // right-hand side, padded (0 on the finest level)
-  std::vector<double> r;                // residual scratch, padded, ghost border = 0
-  std::vector<double> prev;             // copy of u, for the update norm over a V-cycle
-  std::vector<double> mask;             // 1.0 on free nodes, 0.0 on fixed nodes and ghosts
-  std::vector<double> wl, wr, wu, wd;   // per-node weights when !uniform (0 on fixed nodes)
-  std::vector<Node> node;               // padded; ghosts are Obstacle
-  std::vector<std::uint8_t> reach;      // padded; 1 on free nodes 4-connected to a goal
+  LevelArray<double> u;                 // unknown (q or e), padded, ghost border = 0
+  LevelArray<double> f;                 // right-hand side, padded (0 on the finest level)
+  LevelArray<double> r;                 // residual scratch, padded, ghost border = 0
+  LevelArray<double> prev;              // copy of u, for the update norm over a V-cycle
+  LevelArray<double> mask;              // 1.0 on free nodes, 0.0 on fixed nodes and ghosts
+  LevelArray<double> wl, wr, wu, wd;    // per-node weights when !uniform (0 on fixed nodes)
+  LevelArray<Node> node;                // padded; ghosts are Obstacle
+  LevelArray<std::uint8_t> reach;       // padded; 1 on free nodes 4-connected to a goal
   std::vector<std::size_t> goals;       // padded indices of the goal nodes (finishLevel)
   std::vector<NodeRun> runs;            // finishLevel's scratch, kept with the level
   std::vector<std::uint32_t> row_runs;  // finishLevel's scratch: first run of each row

@@ -1,0 +1,37 @@
+#pragma once
+// Memory for the arrays of the multigrid levels: std::vector with an allocator that asks the
+// kernel for transparent huge pages (2 MiB) for arrays of 1 MiB and more.
+//
+// Why: a fresh solve first-touches every array of every level, and with 4 KiB pages that is
+// one page fault per 4 KiB. Measured on the 2-core VM of docs/benchmarks.md, faults and the
+// kernel's zeroing were 60% of a fresh 513^2 Galerkin solve (perf), and running the same binary
+// with glibc's huge-page tunable (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) took it from 133 to
+// 32 ms. The allocator does the same for these arrays only, without the tunable. Where the
+// kernel has no transparent huge pages (or another OS), the request is ignored and the arrays
+// are ordinary memory.
+#include <cstddef>
+#include <vector>
+
+namespace hbvp::detail {
+
+/// `bytes` of memory; at least 1 MiB: 2 MiB-aligned, rounded up to 2 MiB and advised for huge
+/// pages. Throws std::bad_alloc.
+void* allocateLevelMemory(std::size_t bytes);
+void freeLevelMemory(void* p, std::size_t bytes) noexcept;
+
+template <class T>
+struct LevelAllocator {
+  using value_type = T;
+  LevelAllocator() = default;
+  template <class U>
+  LevelAllocator(const LevelAllocator<U>&) noexcept {}  // NOLINT: implicit, as std requires
+  T* allocate(std::size_t n) { return static_cast<T*>(allocateLevelMemory(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { freeLevelMemory(p, n * sizeof(T)); }
+  friend bool operator==(const LevelAllocator&, const LevelAllocator&) { return true; }
+};
+
+/// A level array (QLevel, GalerkinLevel).
+template <class T>
+using LevelArray = std::vector<T, LevelAllocator<T>>;
+
+}  // namespace hbvp::detail
