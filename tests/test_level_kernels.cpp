@@ -369,12 +369,12 @@ TEST(LevelKernels, ReachabilityMatchesTheProblemsFloodFill) {
   }
 }
 
-TEST(LevelKernels, LevelArraysOfAMiBAndMoreAreHugePageAligned) {
+TEST(LevelKernels, LevelArraysOfTwoMiBAndMoreAreHugePageAligned) {
   for (const std::size_t n : {std::size_t{10}, std::size_t{100000}, std::size_t{131072},
                               std::size_t{400000}, std::size_t{3000000}}) {
     detail::LevelArray<double> a(n, 1.5);
     const auto address = reinterpret_cast<std::uintptr_t>(a.data());
-    if (n * sizeof(double) >= (std::size_t{1} << 20)) {
+    if (n * sizeof(double) >= (std::size_t{2} << 20)) {
       EXPECT_EQ(address % (std::size_t{2} << 20), 0u) << n;
     }
     a.resize(2 * n, 2.5);  // reallocates: the old block is freed with its own size

@@ -11,23 +11,25 @@ namespace hbvp::detail {
 namespace {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
-constexpr std::size_t kHugeFrom = std::size_t{1} << 20;  // smaller arrays: ordinary memory
 
 }  // namespace
 
 void* allocateLevelMemory(std::size_t bytes) {
-  if (bytes < kHugeFrom) return ::operator new(bytes);
+  if (bytes < kHugePage) return ::operator new(bytes);
+  // Whole huge pages hold the first floor(bytes / 2 MiB) * 2 MiB; the rest of the array stays
+  // in small pages, so an array just over a multiple of 2 MiB does not touch (and zero) most
+  // of one more huge page. The allocation itself is rounded up for aligned_alloc.
   const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
   void* p = std::aligned_alloc(kHugePage, rounded);
   if (p == nullptr) throw std::bad_alloc();
 #if defined(MADV_HUGEPAGE)
-  madvise(p, rounded, MADV_HUGEPAGE);  // advice only: on failure the pages are just small
+  madvise(p, bytes / kHugePage * kHugePage, MADV_HUGEPAGE);  // advice: on failure, small pages
 #endif
   return p;
 }
 
 void freeLevelMemory(void* p, std::size_t bytes) noexcept {
-  if (bytes < kHugeFrom) {
+  if (bytes < kHugePage) {
     ::operator delete(p);
   } else {
     std::free(p);

@@ -1,6 +1,6 @@
 #pragma once
 // Memory for the arrays of the multigrid levels: std::vector with an allocator that asks the
-// kernel for transparent huge pages (2 MiB) for arrays of 1 MiB and more.
+// kernel for transparent huge pages (2 MiB) for arrays of 2 MiB and more.
 //
 // Why: a fresh solve first-touches every array of every level, and with 4 KiB pages that is
 // one page fault per 4 KiB. Measured on the 2-core VM of docs/benchmarks.md, faults and the
@@ -14,8 +14,8 @@
 
 namespace hbvp::detail {
 
-/// `bytes` of memory; at least 1 MiB: 2 MiB-aligned, rounded up to 2 MiB and advised for huge
-/// pages. Throws std::bad_alloc.
+/// `bytes` of memory; from 2 MiB: 2 MiB-aligned, its whole 2 MiB pages advised for huge pages.
+/// Throws std::bad_alloc.
 void* allocateLevelMemory(std::size_t bytes);
 void freeLevelMemory(void* p, std::size_t bytes) noexcept;
 
