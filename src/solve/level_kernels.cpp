@@ -146,7 +146,7 @@ HBVP_SIMD_CLONES Field toField(const QLevel& L) {
       simd::Mask keep{}, goal{};
       if (n == kLanes) {
         q = simd::load(u + i);
-        keep = simd::loadBytes(reach + i) != 0;
+        keep = simd::loadFlags(reach + i);
         goal = simd::loadBytes(node + i) == kGoal;
       } else {
         for (int k = 0; k < n; ++k) {

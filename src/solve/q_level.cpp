@@ -137,14 +137,12 @@ void finishLevel(QLevel& L, double epsilon, Vec2 direction,
   }
   // The goals (memchr: they are few, and it scans 32 or 64 nodes per step).
   L.goals.clear();
-  const auto* first = reinterpret_cast<const unsigned char*>(L.node.data());
-  const unsigned char* end = first + n;
-  for (const void* p = first;
-       (p = std::memchr(p, static_cast<int>(Node::Goal),
-                        static_cast<std::size_t>(end - static_cast<const unsigned char*>(p)))) !=
-       nullptr;
-       p = static_cast<const unsigned char*>(p) + 1) {
-    L.goals.push_back(static_cast<std::size_t>(static_cast<const unsigned char*>(p) - first));
+  const auto* nodes = reinterpret_cast<const unsigned char*>(L.node.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    const void* hit = std::memchr(nodes + i, static_cast<int>(Node::Goal), n - i);
+    if (hit == nullptr) break;
+    i = static_cast<std::size_t>(static_cast<const unsigned char*>(hit) - nodes);
+    L.goals.push_back(i);
   }
   // Reachability on this level: free nodes 4-connected to a goal (the rest keep q = 0).
   std::fill(L.reach.begin(), L.reach.end(), std::uint8_t{0});

@@ -55,29 +55,30 @@ std::string_view toString(StopReason r) {
   return "?";
 }
 
+namespace {
+
+// Throws "multigrid.NAME = V: must lie in [LO, HI]" (plus `unit`) unless LO <= V <= HI.
+void requireRange(const char* name, int value, int lo, int hi, const char* unit = "") {
+  if (value < lo || value > hi) {
+    throw InputError(std::string("multigrid.") + name + " = " + std::to_string(value) +
+                     ": must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" +
+                     unit);
+  }
+}
+
+}  // namespace
+
 void MultigridOptions::validate() const {
-  if (pre_smooth < 0 || pre_smooth > 100) {
-    throw InputError("multigrid.pre_smooth = " + std::to_string(pre_smooth) +
-                     ": must lie in [0, 100]");
-  }
-  if (post_smooth < 0 || post_smooth > 100) {
-    throw InputError("multigrid.post_smooth = " + std::to_string(post_smooth) +
-                     ": must lie in [0, 100]");
-  }
+  requireRange("pre_smooth", pre_smooth, 0, 100);
+  requireRange("post_smooth", post_smooth, 0, 100);
   if (pre_smooth + post_smooth == 0) {
     throw InputError("multigrid: pre_smooth + post_smooth must be at least 1");
   }
   if (max_cycles < 1) {
     throw InputError("multigrid.max_cycles = " + std::to_string(max_cycles) + ": must be >= 1");
   }
-  if (goal_sweeps < 0 || goal_sweeps > 100) {
-    throw InputError("multigrid.goal_sweeps = " + std::to_string(goal_sweeps) +
-                     ": must lie in [0, 100]");
-  }
-  if (goal_radius < 1 || goal_radius > 64) {
-    throw InputError("multigrid.goal_radius = " + std::to_string(goal_radius) +
-                     ": must lie in [1, 64] cells");
-  }
+  requireRange("goal_sweeps", goal_sweeps, 0, 100);
+  requireRange("goal_radius", goal_radius, 1, 64, " cells");
   if (coarsest_cells < 2) {
     throw InputError("multigrid.coarsest_cells = " + std::to_string(coarsest_cells) +
                      ": must be >= 2");
