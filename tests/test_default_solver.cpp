@@ -83,7 +83,9 @@ TEST(DefaultSolver, OpenEnvironmentsTakeTheLinearPathAndAgreeWithLogSpace) {
 
 TEST(DefaultSolver, UnderflowFallsBackToLogSpaceAndSaysSo) {
   const Problem pb = serpentine(30);  // a corridor of about 30 x 59 = 1800 cells
-  const Solution s = solve(pb);
+  SolverOptions so;
+  so.multigrid.tree_solve = false;  // a corridor is a tree (test_log_tree)
+  const Solution s = solve(pb, so);
   EXPECT_FALSE(s.report.linear_path);
   EXPECT_NE(s.report.note.find("underflow"), std::string::npos) << s.report.note;
   EXPECT_NE(s.report.note.find("log space"), std::string::npos) << s.report.note;
@@ -147,9 +149,12 @@ TEST(DefaultSolver, WarmStartKeepsThePathOfTheColdSolve) {
   EXPECT_LT(worst, 1e-3);
 
   // Maze: the previous field lies below double's range, so the warm start stays in log space.
+  // (A corridor is a tree, which the default solves exactly, warm or cold: off here.)
   const Problem maze = serpentine(30);
-  const Solution m0 = solve(maze);
-  const Solution m1 = solve(maze, {}, m0.field);
+  SolverOptions no_tree;
+  no_tree.multigrid.tree_solve = false;
+  const Solution m0 = solve(maze, no_tree);
+  const Solution m1 = solve(maze, no_tree, m0.field);
   EXPECT_FALSE(m1.report.linear_path);
   EXPECT_TRUE(m1.report.warm_started) << m1.report.note;
   expectComplete(maze, m1);

@@ -145,25 +145,30 @@ TEST(LogSpace, LongCorridorBelowDoubleRangeIsExactAndValid) {
   // 40 rows x 40 cells = 1,600+ cells of path: q ~ 0.268^1600 ~ 1e-915, far below 1e-308.
   const OccupancyMap m = serpentine(40, 40);
   const Problem pb = problemFor(m, {0, 0}, 0.0, {1, 0});
-  const Solution s = solve(pb);
-  EXPECT_TRUE(s.report.converged());
-  // Exact oracle in log space: along the path, rho_i = q_i / q_(i-1) obeys
-  // rho_end = a, rho_i = a / (1 - a rho_(i+1)) with a = 1/4 (every cell has two path neighbours).
-  std::vector<Cell> path;
-  for (int r = 0; r < 40; ++r) {
-    for (int k = 0; k < 40; ++k) path.push_back({r % 2 == 0 ? k : 39 - k, 2 * r});
-    if (r + 1 < 40) path.push_back({r % 2 == 0 ? 39 : 0, 2 * r + 1});
+  // A corridor is a tree: the default solves it exactly (test_log_tree); the band sweep too.
+  for (const bool tree : {true, false}) {
+    SolverOptions so;
+    so.multigrid.tree_solve = tree;
+    const Solution s = solve(pb, so);
+    EXPECT_TRUE(s.report.converged());
+    // Exact oracle in log space: along the path, rho_i = q_i / q_(i-1) obeys
+    // rho_end = a, rho_i = a / (1 - a rho_(i+1)) with a = 1/4 (every cell has two path neighbours).
+    std::vector<Cell> path;
+    for (int r = 0; r < 40; ++r) {
+      for (int k = 0; k < 40; ++k) path.push_back({r % 2 == 0 ? k : 39 - k, 2 * r});
+      if (r + 1 < 40) path.push_back({r % 2 == 0 ? 39 : 0, 2 * r + 1});
+    }
+    std::vector<double> rho(path.size(), 0.25);
+    for (std::size_t i = path.size() - 1; i-- > 1;) rho[i] = 0.25 / (1.0 - 0.25 * rho[i + 1]);
+    double l = 0.0;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      l += std::log(rho[i]);
+      EXPECT_NEAR(s.field.log_q[path[i]], l, 1e-6 * std::abs(l)) << "step " << i;
+    }
+    EXPECT_LT(l, -400.0 * std::log(10.0));  // really below 1e-400
+    EXPECT_EQ(testutil::validFraction(pb, s.field), 1.0);
+    EXPECT_LE(maxRelativeResidual(pb, s.field), 1e-6);
   }
-  std::vector<double> rho(path.size(), 0.25);
-  for (std::size_t i = path.size() - 1; i-- > 1;) rho[i] = 0.25 / (1.0 - 0.25 * rho[i + 1]);
-  double l = 0.0;
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    l += std::log(rho[i]);
-    EXPECT_NEAR(s.field.log_q[path[i]], l, 1e-6 * std::abs(l)) << "step " << i;
-  }
-  EXPECT_LT(l, -400.0 * std::log(10.0));  // really below 1e-400
-  EXPECT_EQ(testutil::validFraction(pb, s.field), 1.0);
-  EXPECT_LE(maxRelativeResidual(pb, s.field), 1e-6);
 }
 
 TEST(LogSpace, MaximumPrincipleAndCutOffCells) {

@@ -81,6 +81,7 @@ TEST_P(SharedMapField, LogSpaceCompleteForEpsZeroAndOne) {
   const OccupancyMap map = testing::loadSharedMap(GetParam());
   SolverOptions so;
   so.multigrid.linear_first = false;
+  so.multigrid.tree_solve = false;  // the band sweep on maze512-1-0 too
   for (const double eps : {0.0, 1.0}) checkMap(GetParam(), map, eps, so);
 }
 

@@ -55,6 +55,11 @@ struct MultigridOptions {
   /// the tolerance; it gives up within a few cycles when cells underflow (q < 1e-308) or the
   /// tail of q converges too slowly, and the log-space solver runs. false: log space only.
   bool linear_first = true;
+  /// Default mode only: where the free cells reachable from the goals form a tree (no loop of
+  /// free cells; perfect mazes), solve exactly by elimination along the tree, in log space,
+  /// in one O(n) pass, before any iterative path. Other maps are rejected by a scan that
+  /// usually stops at the first rows. false: the iterative paths only.
+  bool tree_solve = true;
   /// Paper mode only, with Dilated or Galerkin coarse levels (not Injection, the paper line
   /// by line): local relaxation at the goal (docs/solvers.md). A goal of a few cells is a
   /// point source of q that no coarse grid resolves, so the FMG start and each coarse-grid

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "hbvp/error.hpp"
@@ -145,8 +146,18 @@ detail::LogScratch* logScratch(detail::SolverWorkspace* ws) {
 // The default Method::Hbvp: the q-space FMG where it reaches the tolerance (open maps, where q
 // stays far above underflow: measured 3-6x faster than log space), else the log-space solver.
 // Either way the field meets the same stopping rule; the report says which one made it.
+// Free space shaped as a tree (perfect mazes): the exact solve, in O(n).
+std::optional<Solution> solveTree(const Problem& problem, const SolverOptions& options,
+                                  detail::SolverWorkspace* ws) {
+  if (!options.multigrid.tree_solve) return std::nullopt;
+  if (ws != nullptr) return detail::solveLogTree(problem, options, ws->tree);
+  detail::TreeScratch local;
+  return detail::solveLogTree(problem, options, local);
+}
+
 Solution solveDefault(const Problem& problem, const SolverOptions& options,
                       detail::SolverWorkspace* ws) {
+  if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
   if (!options.multigrid.linear_first || options.criterion != StopCriterion::RelativeResidual) {
     return detail::solveLogMultigrid(problem, options, logScratch(ws));
   }
@@ -189,6 +200,8 @@ Solution solveWarm(const Problem& problem, const SolverOptions& options, const F
                      std::to_string(problem.width()) + "x" + std::to_string(problem.height()));
   }
   if (options.method == Method::Hbvp && !options.multigrid.paper_mode) {
+    // An exact solve costs less than any warm start.
+    if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
     detail::WarmAttempt warm;
     if (options.multigrid.linear_first && options.criterion == StopCriterion::RelativeResidual &&
         withinDoubleRange(initial)) {

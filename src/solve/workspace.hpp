@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hbvp/solver.hpp"
+#include "logspace/log_tree.hpp"
 #include "logspace/log_workspace.hpp"
 #include "multigrid/galerkin.hpp"
 #include "solve/q_level.hpp"
@@ -19,6 +20,7 @@ struct SolverWorkspace {
   std::optional<GalerkinHierarchy> galerkin;
   std::vector<QLevel> dilated;  // the levels of the dilated and injected coarse masks
   LogScratch log;               // the log-space solver's
+  TreeScratch tree;             // the tree solver's
 };
 
 /// The Galerkin mode's solution level and coarse levels for `pb` in `fine` and `galerkin`. With

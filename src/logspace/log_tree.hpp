@@ -1,0 +1,35 @@
+#pragma once
+// Exact solve of eq. (2) where the free cells reachable from the goals form a tree (no loop
+// through free cells: perfect mazes such as Moving AI's maze512-*). Gaussian elimination
+// from the leaves produces no fill-in on a tree, and in the form q_c = alpha_c q_parent +
+// beta_c its factors are well scaled however small q gets, so ln q follows in one pass from
+// the roots: O(n), exact to rounding, where iterative solvers need hundreds of band solves
+// (docs/numerics.md, "Trees").
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "hbvp/solver.hpp"
+
+namespace hbvp::detail {
+
+/// Arrays of one tree solve, kept by a Solver between solves. Cells are indices into the map
+/// padded by one obstacle ring, so neighbour k of c is c + offset[k] without bounds checks.
+struct TreeScratch {
+  std::vector<Node> nodes;            // the padded map
+  std::vector<std::uint32_t> slot;    // per padded cell: 1 + its position, 0: not reached
+  std::vector<std::uint32_t> order;   // reached free cells, breadth first from each root
+  std::vector<std::uint32_t> parent;  // per position: the parent's position, kNoParent at roots
+  std::vector<std::uint8_t> up;       // per position: the neighbour slot of the parent
+  std::vector<double> alpha;          // per position: q_c = alpha q_parent + beta
+  std::vector<double> log_beta;       // per position: ln beta (-inf: no goal in the subtree)
+};
+
+/// The field of `problem` when its reachable free cells form a forest whose trees each touch a
+/// goal (every reachable cell does), with a report that says so; nullopt when a loop of free
+/// cells exists (found early on open maps: the first loop ends the search), or when the exact
+/// field's relative residual does not meet a RelativeResidual tolerance below rounding level.
+std::optional<Solution> solveLogTree(const Problem& problem, const SolverOptions& options,
+                                     TreeScratch& scratch);
+
+}  // namespace hbvp::detail
