@@ -364,5 +364,33 @@ TEST(Galerkin, LocalUpdateEqualsRebuild) {
   }
 }
 
+// The finest level's open nodes take their values from an all-free patch (galerkin_setup.cpp):
+// the same P, R and A_c, bit for bit, as computing each node. Walls and goals at every offset
+// from the coarse grid, open areas wider than the window, map sides of both parities.
+TEST(Galerkin, OpenShortcutIsExact) {
+  for (const double eps : {0.0, 1.3}) {
+    for (const int w : {121, 122}) {
+      for (const unsigned seed : {3u, 4u, 5u}) {
+        SCOPED_TRACE("eps " + std::to_string(eps) + ", w " + std::to_string(w) + ", seed " +
+                     std::to_string(seed));
+        const OccupancyMap map = testing::randomBlockMap(w, 97, 0.04, 9, seed);
+        const detail::QLevel fine = detail::makeFineLevel(testing::problemOf(map, eps, {0.6, 0.8}));
+        GalerkinLevel a, b;
+        detail::GalerkinScratch sa, sb;
+        detail::coarsenQLevel(fine, a, sa, nullptr, true);
+        detail::coarsenQLevel(fine, b, sb, nullptr, false);
+        std::size_t open = 0;
+        for (const std::uint8_t f : sa.open) open += f;
+        EXPECT_GT(open, a.padded() / 10);  // the shortcut is taken
+        EXPECT_LT(open, a.padded() * 9 / 10);
+        EXPECT_EQ(a.p, b.p);
+        EXPECT_EQ(a.rt, b.rt);
+        EXPECT_EQ(a.a, b.a);
+        EXPECT_EQ(a.dinv, b.dinv);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hbvp

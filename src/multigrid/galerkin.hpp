@@ -14,6 +14,8 @@
 // Stencils are 9-point, index k = (dy + 1) * 3 + (dx + 1), k = 4 the centre.
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "solve/q_level.hpp"
@@ -73,6 +75,17 @@ struct CoarseBox {
 struct GalerkinScratch {
   std::vector<double> ap;
   std::vector<std::array<float, 4>> pblocks;
+  /// The values of an open coarse node of the finest level (galerkin_setup.cpp): one whose
+  /// fine neighbourhood is all free, which therefore takes the same P, R and A_c as any other.
+  struct OpenValues {
+    std::array<float, kTransfer> p{}, rt{};
+    std::array<float, 9> a{};
+    double dinv = 0.0;
+  };
+  std::vector<std::uint8_t> open;        // per coarse padded node: 1 when open
+  std::vector<std::uint32_t> open_rows;  // per coarse column: free windows in the rows so far
+  OpenValues open_values;                // for open_stencil
+  std::optional<Stencil> open_stencil;   // the stencil open_values were computed for
 };
 
 /// Banded LU (no pivoting: the coarse operators are diagonally dominant M-matrix-like) of the
@@ -142,8 +155,11 @@ void galerkinProlongAdd(const GalerkinLevel& coarse, const LevelArray<double>& e
 /// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers. With `box`, only
 /// the coarse nodes in it are recomputed and `coarse` must already be the coarse level of a
 /// fine level of the same size (GalerkinHierarchy::update).
+/// A full rebuild of a uniform fine level takes the values of "open" coarse nodes, whose fine
+/// nodes within 6 of theirs are all free, from one all-free patch instead of computing them:
+/// bit for bit the same result (`open_shortcut` = false computes every node, for the tests).
 void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
-                   const CoarseBox* box);
+                   const CoarseBox* box, bool open_shortcut = true);
 void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
                      const CoarseBox* box);
 /// The same into a new level (the tests).

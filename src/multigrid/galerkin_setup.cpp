@@ -2,6 +2,7 @@
 // coarse operators R A P, and the banded LU of the coarsest level. Runs once per solve.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <type_traits>
 #include <utility>
 
@@ -63,7 +64,8 @@ struct TransferRef {
 // weights sum to less than 1, which is the absorption the coarse grid could not see.
 template <class View>
 void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, const CoarseBox& box,
-                   bool whole, LevelArray<float>& p) {
+                   bool whole, LevelArray<float>& p, const std::uint8_t* open,
+                   const std::array<float, kTransfer>& open_p) {
   // Pass 1 writes the coincident and edge slots, pass 2 the centre slots from them.
   const int I0 = std::max(box.x0, 0), I1 = std::min(box.x1, cw);
   const int J0 = std::max(box.y0, 0), J1 = std::min(box.y1, ch);
@@ -73,6 +75,10 @@ void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, const Coars
   for (int J = J0; J <= J1; ++J) {
     for (int I = I0; I <= I1; ++I) {
       const TransferRef<float> w = slot(J * cs + I);
+      if (open != nullptr && open[J * cs + I]) {
+        for (int k = 0; k < kTransfer; ++k) w[k] = open_p[static_cast<std::size_t>(k)];
+        continue;
+      }
       if (!whole) {
         for (int k = 0; k < kTransfer; ++k) w[k] = 0.0f;
       }
@@ -86,6 +92,7 @@ void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, const Coars
     for (int I = I0; I <= I1; ++I) {
       const std::ptrdiff_t C = J * cs + I;
       const int X = 2 * I + 1, Y = 2 * J + 1;
+      if (open != nullptr && open[C]) continue;  // all slots written in pass 1
       if (!F.inside(X, Y) || !F.live(F.at(X, Y))) continue;
       const std::ptrdiff_t f = F.at(X, Y);
       const double centre = F.op(f, 4);
@@ -157,8 +164,10 @@ inline void forEachSlot(F&& f) {
 
 // Into G's own buffers (a hierarchy rebuilt for a map of the same size reuses them). `box`:
 // only the coarse nodes in it are recomputed (GalerkinHierarchy::update); null: all of them.
+// `open`: flags of the coarse nodes that take scratch.open_values (null: none).
 template <class View>
-void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box) {
+void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box,
+             const std::uint8_t* open) {
   const bool whole = box == nullptr;
   if (whole) {
     G.w = F.w / 2;
@@ -169,7 +178,8 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
   const std::ptrdiff_t cs = G.stride;
   const CoarseBox all{0, 0, G.w + 1, G.h + 1};
   const CoarseBox& B = whole ? all : *box;
-  interpolation(F, G.w, G.h, cs, B, whole, G.p);
+  const GalerkinScratch::OpenValues& ov = scratch.open_values;
+  interpolation(F, G.w, G.h, cs, B, whole, G.p, open, ov.p);
   // R from the same construction on A^T: a^T(i, k) = a(i + off_k, 8 - k).
   auto opT = [&F](std::ptrdiff_t i, int k) {
     if (k == 4) return F.op(i, 4);
@@ -177,7 +187,7 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
     return F.live(j) ? F.op(j, 8 - k) : 0.0;
   };
   const FineView<decltype(opT), decltype(F.live)> FT{F.w, F.h, F.s, opT, F.live};
-  interpolation(FT, G.w, G.h, cs, B, whole, G.rt);
+  interpolation(FT, G.w, G.h, cs, B, whole, G.rt, open, ov.rt);
 
   // The rows of A_c recomputed: the box's interior nodes.
   const int I0 = std::max(B.x0, 1), I1 = std::min(B.x1, G.w);
@@ -244,8 +254,20 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
       return;
     }
     const PBlock* prow[3] = {pRow(fy - 1), pRow(fy), pRow(fy + 1)};
+    // Fine node (fx, fy) feeds coarse nodes (fx >> 1 .. (fx + 1) >> 1, the same in y); open
+    // ones do not read it.
+    auto unread = [&](int fx) {
+      if (open == nullptr) return false;
+      for (int J = fy >> 1; J <= (fy + 1) >> 1; ++J) {
+        for (int I = fx >> 1; I <= (fx + 1) >> 1; ++I) {
+          if (!open[J * cs + I]) return false;
+        }
+      }
+      return true;
+    };
     for (int fx = fx0; fx <= fx1; ++fx) {
       double* out = row + kKeys * fx;
+      if (unread(fx)) continue;
       if (fx < 1 || fx > F.w || !F.live(F.at(fx, fy))) {
         std::fill(out, out + kKeys, 0.0);
         continue;
@@ -270,6 +292,12 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
     }
     for (int I = I0; I <= I1; ++I) {
       const std::ptrdiff_t C = J * cs + I;
+      if (open != nullptr && open[C]) {
+        const auto c = static_cast<std::size_t>(C);
+        for (int k = 0; k < 9; ++k) G.coef(k, c) = ov.a[static_cast<std::size_t>(k)];
+        G.dinv[c] = ov.dinv;
+        continue;
+      }
       double r[9];
       restrictionWeights(G.rt.data(), G.padded(), C, cs, r);
       double acc[9] = {};
@@ -314,8 +342,68 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
 
 }  // namespace
 
-void coarsenQLevel(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                   const CoarseBox* box) {
+// Open coarse nodes. The values of coarse node C depend on the fine nodes within 6 of 2C:
+// P(C) on the fine operator's rows 2C - 1 .. 2C + 3 (its pass-2 weights read C + 1), R on
+// those of A^T, one node further out, and A_c(C) on P and R of C's neighbours. A node whose
+// fine window of radius 6 is all free (no obstacle, goal or ghost) therefore takes the same
+// values as a node in the middle of an all-free patch, bit for bit (the same code computes
+// both). Galerkin.OpenShortcutIsExact checks this on maps with walls at every offset.
+constexpr int kOpenRadius = 6;
+
+// scratch.open for the coarse level of L: a node is open when every fine node within
+// kOpenRadius of 2C (Chebyshev) is free. Rows of fine free runs, then columns of such rows.
+void markOpen(const QLevel& L, int cw, int ch, std::ptrdiff_t cs, GalerkinScratch& scratch) {
+  constexpr int kSpan = 2 * kOpenRadius + 1;
+  scratch.open.assign(static_cast<std::size_t>(cs) * static_cast<std::size_t>(ch + 2), 0);
+  scratch.open_rows.assign(static_cast<std::size_t>(cw + 2), 0);
+  for (int y = 1; y <= L.h; ++y) {
+    const double* m = L.mask.data() + L.at(0, y);
+    int run = 0;  // free nodes ending at x
+    for (int x = 1; x <= L.w; ++x) {
+      run = m[x] != 0.0 ? run + 1 : 0;
+      const int c = x - kOpenRadius;  // the window [c - R, c + R] ends here
+      if (c < 2 || (c & 1) || c / 2 > cw) continue;
+      std::uint32_t& rows = scratch.open_rows[static_cast<std::size_t>(c / 2)];
+      rows = run >= kSpan ? rows + 1 : 0;
+    }
+    const int r = y - kOpenRadius;  // the window of coarse row r / 2 ends here
+    if (r < 2 || (r & 1) || r / 2 > ch) continue;
+    std::uint8_t* row = scratch.open.data() + (r / 2) * cs;
+    for (int I = 1; I <= cw; ++I) row[I] = scratch.open_rows[static_cast<std::size_t>(I)] >= kSpan;
+  }
+}
+
+void coarsenQLevelImpl(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                       const CoarseBox* box, const std::uint8_t* open);
+
+// The values of an open node for stencil s: those of the centre of an all-free patch.
+GalerkinScratch::OpenValues openValues(const Stencil& s) {
+  constexpr int n = 4 * kOpenRadius + 16;  // fine nodes per side; the centre is 20 from ghosts
+  QLevel patch;
+  patch.w = patch.h = n;
+  patch.stride = n + 2;
+  patch.uniform = true;
+  patch.s = s;
+  patch.mask.assign(patch.padded(), 0.0);
+  for (int y = 1; y <= n; ++y) {
+    for (int x = 1; x <= n; ++x) patch.mask[patch.at(x, y)] = 1.0;
+  }
+  GalerkinLevel G;
+  GalerkinScratch scratch;
+  coarsenQLevelImpl(patch, G, scratch, nullptr, nullptr);
+  const std::size_t C = G.at(n / 4, n / 4);
+  GalerkinScratch::OpenValues v;
+  for (int k = 0; k < kTransfer; ++k) {
+    v.p[static_cast<std::size_t>(k)] = GalerkinLevel::plane(G.p, G.padded(), k)[C];
+    v.rt[static_cast<std::size_t>(k)] = GalerkinLevel::plane(G.rt, G.padded(), k)[C];
+  }
+  for (int k = 0; k < 9; ++k) v.a[static_cast<std::size_t>(k)] = G.coef(k, C);
+  v.dinv = G.dinv[C];
+  return v;
+}
+
+void coarsenQLevelImpl(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                       const CoarseBox* box, const std::uint8_t* open) {
   const std::ptrdiff_t s = L.stride;
   const double* m = L.mask.data();
   auto live = [m](std::ptrdiff_t i) { return m[i] != 0.0; };
@@ -338,7 +426,21 @@ void coarsenQLevel(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
     }
   };
   const FineView<decltype(op), decltype(live)> F{L.w, L.h, s, op, live};
-  coarsen(F, G, scratch, box);
+  coarsen(F, G, scratch, box, open);
+}
+
+void coarsenQLevel(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                   const CoarseBox* box, bool open_shortcut) {
+  if (!open_shortcut || box != nullptr || !L.uniform) {
+    coarsenQLevelImpl(L, G, scratch, box, nullptr);
+    return;
+  }
+  if (scratch.open_stencil != L.s) {
+    scratch.open_values = openValues(L.s);
+    scratch.open_stencil = L.s;
+  }
+  markOpen(L, L.w / 2, L.h / 2, L.w / 2 + 2, scratch);
+  coarsenQLevelImpl(L, G, scratch, nullptr, scratch.open.data());
 }
 
 void coarsenGalerkin(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
@@ -349,7 +451,7 @@ void coarsenGalerkin(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& 
     return static_cast<double>(L.coef(k, static_cast<std::size_t>(i)));
   };
   const FineView<decltype(op), decltype(live)> F{L.w, L.h, L.stride, op, live};
-  coarsen(F, G, scratch, box);
+  coarsen(F, G, scratch, box, nullptr);
 }
 
 GalerkinLevel coarsenQLevel(const QLevel& fine) {
