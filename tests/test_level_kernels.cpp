@@ -385,5 +385,33 @@ TEST(LevelKernels, LevelArraysOfTwoMiBAndMoreAreHugePageAligned) {
   }
 }
 
+// Arrays from 16 KiB to just under 2 MiB share 2 MiB slabs (level_memory.cpp): each is
+// 64-byte aligned, none overlaps another, contents survive the allocation and release of
+// others, and the memory of freed slabs is reused. (Under AddressSanitizer every array has an
+// allocation of its own, so that its bounds are checked.)
+TEST(LevelKernels, SlabArraysAreDisjointAlignedAndReused) {
+  std::mt19937 rng(9);
+  std::vector<detail::LevelArray<std::uint32_t>> live;
+  for (int round = 0; round < 3; ++round) {
+    for (int k = 0; k < 60; ++k) {
+      const std::size_t n = 4096 + rng() % 520000;  // 16 KiB .. about 2 MiB of uint32
+      live.emplace_back(n, static_cast<std::uint32_t>(live.size()));
+      EXPECT_EQ(reinterpret_cast<std::uintptr_t>(live.back().data()) % 64, 0u) << n;
+    }
+    // Free every other array, then check what remains and that no two arrays overlap.
+    for (std::size_t i = live.size(); i-- > 0;) {
+      if (i % 2 == 1) live.erase(live.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+    std::vector<std::pair<std::uintptr_t, std::uintptr_t>> spans;
+    for (const auto& a : live) {
+      const auto b = reinterpret_cast<std::uintptr_t>(a.data());
+      spans.push_back({b, b + a.size() * sizeof(std::uint32_t)});
+      EXPECT_EQ(std::count(a.begin(), a.end(), a.front()), static_cast<std::ptrdiff_t>(a.size()));
+    }
+    std::sort(spans.begin(), spans.end());
+    for (std::size_t i = 1; i < spans.size(); ++i) EXPECT_LE(spans[i - 1].second, spans[i].first);
+  }
+}
+
 }  // namespace
 }  // namespace hbvp

@@ -1,6 +1,8 @@
 #include "solve/level_memory.hpp"
 
+#include <cstdint>
 #include <cstdlib>
+#include <mutex>
 #include <new>
 
 #if defined(__linux__)
@@ -11,10 +13,89 @@ namespace hbvp::detail {
 namespace {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
+constexpr std::size_t kAlign = 64;  // a cache line, and the vector kernels' 8 doubles
+// Arrays of at least this size share slabs; smaller ones (coarse levels near the bottom, a few
+// pages at most) come from the heap.
+constexpr std::size_t kSlabMin = std::size_t{16} << 10;
+constexpr int kSpareSlabs = 16;  // empty slabs kept for the next solve (32 MiB)
+
+void adviseHuge([[maybe_unused]] void* p, [[maybe_unused]] std::size_t bytes) {
+#if defined(MADV_HUGEPAGE)
+  if (bytes > 0) madvise(p, bytes, MADV_HUGEPAGE);  // advice: on failure, small pages
+#endif
+}
+
+// Arrays from kSlabMin up to a slab's payload are carved in order from 2 MiB slabs, each
+// 2 MiB-aligned and advised for one huge page, so that a fresh process pays one huge-page
+// fault per 2 MiB rather than one fault per 4 KiB (measured on the development VM: 2.8 ms
+// against 0.075 ms per MB first touched; a fresh `hbvp plan` spent most of its solve in page
+// faults). A slab's header counts its live arrays; the slab is emptied when the last is freed.
+struct Slab {
+  std::size_t used;  // bytes from the slab's start, header included
+  std::size_t live;  // arrays not yet freed
+};
+constexpr std::size_t kHeader = (sizeof(Slab) + kAlign - 1) / kAlign * kAlign;
+constexpr std::size_t kPayload = kHugePage - kHeader;
+
+class SlabPool {
+ public:
+  void* allocate(std::size_t bytes) {
+    const std::size_t need = (bytes + kAlign - 1) / kAlign * kAlign;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (current_ == nullptr || current_->used + need > kHugePage) current_ = fresh();
+    char* p = reinterpret_cast<char*>(current_) + current_->used;
+    current_->used += need;
+    ++current_->live;
+    return p;
+  }
+  void free(void* p) noexcept {
+    Slab* s = reinterpret_cast<Slab*>(reinterpret_cast<std::uintptr_t>(p) & ~(kHugePage - 1));
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (--s->live > 0) return;
+    if (s == current_) {
+      s->used = kHeader;  // reuse from the start
+    } else if (spares_ < kSpareSlabs) {
+      s->used = kHeader;
+      spare_[spares_++] = s;
+    } else {
+      std::free(s);
+    }
+  }
+
+ private:
+  Slab* fresh() {
+    if (spares_ > 0) return spare_[--spares_];
+    void* m = std::aligned_alloc(kHugePage, kHugePage);
+    if (m == nullptr) throw std::bad_alloc();
+    adviseHuge(m, kHugePage);
+    return new (m) Slab{kHeader, 0};
+  }
+  std::mutex mutex_;
+  Slab* current_ = nullptr;
+  Slab* spare_[kSpareSlabs] = {};
+  int spares_ = 0;
+};
+
+SlabPool& pool() {
+  static SlabPool* p = new SlabPool;  // never destroyed: arrays may outlive static destruction
+  return *p;
+}
+
+// AddressSanitizer checks each array's bounds only when it has an allocation of its own.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSlabs = false;
+#else
+constexpr bool kSlabs = true;
+#endif
+
+bool inSlab(std::size_t bytes) {
+  return kSlabs && bytes >= kSlabMin && bytes <= kPayload;
+}
 
 }  // namespace
 
 void* allocateLevelMemory(std::size_t bytes) {
+  if (inSlab(bytes)) return pool().allocate(bytes);
   if (bytes < kHugePage) return ::operator new(bytes);
   // Whole huge pages hold the first floor(bytes / 2 MiB) * 2 MiB; the rest of the array stays
   // in small pages, so an array just over a multiple of 2 MiB does not touch (and zero) most
@@ -22,14 +103,14 @@ void* allocateLevelMemory(std::size_t bytes) {
   const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
   void* p = std::aligned_alloc(kHugePage, rounded);
   if (p == nullptr) throw std::bad_alloc();
-#if defined(MADV_HUGEPAGE)
-  madvise(p, bytes / kHugePage * kHugePage, MADV_HUGEPAGE);  // advice: on failure, small pages
-#endif
+  adviseHuge(p, bytes / kHugePage * kHugePage);
   return p;
 }
 
 void freeLevelMemory(void* p, std::size_t bytes) noexcept {
-  if (bytes < kHugePage) {
+  if (inSlab(bytes)) {
+    pool().free(p);
+  } else if (bytes < kHugePage) {
     ::operator delete(p);
   } else {
     std::free(p);

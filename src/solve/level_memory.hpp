@@ -1,21 +1,27 @@
 #pragma once
 // Memory for the arrays of the multigrid levels: std::vector with an allocator that asks the
-// kernel for transparent huge pages (2 MiB) for arrays of 2 MiB and more.
+// kernel for transparent huge pages (2 MiB).
 //
 // Why: a fresh solve first-touches every array of every level, and with 4 KiB pages that is
 // one page fault per 4 KiB. Measured on the 2-core VM of docs/benchmarks.md, faults and the
 // kernel's zeroing were 60% of a fresh 513^2 Galerkin solve (perf), and running the same binary
 // with glibc's huge-page tunable (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) took it from 133 to
-// 32 ms. The allocator does the same for these arrays only, without the tunable. Where the
-// kernel has no transparent huge pages (or another OS), the request is ignored and the arrays
-// are ordinary memory.
+// 32 ms. The allocator does the same for these arrays only, without the tunable:
+// - arrays of 2 MiB and more get their own 2 MiB-aligned block, whose whole huge pages are
+//   advised (the tail stays in small pages);
+// - arrays from 16 KiB up to 2 MiB are carved from shared 2 MiB slabs, each one huge page;
+//   a slab is reused once all its arrays are freed (16 empty slabs are kept). A first
+//   `hbvp plan` on umass spent 70-90 ms of its solve's setup in small-page faults, 18-31 ms
+//   with slabs;
+// - smaller arrays come from the heap.
+// Where the kernel has no transparent huge pages (or another OS), the advice is ignored and
+// the arrays are ordinary memory. Under AddressSanitizer every array is its own allocation.
 #include <cstddef>
 #include <vector>
 
 namespace hbvp::detail {
 
-/// `bytes` of memory; from 2 MiB: 2 MiB-aligned, its whole 2 MiB pages advised for huge pages.
-/// Throws std::bad_alloc.
+/// `bytes` of memory, 64-byte aligned from 16 KiB, as above. Thread-safe. Throws std::bad_alloc.
 void* allocateLevelMemory(std::size_t bytes);
 void freeLevelMemory(void* p, std::size_t bytes) noexcept;
 
