@@ -124,6 +124,36 @@ void ToToleranceKept(benchmark::State& state, Mask mask) {
   }
 }
 
+// A kept Solver following a moving goal: each solve moves the goal one cell along a row (the
+// problem is built outside the timed solve), so the Solver updates its coarse levels around
+// the two cells that changed. The use the kept-Solver figures stand for: a robot replanning
+// to a moving target on its map.
+void ToToleranceKeptMovingGoal(benchmark::State& state, Mask mask) {
+  const int n = static_cast<int>(state.range(0));
+  OccupancyMap map = testing::randomBlockMap(n, n, 0.10, 4, 1);
+  std::vector<Problem> problems;
+  const Cell start = map.goals.at(0);
+  for (int dx = 0; static_cast<int>(problems.size()) < 8 && start.x + dx < n; ++dx) {
+    const Cell g{start.x + dx, start.y};
+    if (map.cells[g] == Occupancy::Obstacle) continue;
+    map.goals = {g};
+    problems.push_back(testing::problemOf(map));
+  }
+  SolverOptions o = paperOptions(mask);
+  o.tolerance = 1e-3;
+  o.time_limit_s = 2.0;
+  Solver solver(o);
+  benchmark::DoNotOptimize(solver.solve(problems.back()));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Solution s = solver.solve(problems[k++ % problems.size()]);
+    state.SetIterationTime(s.report.time_ms * 1e-3);
+    state.counters["iterations"] = s.report.iterations;
+    state.counters["converged"] = s.report.converged();
+    state.counters["setup_ms"] = s.report.setup_ms;
+  }
+}
+
 // Paper-mode convergence factor per V-cycle on a shared map (goal: the scen file's longest
 // row). Reports the factor of the last cycle and the worst factor after the first cycle.
 void SharedMap(benchmark::State& state, const char* name, Mask mask) {
@@ -164,6 +194,9 @@ BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_dilated, Method::Hbvp, Mask::Dilated)-
 BENCHMARK_CAPTURE(ToTolerance, hbvp_galerkin, Method::Hbvp, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToToleranceKept, hbvp_galerkin_kept_solver, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToToleranceKept, hbvp_paper_dilated_kept_solver, Mask::Dilated)->Apply(sizes);
+BENCHMARK_CAPTURE(ToToleranceKeptMovingGoal, hbvp_galerkin_moving_goal, Mask::Galerkin)
+    ->Apply(sizes)
+    ->Iterations(8);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::Hbvp, Mask::Injection)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, gs_red_black, Method::GsRedBlack, Mask::Dilated)
     ->Apply(sizes)
