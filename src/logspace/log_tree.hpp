@@ -4,7 +4,7 @@
 // from the leaves produces no fill-in on a tree, and in the form q_c = alpha_c q_parent +
 // beta_c its factors are well scaled however small q gets, so ln q follows in one pass from
 // the roots: O(n), exact to rounding, where iterative solvers need hundreds of band solves
-// (docs/numerics.md, "Trees").
+// (docs/numerics.md, "Trees first").
 #include <cstdint>
 #include <optional>
 #include <vector>

@@ -63,8 +63,8 @@ struct BandScratch {
 
 /// Everything one log-space solve allocates but its result, kept by a Solver between solves
 /// (SolverWorkspace) so that a re-solve overwrites memory already mapped: on maze512-1-0,
-/// whose every solve takes this path, first-touch page faults were about a quarter of a
-/// re-solve's time.
+/// whose every solve took this path before the tree solver (log_tree.hpp), first-touch page
+/// faults were about a quarter of a re-solve's time.
 struct LogScratch {
   PaddedProblem pp;
   std::optional<LogWorkspace> ws;

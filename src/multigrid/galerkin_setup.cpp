@@ -347,7 +347,8 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
 // those of A^T, one node further out, and A_c(C) on P and R of C's neighbours. A node whose
 // fine window of radius 6 is all free (no obstacle, goal or ghost) therefore takes the same
 // values as a node in the middle of an all-free patch, bit for bit (the same code computes
-// both). Galerkin.OpenShortcutIsExact checks this on maps with walls at every offset.
+// both). Galerkin.OpenShortcutIsExact checks this on maps with walls at every offset; it still
+// passes with a radius of 3 (the 5-point fine operator has no corner couplings) and fails at 2.
 constexpr int kOpenRadius = 6;
 
 // scratch.open for the coarse level of L: a node is open when every fine node within

@@ -143,10 +143,7 @@ detail::LogScratch* logScratch(detail::SolverWorkspace* ws) {
   return ws != nullptr ? &ws->log : nullptr;
 }
 
-// The default Method::Hbvp: the q-space FMG where it reaches the tolerance (open maps, where q
-// stays far above underflow: measured 3-6x faster than log space), else the log-space solver.
-// Either way the field meets the same stopping rule; the report says which one made it.
-// Free space shaped as a tree (perfect mazes): the exact solve, in O(n).
+// Free space shaped as a tree (perfect mazes): the exact solve, in O(n). nullopt elsewhere.
 std::optional<Solution> solveTree(const Problem& problem, const SolverOptions& options,
                                   detail::SolverWorkspace* ws) {
   if (!options.multigrid.tree_solve) return std::nullopt;
@@ -155,6 +152,10 @@ std::optional<Solution> solveTree(const Problem& problem, const SolverOptions& o
   return detail::solveLogTree(problem, options, local);
 }
 
+// The default Method::Hbvp: the exact tree solve where free space is a tree; else the q-space
+// FMG where it reaches the tolerance (open maps, where q stays far above underflow: measured
+// 3-6x faster than log space), else the log-space solver. Each field meets the same stopping
+// rule; the report says which path made it.
 Solution solveDefault(const Problem& problem, const SolverOptions& options,
                       detail::SolverWorkspace* ws) {
   if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
