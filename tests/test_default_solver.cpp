@@ -11,6 +11,7 @@
 #include "hbvp/path.hpp"
 #include "hbvp/reachability.hpp"
 #include "hbvp/solver.hpp"
+#include "test_field_checks.hpp"
 #include "test_logspace_util.hpp"
 
 namespace hbvp {
@@ -48,11 +49,7 @@ void expectComplete(const Problem& pb, const Solution& s) {
   EXPECT_EQ(testutil::validFraction(pb, s.field), 1.0);
   const ValidityReport v = checkValidity(pb, s.field);
   EXPECT_EQ(v.valid_cells, v.reachable_cells);
-  const Grid<std::uint8_t> reach = reachableFromGoals(pb);
-  for (std::size_t i = 0; i < pb.nodes.size(); ++i) {
-    const bool cut = pb.nodes.values()[i] == Node::Obstacle || !reach.values()[i];
-    ASSERT_EQ(std::isinf(s.field.log_q.values()[i]), cut) << "cell " << i;
-  }
+  testutil::expectInfExactlyAtCutCells(pb, s.field);
 }
 
 TEST(DefaultSolver, OpenEnvironmentsTakeTheLinearPathAndAgreeWithLogSpace) {

@@ -15,6 +15,7 @@
 #include "hbvp/solver.hpp"
 #include "logspace/log_tree.hpp"
 #include "solve_oracle.hpp"
+#include "test_field_checks.hpp"
 #include "test_logspace_util.hpp"
 
 namespace hbvp {
@@ -82,13 +83,7 @@ void expectExactField(const Problem& pb, const Solution& s) {
   // The solver's own one-exp-per-cell residual is the library's four-exp one.
   EXPECT_NEAR(s.report.max_relative_residual, maxRelativeResidual(pb, s.field), 1e-13);
   EXPECT_EQ(testutil::validFraction(pb, s.field), 1.0);
-  const Grid<std::uint8_t> reach = reachableFromGoals(pb);
-  for (std::size_t i = 0; i < pb.nodes.size(); ++i) {
-    const double l = s.field.log_q.values()[i];
-    ASSERT_FALSE(std::isnan(l));
-    const bool cut = pb.nodes.values()[i] == Node::Obstacle || !reach.values()[i];
-    ASSERT_EQ(std::isinf(l), cut) << "cell " << i;
-  }
+  testutil::expectInfExactlyAtCutCells(pb, s.field);
 }
 
 TEST(LogTree, PerfectMazesMatchSparseLu) {

@@ -16,6 +16,7 @@
 #include "hbvp/reachability.hpp"
 #include "hbvp/solver.hpp"
 #include "shared_maps.hpp"
+#include "test_field_checks.hpp"
 #include "test_logspace_util.hpp"
 #include "test_path_streamline_check.hpp"
 
@@ -55,13 +56,7 @@ void checkMap(const std::string& name, const OccupancyMap& map, double eps,
   const double mrr = maxRelativeResidual(pb, s.field);
   EXPECT_LE(mrr, 1e-3);                       // the issue's bound
   EXPECT_LE(mrr, SolverOptions{}.tolerance);  // and the default tolerance is honoured
-  const Grid<std::uint8_t> reach = reachableFromGoals(pb);
-  for (std::size_t i = 0; i < pb.nodes.size(); ++i) {
-    const double l = s.field.log_q.values()[i];
-    ASSERT_FALSE(std::isnan(l));
-    const bool cut = pb.nodes.values()[i] == Node::Obstacle || !reach.values()[i];
-    ASSERT_EQ(std::isinf(l), cut) << "cell " << i;
-  }
+  testutil::expectInfExactlyAtCutCells(pb, s.field);
   // Issue 3 (e): every cycle of the log-space polish contracts. (The q-space path stops
   // on the max-norm of the relative residual, which is not monotone in its first cycles.)
   if (!s.report.linear_path) {
