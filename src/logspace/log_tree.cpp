@@ -74,6 +74,8 @@ bool buildForest(const PaddedTree& T, TreeScratch& s) {
   s.order.clear();
   s.parent.clear();
   s.up.clear();
+  for (auto* v : {&s.order, &s.parent}) v->reserve(T.size());
+  s.up.reserve(T.size());
   auto reach = [&](std::uint32_t c, std::uint32_t parent, int up) {
     s.order.push_back(c);
     s.parent.push_back(parent);
@@ -154,7 +156,7 @@ std::optional<Solution> solveLogTree(const Problem& problem, const SolverOptions
   // Eq. (2) on the stored values: every neighbour of a reached cell is its parent, a child, a
   // goal or an obstacle, so each tree edge's ratio e^(l_child - l_parent) serves both of its
   // ends, and the residual costs one exp per cell rather than four.
-  std::vector<double>& sum = s.alpha;  // alpha is no longer needed
+  LevelArray<double>& sum = s.alpha;  // alpha is no longer needed
   for (std::size_t j = 0; j < n; ++j) {
     const std::array<double, 4> a = T.weights(s.order[j]);
     double g = 0.0;

@@ -10,19 +10,23 @@
 #include <vector>
 
 #include "hbvp/solver.hpp"
+#include "solve/level_memory.hpp"
 
 namespace hbvp::detail {
 
 /// Arrays of one tree solve, kept by a Solver between solves. Cells are indices into the map
 /// padded by one obstacle ring, so neighbour k of c is c + offset[k] without bounds checks.
+/// Level arrays (huge pages, solve/level_memory.hpp): a first `hbvp plan` on a maze otherwise
+/// spends most of its solve in small-page faults. Position arrays are reserved for every cell
+/// up front, so that they never grow by reallocation.
 struct TreeScratch {
-  std::vector<Node> nodes;            // the padded map
-  std::vector<std::uint32_t> slot;    // per padded cell: 1 + its position, 0: not reached
-  std::vector<std::uint32_t> order;   // reached free cells, breadth first from each root
-  std::vector<std::uint32_t> parent;  // per position: the parent's position, kNoParent at roots
-  std::vector<std::uint8_t> up;       // per position: the neighbour slot of the parent
-  std::vector<double> alpha;          // per position: q_c = alpha q_parent + beta
-  std::vector<double> log_beta;       // per position: ln beta (-inf: no goal in the subtree)
+  LevelArray<Node> nodes;            // the padded map
+  LevelArray<std::uint32_t> slot;    // per padded cell: 1 + its position, 0: not reached
+  LevelArray<std::uint32_t> order;   // reached free cells, breadth first from each root
+  LevelArray<std::uint32_t> parent;  // per position: the parent's position, kNoParent at roots
+  LevelArray<std::uint8_t> up;       // per position: the neighbour slot of the parent
+  LevelArray<double> alpha;          // per position: q_c = alpha q_parent + beta
+  LevelArray<double> log_beta;       // per position: ln beta (-inf: no goal in the subtree)
 };
 
 /// The field of `problem` when its reachable free cells form a forest whose trees each touch a
