@@ -392,5 +392,45 @@ TEST(Galerkin, OpenShortcutIsExact) {
   }
 }
 
+// The shortcut continues on the coarser levels of a hierarchy rebuilt in full: every level
+// equals, bit for bit, the chain computed node by node.
+TEST(Galerkin, OpenShortcutIsExactOnEveryLevel) {
+  for (const double eps : {0.0, 1.3}) {
+    for (const unsigned seed : {6u, 7u}) {
+      SCOPED_TRACE("eps " + std::to_string(eps) + ", seed " + std::to_string(seed));
+      const OccupancyMap map = testing::randomBlockMap(241, 194, 0.015, 9, seed);
+      const detail::QLevel fine = detail::makeFineLevel(testing::problemOf(map, eps, {0.6, 0.8}));
+      const detail::GalerkinHierarchy H(fine, 8, 2, 2);
+      ASSERT_GE(H.size(), 4u);
+      // The same chain with the shortcut, to see that it is taken below the first level.
+      detail::GalerkinScratch with;
+      std::vector<GalerkinLevel> a(2);
+      detail::coarsenQLevel(fine, a[0], with, nullptr, true);
+      detail::coarsenGalerkin(a[0], a[1], with, nullptr);
+      EXPECT_EQ(with.chain_level, 1);
+      std::size_t open = 0;
+      for (const std::uint8_t f : with.open) open += f;
+      EXPECT_GT(open, a[1].padded() / 20);
+      // Node by node.
+      detail::GalerkinScratch without;
+      GalerkinLevel prev;
+      detail::coarsenQLevel(fine, prev, without, nullptr, false);
+      for (std::size_t l = 0; l < H.size(); ++l) {
+        if (l > 0) {
+          GalerkinLevel next;
+          detail::coarsenGalerkin(prev, next, without, nullptr);
+          EXPECT_EQ(without.chain_level, -1);
+          prev = std::move(next);
+        }
+        const GalerkinLevel& h = H.level(l);
+        EXPECT_EQ(h.p, prev.p) << "level " << l;
+        EXPECT_EQ(h.rt, prev.rt) << "level " << l;
+        EXPECT_EQ(h.a, prev.a) << "level " << l;
+        EXPECT_EQ(h.dinv, prev.dinv) << "level " << l;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hbvp

@@ -82,10 +82,14 @@ struct GalerkinScratch {
     std::array<float, 9> a{};
     double dinv = 0.0;
   };
-  std::vector<std::uint8_t> open;        // per coarse padded node: 1 when open
-  std::vector<std::uint32_t> open_rows;  // per coarse column: free windows in the rows so far
-  OpenValues open_values;                // for open_stencil
-  std::optional<Stencil> open_stencil;   // the stencil open_values were computed for
+  // The open nodes of the coarse level built last, when it is level `chain_level` of a
+  // hierarchy rebuilt in full from a uniform fine level (-1: none): coarsenGalerkin continues
+  // the chain with the next level.
+  std::vector<std::uint8_t> open, open_next;  // per coarse padded node: 1 when open
+  std::vector<std::uint32_t> open_rows;       // per coarse column: open windows in the rows
+  std::vector<OpenValues> open_values;        // per coarse level, for open_stencil
+  std::optional<Stencil> open_stencil;        // the stencil open_values were computed for
+  int chain_level = -1;
 };
 
 /// Banded LU (no pivoting: the coarse operators are diagonally dominant M-matrix-like) of the
@@ -158,6 +162,9 @@ void galerkinProlongAdd(const GalerkinLevel& coarse, const LevelArray<double>& e
 /// A full rebuild of a uniform fine level takes the values of "open" coarse nodes, whose fine
 /// nodes within 6 of theirs are all free, from one all-free patch instead of computing them:
 /// bit for bit the same result (`open_shortcut` = false computes every node, for the tests).
+/// coarsenGalerkin continues this on the next coarse level when `fine` is the level the same
+/// scratch built last in full (a hierarchy's rebuild): a node all of whose fine nodes within
+/// 6 are open is open.
 void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
                    const CoarseBox* box, bool open_shortcut = true);
 void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,

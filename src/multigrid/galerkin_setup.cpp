@@ -164,10 +164,10 @@ inline void forEachSlot(F&& f) {
 
 // Into G's own buffers (a hierarchy rebuilt for a map of the same size reuses them). `box`:
 // only the coarse nodes in it are recomputed (GalerkinHierarchy::update); null: all of them.
-// `open`: flags of the coarse nodes that take scratch.open_values (null: none).
+// `open`: flags of the coarse nodes that take the values `ov` (null: none).
 template <class View>
 void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box,
-             const std::uint8_t* open) {
+             const std::uint8_t* open, const GalerkinScratch::OpenValues* ov) {
   const bool whole = box == nullptr;
   if (whole) {
     G.w = F.w / 2;
@@ -178,8 +178,9 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
   const std::ptrdiff_t cs = G.stride;
   const CoarseBox all{0, 0, G.w + 1, G.h + 1};
   const CoarseBox& B = whole ? all : *box;
-  const GalerkinScratch::OpenValues& ov = scratch.open_values;
-  interpolation(F, G.w, G.h, cs, B, whole, G.p, open, ov.p);
+  static const GalerkinScratch::OpenValues kNone;
+  const GalerkinScratch::OpenValues& values = ov != nullptr ? *ov : kNone;
+  interpolation(F, G.w, G.h, cs, B, whole, G.p, open, values.p);
   // R from the same construction on A^T: a^T(i, k) = a(i + off_k, 8 - k).
   auto opT = [&F](std::ptrdiff_t i, int k) {
     if (k == 4) return F.op(i, 4);
@@ -187,7 +188,7 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
     return F.live(j) ? F.op(j, 8 - k) : 0.0;
   };
   const FineView<decltype(opT), decltype(F.live)> FT{F.w, F.h, F.s, opT, F.live};
-  interpolation(FT, G.w, G.h, cs, B, whole, G.rt, open, ov.rt);
+  interpolation(FT, G.w, G.h, cs, B, whole, G.rt, open, values.rt);
 
   // The rows of A_c recomputed: the box's interior nodes.
   const int I0 = std::max(B.x0, 1), I1 = std::min(B.x1, G.w);
@@ -294,8 +295,8 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
       const std::ptrdiff_t C = J * cs + I;
       if (open != nullptr && open[C]) {
         const auto c = static_cast<std::size_t>(C);
-        for (int k = 0; k < 9; ++k) G.coef(k, c) = ov.a[static_cast<std::size_t>(k)];
-        G.dinv[c] = ov.dinv;
+        for (int k = 0; k < 9; ++k) G.coef(k, c) = values.a[static_cast<std::size_t>(k)];
+        G.dinv[c] = values.dinv;
         continue;
       }
       double r[9];
@@ -351,48 +352,43 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
 // passes with a radius of 3 (the 5-point fine operator has no corner couplings) and fails at 2.
 constexpr int kOpenRadius = 6;
 
-// scratch.open for the coarse level of L: a node is open when every fine node within
-// kOpenRadius of 2C (Chebyshev) is free. Rows of fine free runs, then columns of such rows.
-void markOpen(const QLevel& L, int cw, int ch, std::ptrdiff_t cs, GalerkinScratch& scratch) {
+// `out` for the coarse level of a fw x fh fine level: a coarse node is open when every fine
+// node within kOpenRadius of 2C (Chebyshev) is inside and free(x, y). Free runs per fine row,
+// then per coarse column the fine rows whose window is free.
+template <class Free>
+void markOpen(int fw, int fh, Free free, std::vector<std::uint8_t>& out,
+              std::vector<std::uint32_t>& rows) {
   constexpr int kSpan = 2 * kOpenRadius + 1;
-  scratch.open.assign(static_cast<std::size_t>(cs) * static_cast<std::size_t>(ch + 2), 0);
-  scratch.open_rows.assign(static_cast<std::size_t>(cw + 2), 0);
-  for (int y = 1; y <= L.h; ++y) {
-    const double* m = L.mask.data() + L.at(0, y);
+  const int cw = fw / 2, ch = fh / 2;
+  const std::ptrdiff_t cs = cw + 2;
+  out.assign(static_cast<std::size_t>(cs) * static_cast<std::size_t>(ch + 2), 0);
+  rows.assign(static_cast<std::size_t>(cw + 2), 0);
+  for (int y = 1; y <= fh; ++y) {
     int run = 0;  // free nodes ending at x
-    for (int x = 1; x <= L.w; ++x) {
-      run = m[x] != 0.0 ? run + 1 : 0;
+    for (int x = 1; x <= fw; ++x) {
+      run = free(x, y) ? run + 1 : 0;
       const int c = x - kOpenRadius;  // the window [c - R, c + R] ends here
       if (c < 2 || (c & 1) || c / 2 > cw) continue;
-      std::uint32_t& rows = scratch.open_rows[static_cast<std::size_t>(c / 2)];
-      rows = run >= kSpan ? rows + 1 : 0;
+      std::uint32_t& n = rows[static_cast<std::size_t>(c / 2)];
+      n = run >= kSpan ? n + 1 : 0;
     }
     const int r = y - kOpenRadius;  // the window of coarse row r / 2 ends here
     if (r < 2 || (r & 1) || r / 2 > ch) continue;
-    std::uint8_t* row = scratch.open.data() + (r / 2) * cs;
-    for (int I = 1; I <= cw; ++I) row[I] = scratch.open_rows[static_cast<std::size_t>(I)] >= kSpan;
+    std::uint8_t* row = out.data() + (r / 2) * cs;
+    for (int I = 1; I <= cw; ++I) row[I] = rows[static_cast<std::size_t>(I)] >= kSpan;
   }
 }
 
 void coarsenQLevelImpl(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                       const CoarseBox* box, const std::uint8_t* open);
+                       const CoarseBox* box, const std::uint8_t* open,
+                       const GalerkinScratch::OpenValues* ov);
+void coarsenGalerkinImpl(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                         const CoarseBox* box, const std::uint8_t* open,
+                         const GalerkinScratch::OpenValues* ov);
 
-// The values of an open node for stencil s: those of the centre of an all-free patch.
-GalerkinScratch::OpenValues openValues(const Stencil& s) {
-  constexpr int n = 4 * kOpenRadius + 16;  // fine nodes per side; the centre is 20 from ghosts
-  QLevel patch;
-  patch.w = patch.h = n;
-  patch.stride = n + 2;
-  patch.uniform = true;
-  patch.s = s;
-  patch.mask.assign(patch.padded(), 0.0);
-  for (int y = 1; y <= n; ++y) {
-    for (int x = 1; x <= n; ++x) patch.mask[patch.at(x, y)] = 1.0;
-  }
-  GalerkinLevel G;
-  GalerkinScratch scratch;
-  coarsenQLevelImpl(patch, G, scratch, nullptr, nullptr);
-  const std::size_t C = G.at(n / 4, n / 4);
+// The values of the centre node of the coarse level of `patch`.
+GalerkinScratch::OpenValues centreValues(const GalerkinLevel& G) {
+  const std::size_t C = G.at(G.w / 2, G.h / 2);
   GalerkinScratch::OpenValues v;
   for (int k = 0; k < kTransfer; ++k) {
     v.p[static_cast<std::size_t>(k)] = GalerkinLevel::plane(G.p, G.padded(), k)[C];
@@ -403,8 +399,49 @@ GalerkinScratch::OpenValues openValues(const Stencil& s) {
   return v;
 }
 
+constexpr int kPatch = 4 * kOpenRadius + 16;  // fine nodes per side; the centre is 20 from ghosts
+
+// The values of an open node of the first coarse level for stencil s: those of the centre of
+// an all-free patch, computed by the same code as every other node.
+GalerkinScratch::OpenValues openValues(const Stencil& s) {
+  QLevel patch;
+  patch.w = patch.h = kPatch;
+  patch.stride = kPatch + 2;
+  patch.uniform = true;
+  patch.s = s;
+  patch.mask.assign(patch.padded(), 0.0);
+  for (int y = 1; y <= kPatch; ++y) {
+    for (int x = 1; x <= kPatch; ++x) patch.mask[patch.at(x, y)] = 1.0;
+  }
+  GalerkinLevel G;
+  GalerkinScratch scratch;
+  coarsenQLevelImpl(patch, G, scratch, nullptr, nullptr, nullptr);
+  return centreValues(G);
+}
+
+// The same one level further down: the centre of a patch whose every node is open.
+GalerkinScratch::OpenValues openValuesBelow(const GalerkinScratch::OpenValues& above) {
+  GalerkinLevel patch;
+  patch.w = patch.h = kPatch;
+  patch.stride = kPatch + 2;
+  patch.a.assign(9 * patch.padded(), 0.0f);
+  patch.dinv.assign(patch.padded(), 0.0);
+  for (int y = 1; y <= kPatch; ++y) {
+    for (int x = 1; x <= kPatch; ++x) {
+      const std::size_t i = patch.at(x, y);
+      for (int k = 0; k < 9; ++k) patch.coef(k, i) = above.a[static_cast<std::size_t>(k)];
+      patch.dinv[i] = above.dinv;
+    }
+  }
+  GalerkinLevel G;
+  GalerkinScratch scratch;
+  coarsenGalerkinImpl(patch, G, scratch, nullptr, nullptr, nullptr);
+  return centreValues(G);
+}
+
 void coarsenQLevelImpl(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                       const CoarseBox* box, const std::uint8_t* open) {
+                       const CoarseBox* box, const std::uint8_t* open,
+                       const GalerkinScratch::OpenValues* ov) {
   const std::ptrdiff_t s = L.stride;
   const double* m = L.mask.data();
   auto live = [m](std::ptrdiff_t i) { return m[i] != 0.0; };
@@ -427,32 +464,59 @@ void coarsenQLevelImpl(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scrat
     }
   };
   const FineView<decltype(op), decltype(live)> F{L.w, L.h, s, op, live};
-  coarsen(F, G, scratch, box, open);
+  coarsen(F, G, scratch, box, open, ov);
 }
 
-void coarsenQLevel(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                   const CoarseBox* box, bool open_shortcut) {
-  if (!open_shortcut || box != nullptr || !L.uniform) {
-    coarsenQLevelImpl(L, G, scratch, box, nullptr);
-    return;
-  }
-  if (scratch.open_stencil != L.s) {
-    scratch.open_values = openValues(L.s);
-    scratch.open_stencil = L.s;
-  }
-  markOpen(L, L.w / 2, L.h / 2, L.w / 2 + 2, scratch);
-  coarsenQLevelImpl(L, G, scratch, nullptr, scratch.open.data());
-}
-
-void coarsenGalerkin(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                     const CoarseBox* box) {
+void coarsenGalerkinImpl(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                         const CoarseBox* box, const std::uint8_t* open,
+                         const GalerkinScratch::OpenValues* ov) {
   const double* d = L.dinv.data();
   auto live = [d](std::ptrdiff_t i) { return d[i] != 0.0; };
   auto op = [&L](std::ptrdiff_t i, int k) {
     return static_cast<double>(L.coef(k, static_cast<std::size_t>(i)));
   };
   const FineView<decltype(op), decltype(live)> F{L.w, L.h, L.stride, op, live};
-  coarsen(F, G, scratch, box, nullptr);
+  coarsen(F, G, scratch, box, open, ov);
+}
+
+void coarsenQLevel(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                   const CoarseBox* box, bool open_shortcut) {
+  scratch.chain_level = -1;
+  if (!open_shortcut || box != nullptr || !L.uniform) {
+    coarsenQLevelImpl(L, G, scratch, box, nullptr, nullptr);
+    return;
+  }
+  if (scratch.open_stencil != L.s || scratch.open_values.empty()) {
+    scratch.open_values.assign(1, openValues(L.s));
+    scratch.open_stencil = L.s;
+  }
+  const double* m = L.mask.data();
+  auto free = [&L, m](int x, int y) { return m[L.at(x, y)] != 0.0; };
+  markOpen(L.w, L.h, free, scratch.open, scratch.open_rows);
+  coarsenQLevelImpl(L, G, scratch, nullptr, scratch.open.data(), scratch.open_values.data());
+  scratch.chain_level = 0;
+}
+
+void coarsenGalerkin(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                     const CoarseBox* box) {
+  const bool chained =
+      box == nullptr && scratch.chain_level >= 0 && scratch.open.size() == L.padded();
+  if (!chained) {
+    scratch.chain_level = -1;
+    coarsenGalerkinImpl(L, G, scratch, box, nullptr, nullptr);
+    return;
+  }
+  const auto level = static_cast<std::size_t>(scratch.chain_level) + 1;
+  if (scratch.open_values.size() <= level) {
+    scratch.open_values.push_back(openValuesBelow(scratch.open_values[level - 1]));
+  }
+  const std::uint8_t* open = scratch.open.data();
+  auto free = [&L, open](int x, int y) { return open[L.at(x, y)] != 0; };
+  markOpen(L.w, L.h, free, scratch.open_next, scratch.open_rows);
+  coarsenGalerkinImpl(L, G, scratch, nullptr, scratch.open_next.data(),
+                      &scratch.open_values[level]);
+  scratch.open.swap(scratch.open_next);
+  scratch.chain_level = static_cast<int>(level);
 }
 
 GalerkinLevel coarsenQLevel(const QLevel& fine) {
