@@ -132,6 +132,24 @@ TEST(Cli, BadInputWritesNoFile) {
   EXPECT_EQ(tmp.entries(), before);
 }
 
+// A corridor is a tree: the default solves it exactly and says so, in JSON and in text.
+TEST(Cli, PlanOnATreeReportsTheExactPath) {
+  TempDir tmp;
+  const std::string maze = tmp.file("corridor.map",
+                                    "type octile\nheight 5\nwidth 7\nmap\n@@@@@@@\n@.....@\n"
+                                    "@@@@@.@\n@.....@\n@@@@@@@\n");
+  const testing::CliResult r = runCli("plan " + maze + " --goal 1,1 --start 1,3 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["solve"]["tree_path"].get<bool>());
+  EXPECT_FALSE(j["solve"]["linear_path"].get<bool>());
+  EXPECT_TRUE(j["solve"]["converged"].get<bool>());
+  EXPECT_TRUE(j["paths"][0]["reached"].get<bool>()) << j["paths"][0]["reason"];
+  const testing::CliResult t = runCli("plan " + maze + " --goal 1,1 --start 1,3");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("solve path: exact tree elimination"), std::string::npos) << t.out;
+}
+
 TEST(Cli, PlanJsonAndOutputs) {
   TempDir tmp;
   const std::string png = tmp.file("f.png"), npy = tmp.file("f.npy"), csv = tmp.file("p.csv");

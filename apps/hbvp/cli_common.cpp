@@ -192,6 +192,7 @@ nlohmann::json toJson(const SolveReport& r) {
           {"converged", r.converged()},
           {"reason", std::string(toString(r.reason))},
           {"linear_path", r.linear_path},
+          {"tree_path", r.tree_path},
           {"warm_started", r.warm_started},
           {"note", r.note},
           {"per_level", levels}};

@@ -112,6 +112,8 @@ struct SolveReport {
   /// Default Method::Hbvp: the field is the q-space FMG's (MultigridOptions::linear_first),
   /// not the log-space solver's.
   bool linear_path = false;
+  /// Default Method::Hbvp: the field is the exact tree solver's (MultigridOptions::tree_solve).
+  bool tree_path = false;
   bool converged() const { return reason == StopReason::Converged; }
 };
 

@@ -197,6 +197,7 @@ std::optional<Solution> solveLogTree(const Problem& problem, const SolverOptions
   const bool by_residual = options.criterion == StopCriterion::RelativeResidual;
   if (by_residual && !(worst <= options.tolerance)) return std::nullopt;
   rep.reason = StopReason::Converged;
+  rep.tree_path = true;
   rep.residual = by_residual ? worst : 0.0;  // exact: no update left
   rep.history = {rep.residual};
   rep.time_ms = clock.ms();
