@@ -386,7 +386,7 @@ void coarsenGalerkinImpl(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScrat
                          const CoarseBox* box, const std::uint8_t* open,
                          const GalerkinScratch::OpenValues* ov);
 
-// The values of the centre node of the coarse level of `patch`.
+// The values of the centre node of G, the coarse level of a patch.
 GalerkinScratch::OpenValues centreValues(const GalerkinLevel& G) {
   const std::size_t C = G.at(G.w / 2, G.h / 2);
   GalerkinScratch::OpenValues v;
