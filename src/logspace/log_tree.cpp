@@ -35,7 +35,9 @@ bool hasFreeSquare(const Problem& pb) {
   return false;
 }
 
-// The problem on the padded grid, with the stencil of padded cell c.
+// The problem on the padded grid, with the stencil of padded cell c. Not PaddedProblem
+// (log_common.hpp): its four per-cell weight arrays would be 32 bytes a cell to fill and
+// first-touch, where a uniform stencil needs none.
 struct PaddedTree {
   const Problem& pb;
   int pw;  // padded width
