@@ -158,6 +158,38 @@ TEST(LevelKernels, ResidualIsFMinusTheOperator) {
 }
 
 // Bilinear prolongation (eq. (8)) of a random coarse field onto the free nodes of the fine
+
+// The residual that the default solver passes to its coarse levels: r where |r| >= drop u,
+// 0 where the node is converged far below the tolerance (fmg_linear.cpp, kDropBelow). The
+// random u and f give both cases on every level; the drop is chosen so that about half the
+// free nodes are dropped.
+TEST(LevelKernels, ResidualDroppingConvergedZeroesOnlyConvergedNodes) {
+  for (const auto& [w, h] : kSizes) {
+    for (bool per_node : {false, true}) {
+      QLevel L = randomLevel(w, h, per_node, static_cast<std::uint64_t>(3 * w + h));
+      const double drop = 0.1;
+      detail::residualDroppingConverged(L, drop);
+      int kept = 0, dropped = 0;
+      for (int py = 1; py <= L.h; ++py) {
+        for (int px = 1; px <= L.w; ++px) {
+          const std::size_t i = L.at(px, py);
+          const double full = L.mask[i] * (neighbourSum(L, i) + L.f[i] - L.u[i]);
+          if (std::abs(full) < drop * L.u[i] - kRounding) {
+            ASSERT_EQ(L.r[i], 0.0) << w << "x" << h << " at " << px << "," << py;
+            dropped += L.mask[i] != 0.0;
+          } else if (std::abs(full) > drop * L.u[i] + kRounding) {
+            ASSERT_NEAR(L.r[i], full, kRounding) << w << "x" << h << " at " << px << "," << py;
+            kept += L.mask[i] != 0.0;
+          }
+        }
+      }
+      if (w * h >= 64) {
+        EXPECT_GT(kept, 0) << w << "x" << h;
+        EXPECT_GT(dropped, 0) << w << "x" << h;
+      }
+    }
+  }
+}
 // level, against the interpolation written out per fine node.
 TEST(LevelKernels, ProlongationIsBilinear) {
   for (const auto& [w, h] : kSizes) {

@@ -33,8 +33,8 @@ bool isSmall(const std::string& name) {
   return false;
 }
 
-/// Solves `name` at eps with `so` and checks the field and the report.
-void checkMap(const std::string& name, const OccupancyMap& map, double eps,
+/// Solves `name` at eps with `so`, checks the field and the report, and returns the report.
+SolveReport checkMap(const std::string& name, const OccupancyMap& map, double eps,
               const SolverOptions& so) {
   SCOPED_TRACE(name + " eps " + std::to_string(eps));
   ProblemOptions po;
@@ -68,6 +68,13 @@ void checkMap(const std::string& name, const OccupancyMap& map, double eps,
     const int n = testing::kRandomStarts;
     EXPECT_EQ(testing::checkRandomStreamlines(name, pb, s.field, n), n);
   }
+  return s.report;
+}
+
+/// The maps whose default solve is not the q-space attempt on Galerkin levels alone: a tree
+/// (exact elimination), and two mazes whose attempt gives up (numerics.md).
+bool needsFallback(const std::string& name) {
+  return name == "maze512-1-0" || name == "small_maze" || name == "large_maze";
 }
 
 class SharedMapField : public ::testing::TestWithParam<std::string> {};
@@ -82,7 +89,14 @@ TEST_P(SharedMapField, LogSpaceCompleteForEpsZeroAndOne) {
 
 TEST_P(SharedMapField, DefaultComplete) {
   const OccupancyMap map = testing::loadSharedMap(GetParam());
-  checkMap(GetParam(), map, 0.0, SolverOptions{});
+  const SolveReport r = checkMap(GetParam(), map, 0.0, SolverOptions{});
+  // Everywhere else the Galerkin attempt converges by itself, with no note of a fallback
+  // (nav2_warehouse stalled at 3e-4 and needed dilated-mask cycles before converged nodes
+  // left the coarse correction, fmg_linear.cpp kDropBelow).
+  if (!needsFallback(GetParam())) {
+    EXPECT_TRUE(r.linear_path);
+    EXPECT_EQ(r.note, "");
+  }
   if (isSmall(GetParam())) checkMap(GetParam(), map, 1.0, SolverOptions{});
 }
 

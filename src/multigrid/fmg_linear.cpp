@@ -53,6 +53,7 @@ class LinearFmg {
     order_ = opt.multigrid.smoother == MultigridOptions::Smoother::Lexicographic
                  ? Order::Lexicographic
                  : Order::RedBlack;
+    drop_converged_ = attempt && opt.criterion == StopCriterion::RelativeResidual;
     setup_ms_ = std::chrono::duration<double>(Clock::now() - start_).count() * 1e3;
   }
   ~LinearFmg() {
@@ -264,7 +265,11 @@ class LinearFmg {
   // coarse levels (Algorithm 2), correct.
   void coarseCorrection(int k) {
     QLevel& L = levels_[k];
-    residual(L);
+    if (k == 0 && drop_converged_) {
+      residualDroppingConverged(L, kDropBelow * opt_.tolerance);
+    } else {
+      residual(L);
+    }
     if (galerkin_) {
       galerkin_->correct(L);
       return;
@@ -303,6 +308,18 @@ class LinearFmg {
 
   static constexpr int kCoarsestSweeps = 100000;
   static constexpr int kGalerkinFmgCycles = 1;
+  // Converged nodes leave the coarse correction. Under the relative criterion a finest-level
+  // node whose relative residual is below kDropBelow x tolerance passes r = 0 to the coarse
+  // levels (the smoother still sees its true residual). Such a node's absolute residual can
+  // still exceed every q in the tail of the field, and the coarse levels, which resolve narrow
+  // passages only roughly, spread its correction into the tail with large relative errors:
+  // measured on Milan_1_1024 (cycle by cycle, binned by ln q), each band of ln q converged only
+  // once the band above it had reached a 1e5-1e8 times smaller relative residual. Dropping
+  // those residuals changes what the correction chases, not the fixed point (the stopping rule
+  // is evaluated on the true residual). Cycles to 1e-6 on the shared maps: Milan_1_1024 23 ->
+  // 20, large_mine 34 -> 26, 8room_000 52 -> 44, nav2_warehouse stalled at 3e-4 (a noise floor
+  // of exactly such residuals) -> converged in 20. 0.03 and 0.3 measured within one cycle.
+  static constexpr double kDropBelow = 0.1;
   static constexpr double kCoarsestTolerance = 1e-14;
 
   const SolverOptions& opt_;
@@ -316,6 +333,7 @@ class LinearFmg {
   long long negative_ = 0;
   double min_q_ = 0.0;
   bool attempt_ = false;
+  bool drop_converged_ = false;  // kDropBelow applies: the default solver, relative criterion
   bool gave_up_ = false;
   bool gave_up_underflow_ = false;
   Clock::time_point start_;

@@ -16,8 +16,8 @@ namespace {
 using simd::kLanes;
 using simd::Vec;
 
-template <bool kUniform>
-[[gnu::always_inline]] inline void residualRows(QLevel& L) {
+template <bool kUniform, bool kDrop>
+[[gnu::always_inline]] inline void residualRows(QLevel& L, double drop) {
   const double* u = L.u.data();
   const double* f = L.f.data();
   const double* m = L.mask.data();
@@ -31,9 +31,18 @@ template <bool kUniform>
     std::ptrdiff_t i = b;
     for (; i + kLanes <= e; i += kLanes) {
       const Vec sum = vw.sumAt(u, i, s);
-      simd::store(r + i, simd::load(m + i) * (sum + simd::load(f + i) - simd::load(u + i)));
+      const Vec c = simd::load(u + i);
+      const Vec ri = simd::load(m + i) * (sum + simd::load(f + i) - c);
+      if constexpr (kDrop) {
+        simd::store(r + i, simd::abs(ri) < simd::splat(drop) * c ? Vec{} : ri);
+      } else {
+        simd::store(r + i, ri);
+      }
     }
-    for (; i < e; ++i) r[i] = m[i] * (kernel::neighbourSum<kUniform>(u, w, i, s) + f[i] - u[i]);
+    for (; i < e; ++i) {
+      const double ri = m[i] * (kernel::neighbourSum<kUniform>(u, w, i, s) + f[i] - u[i]);
+      r[i] = kDrop && std::abs(ri) < drop * u[i] ? 0.0 : ri;
+    }
   }
 }
 
@@ -93,7 +102,11 @@ template <bool kUniform>
 }  // namespace
 
 HBVP_SIMD_CLONES void residual(QLevel& L) {
-  L.uniform ? residualRows<true>(L) : residualRows<false>(L);
+  L.uniform ? residualRows<true, false>(L, 0.0) : residualRows<false, false>(L, 0.0);
+}
+
+HBVP_SIMD_CLONES void residualDroppingConverged(QLevel& L, double drop) {
+  L.uniform ? residualRows<true, true>(L, drop) : residualRows<false, true>(L, drop);
 }
 
 HBVP_SIMD_CLONES RelativeResidual relativeResidual(const QLevel& L) {

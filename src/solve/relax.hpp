@@ -184,6 +184,9 @@ inline void relaxTimes(QLevel& L, Order order, int count) {
 
 /// r = f - (I - W) u on free nodes, 0 on fixed nodes (ghost border stays 0).
 void residual(QLevel& L);
+/// The same, with r = 0 also where |r| < drop * u: nodes whose relative residual is already
+/// far below the tolerance (fmg_linear.cpp, "Converged nodes leave the coarse correction").
+void residualDroppingConverged(QLevel& L, double drop);
 
 /// Relative residual of the solution level (f = 0): max over free reachable nodes with q > 0
 /// of |sum w q_nb - q_c| / q_c. `underflowed` counts free reachable nodes where q == 0 (or
