@@ -364,7 +364,7 @@ TEST(Galerkin, LocalUpdateEqualsRebuild) {
   }
 }
 
-// The finest level's open nodes take their values from an all-free patch (galerkin_setup.cpp):
+// The finest level's open nodes take their values from an all-free patch (galerkin_open.cpp):
 // the same P, R and A_c, bit for bit, as computing each node. Walls and goals at every offset
 // from the coarse grid, open areas wider than the window, map sides of both parities.
 TEST(Galerkin, OpenShortcutIsExact) {

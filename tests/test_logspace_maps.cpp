@@ -35,7 +35,7 @@ bool isSmall(const std::string& name) {
 
 /// Solves `name` at eps with `so`, checks the field and the report, and returns the report.
 SolveReport checkMap(const std::string& name, const OccupancyMap& map, double eps,
-              const SolverOptions& so) {
+                     const SolverOptions& so) {
   SCOPED_TRACE(name + " eps " + std::to_string(eps));
   ProblemOptions po;
   po.perturbation.epsilon = eps;

@@ -22,6 +22,14 @@
 
 namespace hbvp::detail {
 
+/// The offsets of stencil slot k.
+constexpr int kDx(int k) {
+  return k % 3 - 1;
+}
+constexpr int kDy(int k) {
+  return k / 3 - 1;
+}
+
 /// The transfer weights between a coarse node C = (I, J) and the fine nodes it "owns":
 /// fine (2I, 2J), (2I + 1, 2J), (2I, 2J + 1) and (2I + 1, 2J + 1). kTransfer planes, one per
 /// slot, each indexed by the coarse padded index (GalerkinLevel::plane), so that the vector
@@ -75,7 +83,7 @@ struct CoarseBox {
 struct GalerkinScratch {
   std::vector<double> ap;
   std::vector<std::array<float, 4>> pblocks;
-  /// The values of an open coarse node of the finest level (galerkin_setup.cpp): one whose
+  /// The values of an open coarse node of the finest level (galerkin_open.cpp): one whose
   /// fine neighbourhood is all free, which therefore takes the same P, R and A_c as any other.
   struct OpenValues {
     std::array<float, kTransfer> p{}, rt{};
@@ -178,6 +186,15 @@ GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);
 /// nodes and ghosts).
 void galerkinSmooth(GalerkinLevel& L, int sweeps = 1);
 void galerkinResidual(GalerkinLevel& L);
+
+/// Node by node, without the open-node shortcut unless `open` (per coarse node, flags of the
+/// nodes that take the values `ov`) is given: galerkin_setup.cpp. `box` as for coarsenQLevel.
+void coarsenQLevelNodes(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
+                        const CoarseBox* box, const std::uint8_t* open,
+                        const GalerkinScratch::OpenValues* ov);
+void coarsenGalerkinNodes(const GalerkinLevel& fine, GalerkinLevel& coarse,
+                          GalerkinScratch& scratch, const CoarseBox* box, const std::uint8_t* open,
+                          const GalerkinScratch::OpenValues* ov);
 
 void factorCoarsest(const GalerkinLevel& L, BandedLu& lu);
 void solveBanded(BandedLu& lu, const LevelArray<double>& f, LevelArray<double>& u);

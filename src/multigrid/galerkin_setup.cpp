@@ -1,5 +1,6 @@
-// Setup of the Galerkin coarse levels (galerkin.hpp): operator-dependent interpolation, the
-// coarse operators R A P, and the banded LU of the coarsest level. Runs once per solve.
+// Setup of the Galerkin coarse levels (galerkin.hpp): operator-dependent interpolation and the
+// coarse operators R A P, node by node. Runs once per solve. The shortcut for open nodes is in
+// galerkin_open.cpp, the coarsest level's banded LU in banded_lu.cpp.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -10,13 +11,6 @@
 
 namespace hbvp::detail {
 namespace {
-
-constexpr int kDx(int k) {
-  return k % 3 - 1;
-}
-constexpr int kDy(int k) {
-  return k / 3 - 1;
-}
 
 // A fine level seen through two callables: op(i, k) is the coupling of live node i to its
 // neighbour in slot k (0 whenever that neighbour is fixed, dead or a ghost), live(i) whether
@@ -343,105 +337,9 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
 
 }  // namespace
 
-// Open coarse nodes. The values of coarse node C depend on the fine nodes within 6 of 2C:
-// P(C) on the fine operator's rows 2C - 1 .. 2C + 3 (its pass-2 weights read C + 1), R on
-// those of A^T, one node further out, and A_c(C) on P and R of C's neighbours. A node whose
-// fine window of radius 6 is all free (no obstacle, goal or ghost) therefore takes the same
-// values as a node in the middle of an all-free patch, bit for bit (the same code computes
-// both). Galerkin.OpenShortcutIsExact checks this on maps with walls at every offset; it still
-// passes with a radius of 3 (the 5-point fine operator has no corner couplings) and fails at 2.
-constexpr int kOpenRadius = 6;
-
-// `out` for the coarse level of a fw x fh fine level: a coarse node is open when every fine
-// node within kOpenRadius of 2C (Chebyshev) is inside and free(x, y). Free runs per fine row,
-// then per coarse column the fine rows whose window is free.
-template <class Free>
-void markOpen(int fw, int fh, Free free, std::vector<std::uint8_t>& out,
-              std::vector<std::uint32_t>& rows) {
-  constexpr int kSpan = 2 * kOpenRadius + 1;
-  const int cw = fw / 2, ch = fh / 2;
-  const std::ptrdiff_t cs = cw + 2;
-  out.assign(static_cast<std::size_t>(cs) * static_cast<std::size_t>(ch + 2), 0);
-  rows.assign(static_cast<std::size_t>(cw + 2), 0);
-  for (int y = 1; y <= fh; ++y) {
-    int run = 0;  // free nodes ending at x
-    for (int x = 1; x <= fw; ++x) {
-      run = free(x, y) ? run + 1 : 0;
-      const int c = x - kOpenRadius;  // the window [c - R, c + R] ends here
-      if (c < 2 || (c & 1) || c / 2 > cw) continue;
-      std::uint32_t& n = rows[static_cast<std::size_t>(c / 2)];
-      n = run >= kSpan ? n + 1 : 0;
-    }
-    const int r = y - kOpenRadius;  // the window of coarse row r / 2 ends here
-    if (r < 2 || (r & 1) || r / 2 > ch) continue;
-    std::uint8_t* row = out.data() + (r / 2) * cs;
-    for (int I = 1; I <= cw; ++I) row[I] = rows[static_cast<std::size_t>(I)] >= kSpan;
-  }
-}
-
-void coarsenQLevelImpl(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                       const CoarseBox* box, const std::uint8_t* open,
-                       const GalerkinScratch::OpenValues* ov);
-void coarsenGalerkinImpl(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                         const CoarseBox* box, const std::uint8_t* open,
-                         const GalerkinScratch::OpenValues* ov);
-
-// The values of the centre node of G, the coarse level of a patch.
-GalerkinScratch::OpenValues centreValues(const GalerkinLevel& G) {
-  const std::size_t C = G.at(G.w / 2, G.h / 2);
-  GalerkinScratch::OpenValues v;
-  for (int k = 0; k < kTransfer; ++k) {
-    v.p[static_cast<std::size_t>(k)] = GalerkinLevel::plane(G.p, G.padded(), k)[C];
-    v.rt[static_cast<std::size_t>(k)] = GalerkinLevel::plane(G.rt, G.padded(), k)[C];
-  }
-  for (int k = 0; k < 9; ++k) v.a[static_cast<std::size_t>(k)] = G.coef(k, C);
-  v.dinv = G.dinv[C];
-  return v;
-}
-
-constexpr int kPatch = 4 * kOpenRadius + 16;  // fine nodes per side; the centre is 20 from ghosts
-
-// The values of an open node of the first coarse level for stencil s: those of the centre of
-// an all-free patch, computed by the same code as every other node.
-GalerkinScratch::OpenValues openValues(const Stencil& s) {
-  QLevel patch;
-  patch.w = patch.h = kPatch;
-  patch.stride = kPatch + 2;
-  patch.uniform = true;
-  patch.s = s;
-  patch.mask.assign(patch.padded(), 0.0);
-  for (int y = 1; y <= kPatch; ++y) {
-    for (int x = 1; x <= kPatch; ++x) patch.mask[patch.at(x, y)] = 1.0;
-  }
-  GalerkinLevel G;
-  GalerkinScratch scratch;
-  coarsenQLevelImpl(patch, G, scratch, nullptr, nullptr, nullptr);
-  return centreValues(G);
-}
-
-// The same one level further down: the centre of a patch whose every node is open.
-GalerkinScratch::OpenValues openValuesBelow(const GalerkinScratch::OpenValues& above) {
-  GalerkinLevel patch;
-  patch.w = patch.h = kPatch;
-  patch.stride = kPatch + 2;
-  patch.a.assign(9 * patch.padded(), 0.0f);
-  patch.dinv.assign(patch.padded(), 0.0);
-  for (int y = 1; y <= kPatch; ++y) {
-    for (int x = 1; x <= kPatch; ++x) {
-      const std::size_t i = patch.at(x, y);
-      for (int k = 0; k < 9; ++k) patch.coef(k, i) = above.a[static_cast<std::size_t>(k)];
-      patch.dinv[i] = above.dinv;
-    }
-  }
-  GalerkinLevel G;
-  GalerkinScratch scratch;
-  coarsenGalerkinImpl(patch, G, scratch, nullptr, nullptr, nullptr);
-  return centreValues(G);
-}
-
-void coarsenQLevelImpl(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                       const CoarseBox* box, const std::uint8_t* open,
-                       const GalerkinScratch::OpenValues* ov) {
+void coarsenQLevelNodes(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                        const CoarseBox* box, const std::uint8_t* open,
+                        const GalerkinScratch::OpenValues* ov) {
   const std::ptrdiff_t s = L.stride;
   const double* m = L.mask.data();
   auto live = [m](std::ptrdiff_t i) { return m[i] != 0.0; };
@@ -467,9 +365,9 @@ void coarsenQLevelImpl(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scrat
   coarsen(F, G, scratch, box, open, ov);
 }
 
-void coarsenGalerkinImpl(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                         const CoarseBox* box, const std::uint8_t* open,
-                         const GalerkinScratch::OpenValues* ov) {
+void coarsenGalerkinNodes(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
+                          const CoarseBox* box, const std::uint8_t* open,
+                          const GalerkinScratch::OpenValues* ov) {
   const double* d = L.dinv.data();
   auto live = [d](std::ptrdiff_t i) { return d[i] != 0.0; };
   auto op = [&L](std::ptrdiff_t i, int k) {
@@ -477,123 +375,6 @@ void coarsenGalerkinImpl(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScrat
   };
   const FineView<decltype(op), decltype(live)> F{L.w, L.h, L.stride, op, live};
   coarsen(F, G, scratch, box, open, ov);
-}
-
-void coarsenQLevel(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                   const CoarseBox* box, bool open_shortcut) {
-  scratch.chain_level = -1;
-  if (!open_shortcut || box != nullptr || !L.uniform) {
-    coarsenQLevelImpl(L, G, scratch, box, nullptr, nullptr);
-    return;
-  }
-  if (scratch.open_stencil != L.s || scratch.open_values.empty()) {
-    scratch.open_values.assign(1, openValues(L.s));
-    scratch.open_stencil = L.s;
-  }
-  const double* m = L.mask.data();
-  auto free = [&L, m](int x, int y) { return m[L.at(x, y)] != 0.0; };
-  markOpen(L.w, L.h, free, scratch.open, scratch.open_rows);
-  coarsenQLevelImpl(L, G, scratch, nullptr, scratch.open.data(), scratch.open_values.data());
-  scratch.chain_level = 0;
-}
-
-void coarsenGalerkin(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                     const CoarseBox* box) {
-  const bool chained =
-      box == nullptr && scratch.chain_level >= 0 && scratch.open.size() == L.padded();
-  if (!chained) {
-    scratch.chain_level = -1;
-    coarsenGalerkinImpl(L, G, scratch, box, nullptr, nullptr);
-    return;
-  }
-  const auto level = static_cast<std::size_t>(scratch.chain_level) + 1;
-  if (scratch.open_values.size() <= level) {
-    scratch.open_values.push_back(openValuesBelow(scratch.open_values[level - 1]));
-  }
-  const std::uint8_t* open = scratch.open.data();
-  auto free = [&L, open](int x, int y) { return open[L.at(x, y)] != 0; };
-  markOpen(L.w, L.h, free, scratch.open_next, scratch.open_rows);
-  coarsenGalerkinImpl(L, G, scratch, nullptr, scratch.open_next.data(),
-                      &scratch.open_values[level]);
-  scratch.open.swap(scratch.open_next);
-  scratch.chain_level = static_cast<int>(level);
-}
-
-GalerkinLevel coarsenQLevel(const QLevel& fine) {
-  GalerkinLevel G;
-  GalerkinScratch scratch;
-  coarsenQLevel(fine, G, scratch, nullptr);
-  return G;
-}
-
-GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine) {
-  GalerkinLevel G;
-  GalerkinScratch scratch;
-  coarsenGalerkin(fine, G, scratch, nullptr);
-  return G;
-}
-
-void factorCoarsest(const GalerkinLevel& L, BandedLu& lu) {
-  lu.by_rows = L.w <= L.h;
-  const int inner = lu.by_rows ? L.w : L.h;  // the faster index
-  lu.n = L.w * L.h;
-  lu.band = inner + 1;
-  const int width = 2 * lu.band + 1;
-  lu.lu.assign(static_cast<std::size_t>(lu.n) * width, 0.0);
-  lu.x.assign(static_cast<std::size_t>(lu.n), 0.0);
-  lu.node.resize(static_cast<std::size_t>(lu.n));
-  auto index = [&](int x, int y) {
-    return lu.by_rows ? (y - 1) * L.w + (x - 1) : (x - 1) * L.h + (y - 1);
-  };
-  auto entry = [&](int i, int j) -> double& {
-    return lu.lu[static_cast<std::size_t>(i) * width + (j - i + lu.band)];
-  };
-  for (int y = 1; y <= L.h; ++y) {
-    for (int x = 1; x <= L.w; ++x) {
-      const int i = index(x, y);
-      const std::size_t C = L.at(x, y);
-      lu.node[static_cast<std::size_t>(i)] = C;
-      if (L.dinv[C] == 0.0) {
-        entry(i, i) = 1.0;  // dead: identity row, its right-hand side is zeroed in the solve
-        continue;
-      }
-      for (int k = 0; k < 9; ++k) {
-        const int nx = x + kDx(k), ny = y + kDy(k);
-        if (nx < 1 || nx > L.w || ny < 1 || ny > L.h) continue;
-        entry(i, index(nx, ny)) += L.coef(k, C);
-      }
-    }
-  }
-  // Doolittle without pivoting, inside the band.
-  for (int k = 0; k < lu.n; ++k) {
-    double& pivot = entry(k, k);
-    if (pivot == 0.0) pivot = 1.0;  // cannot happen for a live row of an M-matrix; be safe
-    const int last = std::min(lu.n - 1, k + lu.band);
-    for (int i = k + 1; i <= last; ++i) {
-      double& lik = entry(i, k);
-      if (lik == 0.0) continue;
-      lik /= pivot;
-      for (int j = k + 1; j <= last; ++j) entry(i, j) -= lik * entry(k, j);
-    }
-  }
-}
-
-void solveBanded(BandedLu& lu, const LevelArray<double>& f, LevelArray<double>& u) {
-  const int width = 2 * lu.band + 1;
-  auto entry = [&](int i, int j) {
-    return lu.lu[static_cast<std::size_t>(i) * width + (j - i + lu.band)];
-  };
-  for (int i = 0; i < lu.n; ++i) {
-    double v = f[lu.node[static_cast<std::size_t>(i)]];
-    for (int j = std::max(0, i - lu.band); j < i; ++j) v -= entry(i, j) * lu.x[j];
-    lu.x[static_cast<std::size_t>(i)] = v;
-  }
-  for (int i = lu.n - 1; i >= 0; --i) {
-    double v = lu.x[static_cast<std::size_t>(i)];
-    for (int j = i + 1; j <= std::min(lu.n - 1, i + lu.band); ++j) v -= entry(i, j) * lu.x[j];
-    lu.x[static_cast<std::size_t>(i)] = v / entry(i, i);
-  }
-  for (int i = 0; i < lu.n; ++i) u[lu.node[static_cast<std::size_t>(i)]] = lu.x[i];
 }
 
 }  // namespace hbvp::detail
