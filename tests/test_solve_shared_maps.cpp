@@ -1,5 +1,6 @@
-// Linear solvers on the shared third-party maps (../shared/maps/movingai): agreement with a
-// direct sparse solve on a real-map crop, and the paper-mode HBVP convergence per V-cycle.
+// Linear solvers on the shared third-party maps (../shared/maps): agreement with a direct
+// sparse solve on a real-map crop, the paper-mode HBVP convergence per V-cycle, and how the
+// Gauss-Seidel baselines report a field that underflows.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -32,6 +33,23 @@ SolverOptions paper(Mask mask, double tol) {
   o.multigrid.coarsest_cells = 8;
   o.multigrid.max_cycles = 100;
   return o;
+}
+
+// On large_mine q underflows far from the goal. Under the relative criterion the front of the
+// early sweeps puts a subnormal q next to a normal one, and the ratio overflows to +inf; that is
+// "not converged", not divergence (which GS reported after 7 sweeps before): the update
+// decides divergence, and the report says why the residual is undefined.
+TEST(SolveSharedMaps, GaussSeidelUnderflowIsNotDivergence) {
+  const Problem pb = makeProblem(testing::loadSharedMap("large_mine"), {});
+  for (const Method m : {Method::Gs, Method::GsRedBlack, Method::Sor}) {
+    SolverOptions o;
+    o.method = m;
+    o.max_iterations = 12;
+    const Solution s = solve(pb, o);
+    EXPECT_EQ(s.report.reason, StopReason::IterationLimit) << toString(m);
+    EXPECT_EQ(s.report.iterations, 12) << toString(m);
+    EXPECT_NE(s.report.note.find("underflow"), std::string::npos) << toString(m);
+  }
 }
 
 TEST(SolveSharedMaps, Arena2CropAgreesWithSparseLu) {

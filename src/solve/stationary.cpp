@@ -1,6 +1,7 @@
 #include "solve/stationary.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <string>
 
 namespace hbvp::detail {
@@ -35,7 +36,10 @@ Solution runStationary(const Problem& problem, const SolverOptions& options, Ord
     rep.iterations = it;
     rep.residual = norm;
     rep.history.push_back(norm);
-    if (isDiverging(update, first_update) || !std::isfinite(norm)) {
+    // The update decides divergence. A relative residual of +inf is no sign of it: at the
+    // front of a sweep a subnormal q next to a normal one overflows the ratio (large_mine:
+    // after 7 sweeps, which were reported as diverging). Only NaN is.
+    if (isDiverging(update, first_update) || std::isnan(norm)) {
       rep.reason = StopReason::Diverging;
       break;
     }
