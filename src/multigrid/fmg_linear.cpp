@@ -317,8 +317,9 @@ class LinearFmg {
   // once the band above it had reached a 1e5-1e8 times smaller relative residual. Dropping
   // those residuals changes what the correction chases, not the fixed point (the stopping rule
   // is evaluated on the true residual). Cycles to 1e-6 on the shared maps: Milan_1_1024 23 ->
-  // 20, large_mine 34 -> 26, 8room_000 52 -> 44, nav2_warehouse stalled at 3e-4 (a noise floor
-  // of exactly such residuals) -> converged in 20. 0.03 and 0.3 measured within one cycle.
+  // 20, large_mine 34 -> 27, 8room_000 52 -> 44, nav2_warehouse stalled at 3e-4 (a noise floor
+  // of exactly such residuals) -> converged in 21. 0.06 and 0.6 measured within one cycle.
+  // (The attempt's tolerance is half the requested one: attemptOptions.)
   static constexpr double kDropBelow = 0.1;
   static constexpr double kCoarsestTolerance = 1e-14;
 
