@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "galerkin_driver.hpp"
 #include "hbvp/solver.hpp"
 #include "multigrid/galerkin.hpp"
 #include "solve/q_level.hpp"
@@ -362,6 +363,42 @@ TEST(Galerkin, LocalUpdateEqualsRebuild) {
       }
     }
   }
+}
+
+// Rooms of 15 x 15 cells behind doors one cell wide, the goal in a corner room.
+Problem roomsProblem(int rooms) {
+  const int n = 16 * rooms + 1;
+  OccupancyMap map;
+  map.cells = Grid<Occupancy>(n, n, Occupancy::Free);
+  for (int k = 0; k < n; k += 16) {
+    for (int t = 0; t < n; ++t) map.cells(k, t) = map.cells(t, k) = Occupancy::Obstacle;
+  }
+  for (int r = 0; r < rooms; ++r) {
+    for (int k = 16; k < n - 1; k += 16) {
+      const int d = 16 * r + 4 + (k / 16 + r) % 8;  // doors at varying offsets
+      map.cells(k, d) = map.cells(d, k) = Occupancy::Free;
+    }
+  }
+  map.goals = {{3, 3}};
+  return makeProblem(map, {});
+}
+
+// W-cycles (GalerkinHierarchy::setCoarseVisits(2), the default solver's attempts) converge to
+// the field of V-cycles. That they need fewer cycles shows on the shared maps
+// (test_solve_shared_maps), not on regular rooms like these, where both take the same count.
+TEST(Galerkin, WCyclesReachTheVCycleField) {
+  const Problem pb = roomsProblem(8);
+  detail::QLevel v = detail::makeFineLevel(pb);
+  detail::QLevel w = v;
+  const int v_cycles = testing::galerkinCyclesToRelative(v, 1, 1e-9);
+  const int w_cycles = testing::galerkinCyclesToRelative(w, 2, 1e-9);
+  ASSERT_GT(v_cycles, 0);
+  ASSERT_GT(w_cycles, 0);
+  double worst = 0.0;  // relative difference: q spans many decades behind the doors
+  for (std::size_t i = 0; i < v.u.size(); ++i) {
+    if (v.mask[i] != 0.0) worst = std::max(worst, std::abs(v.u[i] - w.u[i]) / v.u[i]);
+  }
+  EXPECT_LE(worst, 1e-7);
 }
 
 // The finest level's open nodes take their values from an all-free patch (galerkin_open.cpp):

@@ -3,9 +3,11 @@
 // Gauss-Seidel baselines report a field that underflows.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "galerkin_driver.hpp"
 #include "hbvp/io/map_reader.hpp"
 #include "hbvp/solver.hpp"
 #include "shared_maps.hpp"
@@ -49,6 +51,30 @@ TEST(SolveSharedMaps, GaussSeidelUnderflowIsNotDivergence) {
     EXPECT_EQ(s.report.reason, StopReason::IterationLimit) << toString(m);
     EXPECT_EQ(s.report.iterations, 12) << toString(m);
     EXPECT_NE(s.report.note.find("underflow"), std::string::npos) << toString(m);
+  }
+}
+
+// W-cycles on the Galerkin levels (the default solver's attempts, fmg_linear.cpp) need fewer
+// cycles than V-cycles to the default's relative criterion on real maps, and reach the same
+// field. From the Dirichlet data, without the solver's FMG start; counts measured: arena2
+// 18 -> 16, small_mine 14 -> 10.
+TEST(SolveSharedMaps, WCyclesNeedFewerCyclesThanVCycles) {
+  for (const std::string name : {"arena2", "small_mine"}) {
+    const Problem pb = makeProblem(testing::loadSharedMap(name), {});
+    detail::QLevel v = detail::makeFineLevel(pb);
+    detail::QLevel w = v;
+    const int v_cycles = testing::galerkinCyclesToRelative(v, 1, 5e-7);
+    const int w_cycles = testing::galerkinCyclesToRelative(w, 2, 5e-7);
+    ASSERT_GT(v_cycles, 0) << name;
+    ASSERT_GT(w_cycles, 0) << name;
+    EXPECT_LT(w_cycles, v_cycles) << name;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < v.u.size(); ++i) {
+      if (v.reach[i] != 0 && v.mask[i] != 0.0) {
+        worst = std::max(worst, std::abs(std::log(w.u[i] / v.u[i])));
+      }
+    }
+    EXPECT_LE(worst, 1e-4) << name;
   }
 }
 

@@ -42,6 +42,7 @@ class LinearFmg {
     if (mg.coarse_mask == MultigridOptions::CoarseMask::Galerkin) {
       levels_.emplace_back();
       buildGalerkinLevels(pb, mg, ws, levels_[0], galerkin_);
+      galerkin_->setCoarseVisits(attempt ? kAttemptCoarseVisits : 1);
     } else {
       if (ws != nullptr) levels_ = std::move(ws->dilated);
       buildHierarchy(pb, mg, levels_);
@@ -308,6 +309,13 @@ class LinearFmg {
 
   static constexpr int kCoarsestSweeps = 100000;
   static constexpr int kGalerkinFmgCycles = 1;
+  // W-cycles on the Galerkin levels in the default solver's attempts (paper mode keeps the
+  // V-cycle). Where the coarse levels represent rooms and doors poorly, the second visit of
+  // each level pays for itself: measured against V-cycles (fresh solves, alternating, two
+  // rounds), willow_garage 21 -> 16 cycles, nav2_warehouse 21 -> 16, large_mine 27 -> 22,
+  // small_mine 12 -> 9, and the 15 maps other than large_maze 18-21% less time in all; no map
+  // needs more cycles, those whose counts barely change take up to 11% longer (numerics.md).
+  static constexpr int kAttemptCoarseVisits = 2;
   // Converged nodes leave the coarse correction. Under the relative criterion a finest-level
   // node whose relative residual is below kDropBelow x tolerance passes r = 0 to the coarse
   // levels (the smoother still sees its true residual). Such a node's absolute residual can

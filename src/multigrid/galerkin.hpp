@@ -132,8 +132,12 @@ class GalerkinHierarchy {
   const GalerkinLevel& level(std::size_t i) const { return levels_[i]; }
 
   /// Coarse-grid correction of the fine level (Algorithm 1, lines 8-11): fine.r must hold the
-  /// residual; restricts it, runs a V-cycle on the coarse levels and adds P e to fine.u.
+  /// residual; restricts it, runs a cycle on the coarse levels and adds P e to fine.u.
   void correct(QLevel& fine);
+
+  /// Visits of each coarse level per visit of the level above it: 1 is the paper's V-cycle
+  /// (Algorithm 2), 2 a W-cycle (galerkin_cycle.cpp). Kept across rebuilds and updates.
+  void setCoarseVisits(int visits) { visits_ = visits; }
 
   /// FMG start (Algorithm 1, lines 2-5): restricts the goal data to every level, solves the
   /// coarsest exactly, runs `cycles` V-cycles on each intermediate level from the prolonged
@@ -142,7 +146,10 @@ class GalerkinHierarchy {
   void fmgStart(QLevel& fine, int cycles, std::vector<double>& ms);
 
  private:
-  void vcycle(std::size_t l);  // levels_[l].u from zero or an initial guess, rhs levels_[l].f
+  void cycle(std::size_t l);  // levels_[l].u from zero or an initial guess, rhs levels_[l].f
+  // Of level l from level l + 1, then post-smoothing; `revisit`: the W-cycle's further visits
+  // of level l + 1 (none within such a visit itself: its own cycle(l + 2) has them).
+  void coarseCorrection(std::size_t l, bool revisit);
   void smooth(GalerkinLevel& L, int sweeps);
   void residual(GalerkinLevel& L);
   void solveCoarsest();
@@ -151,6 +158,7 @@ class GalerkinHierarchy {
   GalerkinScratch scratch_;
   BandedLu coarsest_;
   int pre_ = 1, post_ = 1;
+  int visits_ = 1;
   int coarsest_cells_ = 0;
 };
 

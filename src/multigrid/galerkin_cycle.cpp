@@ -240,19 +240,31 @@ void GalerkinHierarchy::solveCoarsest() {
   }
 }
 
-// Algorithm 2 on coarse level l, from the u already there.
-void GalerkinHierarchy::vcycle(std::size_t l) {
+// Algorithm 2 on coarse level l, from the u already there. With visits_ = 2 it is a W-cycle:
+// level l + 1 takes a second iteration from the correction its first visit left, and as the
+// first visit's post-smoothing serves as the second one's pre-smoothing, the second visit is a
+// coarse correction and post-smoothing only. (The textbook W-cycle, pre-smoothing included,
+// measured the same cycle counts on the shared maps and cost more.)
+void GalerkinHierarchy::cycle(std::size_t l) {
   if (l + 1 == levels_.size()) {
     solveCoarsest();
     return;
   }
+  smooth(levels_[l], pre_);
+  coarseCorrection(l, true);
+}
+
+void GalerkinHierarchy::coarseCorrection(std::size_t l, bool revisit) {
   GalerkinLevel& L = levels_[l];
   GalerkinLevel& C = levels_[l + 1];
-  smooth(L, pre_);
   residual(L);
   galerkinRestrict(L.r.data(), L.stride, C, C.f);
   std::fill(C.u.begin(), C.u.end(), 0.0);
-  vcycle(l + 1);
+  cycle(l + 1);
+  // The coarsest level was solved exactly: a second visit needs a level below C.
+  for (int v = 1; revisit && v < visits_ && l + 2 < levels_.size(); ++v) {
+    coarseCorrection(l + 1, false);
+  }
   galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h);
   smooth(L, post_);
 }
@@ -261,7 +273,7 @@ void GalerkinHierarchy::correct(QLevel& fine) {
   GalerkinLevel& C = levels_.front();
   galerkinRestrict(fine.r.data(), fine.stride, C, C.f);
   std::fill(C.u.begin(), C.u.end(), 0.0);
-  vcycle(0);
+  cycle(0);
   // The correction is accurate in absolute terms, but far from the goal q is smaller than its
   // error, and a plain add leaves q < 0 there. q > 0 on every reachable cell is what the
   // relative criterion (and ln q) needs, so a correction may shrink q at most tenfold; near
@@ -297,7 +309,7 @@ void GalerkinHierarchy::fmgStart(QLevel& fine, int cycles, std::vector<double>& 
     std::fill(L.u.begin(), L.u.end(), 0.0);
     galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h);  // line 5
     L.f = L.b;
-    for (int j = 0; j < cycles; ++j) vcycle(l);
+    for (int j = 0; j < cycles; ++j) cycle(l);
     lap(ms[l]);
   }
   GalerkinLevel& C = levels_.front();
