@@ -140,7 +140,7 @@ class GalerkinHierarchy {
   void setCoarseVisits(int visits) { visits_ = visits; }
 
   /// FMG start (Algorithm 1, lines 2-5): restricts the goal data to every level, solves the
-  /// coarsest exactly, runs `cycles` V-cycles on each intermediate level from the prolonged
+  /// coarsest exactly, runs `cycles` cycles on each intermediate level from the prolonged
   /// coarser solution and sets fine.u = Dirichlet data + P u_1. `ms` receives each coarse
   /// level's time (finest coarse level first).
   void fmgStart(QLevel& fine, int cycles, std::vector<double>& ms);
