@@ -1,6 +1,7 @@
 // Linear solvers on the shared third-party maps (../shared/maps): agreement with a direct
-// sparse solve on a real-map crop, the paper-mode HBVP convergence per V-cycle, and how the
-// Gauss-Seidel baselines report a field that underflows.
+// sparse solve on a real-map crop, the paper-mode HBVP convergence per V-cycle, W-cycles
+// against V-cycles on the Galerkin levels, and how the Gauss-Seidel baselines report a field
+// that underflows.
 #include <gtest/gtest.h>
 
 #include <algorithm>

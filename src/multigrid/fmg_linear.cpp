@@ -54,7 +54,6 @@ class LinearFmg {
     order_ = opt.multigrid.smoother == MultigridOptions::Smoother::Lexicographic
                  ? Order::Lexicographic
                  : Order::RedBlack;
-    drop_converged_ = attempt && opt.criterion == StopCriterion::RelativeResidual;
     setup_ms_ = std::chrono::duration<double>(Clock::now() - start_).count() * 1e3;
   }
   ~LinearFmg() {
@@ -266,7 +265,7 @@ class LinearFmg {
   // coarse levels (Algorithm 2), correct.
   void coarseCorrection(int k) {
     QLevel& L = levels_[k];
-    if (k == 0 && drop_converged_) {
+    if (k == 0 && dropsConverged()) {
       residualDroppingConverged(L, kDropBelow * opt_.tolerance);
     } else {
       residual(L);
@@ -329,6 +328,9 @@ class LinearFmg {
   // of exactly such residuals) -> converged in 21. 0.06 and 0.6 measured within one cycle.
   // (The attempt's tolerance is half the requested one: attemptOptions.)
   static constexpr double kDropBelow = 0.1;
+  bool dropsConverged() const {
+    return attempt_ && opt_.criterion == StopCriterion::RelativeResidual;
+  }
   static constexpr double kCoarsestTolerance = 1e-14;
 
   const SolverOptions& opt_;
@@ -342,7 +344,6 @@ class LinearFmg {
   long long negative_ = 0;
   double min_q_ = 0.0;
   bool attempt_ = false;
-  bool drop_converged_ = false;  // kDropBelow applies: the default solver, relative criterion
   bool gave_up_ = false;
   bool gave_up_underflow_ = false;
   Clock::time_point start_;
