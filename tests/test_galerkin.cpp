@@ -36,6 +36,109 @@ float slot(const GalerkinLevel& G, const detail::LevelArray<float>& t, int I, in
   return GalerkinLevel::plane(t, G.padded(), s)[G.at(I, J)];
 }
 
+// Weight of transfer t (P or R of G, TransferSlot planes) between fine node (gx, gy) and
+// coarse node (X, Y), all padded: read from the slot that maps that fine node to that target,
+// 0 where none does. Written from the slot table of galerkin.hpp, not from the setup's code.
+double transferWeight(const GalerkinLevel& G, const detail::LevelArray<float>& t, int gx, int gy,
+                      int X, int Y) {
+  const int ox = gx >> 1, oy = gy >> 1, dx = X - ox, dy = Y - oy;
+  if (dx < 0 || dx > 1 || dy < 0 || dy > 1) return 0.0;
+  int s = -1;
+  switch ((gx & 1) + 2 * (gy & 1)) {
+    case 0:
+      s = dx == 0 && dy == 0 ? detail::kCoincident : -1;
+      break;
+    case 1:
+      s = dy == 0 ? (dx == 0 ? detail::kH0 : detail::kH1) : -1;
+      break;
+    case 2:
+      s = dx == 0 ? (dy == 0 ? detail::kV0 : detail::kV1) : -1;
+      break;
+    default:
+      s = dx == 0 ? (dy == 0 ? detail::kD00 : detail::kD01)
+                  : (dy == 0 ? detail::kD10 : detail::kD11);
+  }
+  return s < 0 ? 0.0 : slot(G, t, ox, oy, s);
+}
+
+// A_c = R A P, entry by entry: for each live coarse row, the triple sum over the fine nodes
+// around it, with A the fine operator I - W on free nodes (rows and columns of fixed nodes
+// removed), P and R as stored. The setup computes the same sums from split rows, eight nodes
+// per vector; this is the plain definition. Odd and even sides, eps 0 and 1.3, a uniform and
+// a per-cell direction.
+TEST(Galerkin, CoarseOperatorIsTheTripleProduct) {
+  for (const double eps : {0.0, 1.3}) {
+    for (const int w : {45, 46}) {
+      for (const bool field : {false, true}) {
+        SCOPED_TRACE("eps " + std::to_string(eps) + ", w " + std::to_string(w) +
+                     (field ? ", per-cell direction" : ""));
+        Problem pb =
+            testing::problemOf(testing::randomBlockMap(w, 37, 0.15, 3, 9), eps, {0.6, 0.8});
+        if (field) {
+          pb.direction_field = Grid<Vec2>(pb.width(), pb.height());
+          for (int y = 0; y < pb.height(); ++y) {
+            for (int x = 0; x < pb.width(); ++x) {
+              const double a = 0.3 * x - 0.2 * y;
+              pb.direction_field(x, y) = {std::cos(a), std::sin(a)};
+            }
+          }
+        }
+        const detail::QLevel L = detail::makeFineLevel(pb);
+        ASSERT_EQ(L.uniform, !field);
+        const GalerkinLevel G = detail::coarsenQLevel(L);
+        // (I - W)(f, g) between live fine nodes.
+        auto a = [&](int fx, int fy, int gx, int gy) {
+          const std::size_t f = L.at(fx, fy), g = L.at(gx, gy);
+          if (L.mask[f] == 0.0 || L.mask[g] == 0.0) return 0.0;
+          if (f == g) return 1.0;
+          const double wl = L.uniform ? L.s.left : L.wl[f], wr = L.uniform ? L.s.right : L.wr[f];
+          const double wu = L.uniform ? L.s.up : L.wu[f], wd = L.uniform ? L.s.down : L.wd[f];
+          if (gy == fy && gx == fx - 1) return -wl;
+          if (gy == fy && gx == fx + 1) return -wr;
+          if (gx == fx && gy == fy - 1) return -wu;
+          if (gx == fx && gy == fy + 1) return -wd;
+          return 0.0;
+        };
+        auto inside = [&](int x, int y) { return x >= 1 && x <= L.w && y >= 1 && y <= L.h; };
+        int rows = 0;
+        for (int J = 1; J <= G.h; ++J) {
+          for (int I = 1; I <= G.w; ++I) {
+            const std::size_t C = G.at(I, J);
+            if (G.dinv[C] == 0.0) continue;
+            ++rows;
+            double exact[9] = {}, scale = 0.0;
+            for (int fy = 2 * J - 1; fy <= 2 * J + 1; ++fy) {
+              for (int fx = 2 * I - 1; fx <= 2 * I + 1; ++fx) {
+                if (!inside(fx, fy)) continue;
+                const double r = transferWeight(G, G.rt, fx, fy, I, J);
+                for (int gy = fy - 1; gy <= fy + 1; ++gy) {
+                  for (int gx = fx - 1; gx <= fx + 1; ++gx) {
+                    if (!inside(gx, gy)) continue;
+                    const double ra = r * a(fx, fy, gx, gy);
+                    for (int k = 0; k < 9; ++k) {
+                      exact[k] += ra * transferWeight(G, G.p, gx, gy, I + k % 3 - 1, J + k / 3 - 1);
+                    }
+                  }
+                }
+              }
+            }
+            for (const double v : exact) scale += std::abs(v);
+            for (int k = 0; k < 9; ++k) {
+              const std::size_t D = G.at(I + k % 3 - 1, J + k / 3 - 1);
+              // Couplings into dead coarse nodes are dropped on purpose (galerkin.hpp).
+              const double want = k != 4 && G.dinv[D] == 0.0 ? 0.0 : exact[k];
+              EXPECT_NEAR(G.coef(k, C), want, 1e-6 * scale)
+                  << "node " << I << "," << J << " k " << k;
+            }
+            EXPECT_DOUBLE_EQ(G.dinv[C], 1.0 / static_cast<double>(G.coef(4, C)));
+          }
+        }
+        EXPECT_GT(rows, G.w * G.h / 2);
+      }
+    }
+  }
+}
+
 // In the open, operator-dependent interpolation of I - W (eps = 0) is bilinear interpolation.
 TEST(Galerkin, InterpolationIsBilinearInTheOpen) {
   const detail::QLevel fine = detail::makeFineLevel(openProblem(33, 33, 0.0));
@@ -399,74 +502,6 @@ TEST(Galerkin, WCyclesReachTheVCycleField) {
     if (v.mask[i] != 0.0) worst = std::max(worst, std::abs(v.u[i] - w.u[i]) / v.u[i]);
   }
   EXPECT_LE(worst, 1e-7);
-}
-
-// The finest level's open nodes take their values from an all-free patch (galerkin_open.cpp):
-// the same P, R and A_c, bit for bit, as computing each node. Walls and goals at every offset
-// from the coarse grid, open areas wider than the window, map sides of both parities.
-TEST(Galerkin, OpenShortcutIsExact) {
-  for (const double eps : {0.0, 1.3}) {
-    for (const int w : {121, 122}) {
-      for (const unsigned seed : {3u, 4u, 5u}) {
-        SCOPED_TRACE("eps " + std::to_string(eps) + ", w " + std::to_string(w) + ", seed " +
-                     std::to_string(seed));
-        const OccupancyMap map = testing::randomBlockMap(w, 97, 0.04, 9, seed);
-        const detail::QLevel fine = detail::makeFineLevel(testing::problemOf(map, eps, {0.6, 0.8}));
-        GalerkinLevel a, b;
-        detail::GalerkinScratch sa, sb;
-        detail::coarsenQLevel(fine, a, sa, nullptr, true);
-        detail::coarsenQLevel(fine, b, sb, nullptr, false);
-        std::size_t open = 0;
-        for (const std::uint8_t f : sa.open) open += f;
-        EXPECT_GT(open, a.padded() / 10);  // the shortcut is taken
-        EXPECT_LT(open, a.padded() * 9 / 10);
-        EXPECT_EQ(a.p, b.p);
-        EXPECT_EQ(a.rt, b.rt);
-        EXPECT_EQ(a.a, b.a);
-        EXPECT_EQ(a.dinv, b.dinv);
-      }
-    }
-  }
-}
-
-// The shortcut continues on the coarser levels of a hierarchy rebuilt in full: every level
-// equals, bit for bit, the chain computed node by node.
-TEST(Galerkin, OpenShortcutIsExactOnEveryLevel) {
-  for (const double eps : {0.0, 1.3}) {
-    for (const unsigned seed : {6u, 7u}) {
-      SCOPED_TRACE("eps " + std::to_string(eps) + ", seed " + std::to_string(seed));
-      const OccupancyMap map = testing::randomBlockMap(241, 194, 0.015, 9, seed);
-      const detail::QLevel fine = detail::makeFineLevel(testing::problemOf(map, eps, {0.6, 0.8}));
-      const detail::GalerkinHierarchy H(fine, 8, 2, 2);
-      ASSERT_GE(H.size(), 4u);
-      // The same chain with the shortcut, to see that it is taken below the first level.
-      detail::GalerkinScratch with;
-      std::vector<GalerkinLevel> a(2);
-      detail::coarsenQLevel(fine, a[0], with, nullptr, true);
-      detail::coarsenGalerkin(a[0], a[1], with, nullptr);
-      EXPECT_EQ(with.chain_level, 1);
-      std::size_t open = 0;
-      for (const std::uint8_t f : with.open) open += f;
-      EXPECT_GT(open, a[1].padded() / 20);
-      // Node by node.
-      detail::GalerkinScratch without;
-      GalerkinLevel prev;
-      detail::coarsenQLevel(fine, prev, without, nullptr, false);
-      for (std::size_t l = 0; l < H.size(); ++l) {
-        if (l > 0) {
-          GalerkinLevel next;
-          detail::coarsenGalerkin(prev, next, without, nullptr);
-          EXPECT_EQ(without.chain_level, -1);
-          prev = std::move(next);
-        }
-        const GalerkinLevel& h = H.level(l);
-        EXPECT_EQ(h.p, prev.p) << "level " << l;
-        EXPECT_EQ(h.rt, prev.rt) << "level " << l;
-        EXPECT_EQ(h.a, prev.a) << "level " << l;
-        EXPECT_EQ(h.dinv, prev.dinv) << "level " << l;
-      }
-    }
-  }
 }
 
 }  // namespace

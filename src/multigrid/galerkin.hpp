@@ -12,10 +12,7 @@
 // Geometry: the levels are vertex-centred in padded coordinates as in hierarchy.hpp (coarse
 // node I sits on fine node 2I, ghosts hold 0), so any map size works without padding.
 // Stencils are 9-point, index k = (dy + 1) * 3 + (dx + 1), k = 4 the centre.
-#include <array>
 #include <cstddef>
-#include <cstdint>
-#include <optional>
 #include <vector>
 
 #include "solve/q_level.hpp"
@@ -78,26 +75,11 @@ struct CoarseBox {
   int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
 };
 
-/// Scratch of the setup (two rings of 3 fine rows: A P and the prolongation blocks), kept by
-/// the hierarchy so that a rebuild allocates nothing.
+/// Scratch of the setup (fine operator rows split by column parity, and a ring of 3 fine rows
+/// of A P), kept by the hierarchy so that a rebuild allocates nothing.
 struct GalerkinScratch {
+  std::vector<double> ops;
   std::vector<double> ap;
-  std::vector<std::array<float, 4>> pblocks;
-  /// The values of an open coarse node of the finest level (galerkin_open.cpp): one whose
-  /// fine neighbourhood is all free, which therefore takes the same P, R and A_c as any other.
-  struct OpenValues {
-    std::array<float, kTransfer> p{}, rt{};
-    std::array<float, 9> a{};
-    double dinv = 0.0;
-  };
-  // The open nodes of the coarse level built last, when it is level `chain_level` of a
-  // hierarchy rebuilt in full from a uniform fine level (-1: none): coarsenGalerkin continues
-  // the chain with the next level.
-  std::vector<std::uint8_t> open, open_next;  // per coarse padded node: 1 when open
-  std::vector<std::uint32_t> open_rows;       // per coarse column: open windows in the rows
-  std::vector<OpenValues> open_values;        // per coarse level, for open_stencil
-  std::optional<Stencil> open_stencil;        // the stencil open_values were computed for
-  int chain_level = -1;
 };
 
 /// Banded LU (no pivoting: the coarse operators are diagonally dominant M-matrix-like) of the
@@ -172,17 +154,11 @@ void galerkinProlongAdd(const GalerkinLevel& coarse, const LevelArray<double>& e
                         std::ptrdiff_t fs, int fw, int fh);
 
 /// P, R and A_c = R A P of the coarse level of `fine` (the problem's level, whose operator is
-/// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers. With `box`, only
-/// the coarse nodes in it are recomputed and `coarse` must already be the coarse level of a
-/// fine level of the same size (GalerkinHierarchy::update).
-/// A full rebuild of a uniform fine level takes the values of "open" coarse nodes, whose fine
-/// nodes within 6 of theirs are all free, from one all-free patch instead of computing them:
-/// bit for bit the same result (`open_shortcut` = false computes every node, for the tests).
-/// coarsenGalerkin continues this on the next coarse level when `fine` is the level the same
-/// scratch built last in full (a hierarchy's rebuild): a node all of whose fine nodes within
-/// 6 are open is open.
+/// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers (galerkin_setup.cpp).
+/// With `box`, only the coarse nodes in it are recomputed and `coarse` must already be the
+/// coarse level of a fine level of the same size (GalerkinHierarchy::update).
 void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
-                   const CoarseBox* box, bool open_shortcut = true);
+                   const CoarseBox* box);
 void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
                      const CoarseBox* box);
 /// The same into a new level (the tests).
@@ -194,15 +170,6 @@ GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);
 /// nodes and ghosts).
 void galerkinSmooth(GalerkinLevel& L, int sweeps = 1);
 void galerkinResidual(GalerkinLevel& L);
-
-/// Node by node, without the open-node shortcut unless `open` (per coarse node, flags of the
-/// nodes that take the values `ov`) is given: galerkin_setup.cpp. `box` as for coarsenQLevel.
-void coarsenQLevelNodes(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
-                        const CoarseBox* box, const std::uint8_t* open,
-                        const GalerkinScratch::OpenValues* ov);
-void coarsenGalerkinNodes(const GalerkinLevel& fine, GalerkinLevel& coarse,
-                          GalerkinScratch& scratch, const CoarseBox* box, const std::uint8_t* open,
-                          const GalerkinScratch::OpenValues* ov);
 
 void factorCoarsest(const GalerkinLevel& L, BandedLu& lu);
 void solveBanded(BandedLu& lu, const LevelArray<double>& f, LevelArray<double>& u);

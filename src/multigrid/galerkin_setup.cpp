@@ -1,325 +1,405 @@
 // Setup of the Galerkin coarse levels (galerkin.hpp): operator-dependent interpolation and the
-// coarse operators R A P, node by node. Runs once per solve. The shortcut for open nodes is in
-// galerkin_open.cpp, the coarsest level's banded LU in banded_lu.cpp.
+// coarse operators R A P. Runs once per solve (the coarsest level's banded LU is in
+// banded_lu.cpp).
+//
+// Eight coarse nodes per vector. For coarse column I, the fine nodes of its footprint are
+// 2I - 1, 2I and 2I + 1, whose column parities do not depend on I: every product of R, A and P
+// has the same shape at every coarse node, and reads R and P at coarse offsets and A at fine
+// offsets that are the same for all eight lanes. So each fine row of the operator is split
+// once by column parity (galerkin_rows.cpp), and everything else
+// runs on contiguous coarse-indexed rows. The row tails take the same templates with one lane
+// (double), the same operations in the same order, so a node's values do not depend on where
+// its row's vectors start: a box update (GalerkinHierarchy::update) matches a full rebuild bit
+// for bit. As a scalar loop node by node, this setup took 64 ns per fine node on a 513^2
+// random map (half of a fresh paper-mode solve), and it also needed a shortcut for open nodes
+// (whose neighbourhood is all free) to be affordable on large maps. See docs/numerics.md.
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
-#include <type_traits>
-#include <utility>
 
 #include "multigrid/galerkin.hpp"
-
+#include "multigrid/galerkin_rows.hpp"
 namespace hbvp::detail {
 namespace {
 
-// A fine level seen through two callables: op(i, k) is the coupling of live node i to its
-// neighbour in slot k (0 whenever that neighbour is fixed, dead or a ghost), live(i) whether
-// node i is an unknown.
-template <class Op, class Live>
-struct FineView {
-  int w, h;
-  std::ptrdiff_t s;
-  Op op;
-  Live live;
-  bool inside(int x, int y) const { return x >= 1 && x <= w && y >= 1 && y <= h; }
-  std::ptrdiff_t at(int x, int y) const { return static_cast<std::ptrdiff_t>(y) * s + x; }
-  std::ptrdiff_t off(int k) const { return kDx(k) + kDy(k) * s; }
+using namespace galerkin_rows;
+
+// A fine level for coarsen(): its size and its rows.
+struct QFine {
+  const QLevel& L;
+  static constexpr bool kNine = false;
+  int w() const { return L.w; }
+  int h() const { return L.h; }
+  void gather(int y, int parity, int lo, int hi, const OpRow& a, const OpRow* at) const {
+    gatherQRow(L, y, parity, lo, hi, a, at);
+  }
+};
+struct GFine {
+  const GalerkinLevel& L;
+  static constexpr bool kNine = true;
+  int w() const { return L.w; }
+  int h() const { return L.h; }
+  void gather(int y, int parity, int lo, int hi, const OpRow& a, const OpRow* at) const {
+    gatherGRow(L, y, parity, lo, hi, a, at);
+  }
 };
 
-// Weights of fine node (x, y), which lies between two coarse nodes on a coarse line, towards
-// them: its stencil collapsed onto the line. Slot s * along + t * across is the t-th coupling
-// of side s (0: towards w0, 1: on the line, 2: towards w1); along = 1, across = 3 for a
-// coarse row, the other way round for a column.
-template <class View>
-void lineWeights(const View& F, int x, int y, int along, int across, float& w0, float& w1) {
-  if (!F.inside(x, y) || !F.live(F.at(x, y))) return;
-  const std::ptrdiff_t f = F.at(x, y);
-  auto side = [&](int s) {
-    return F.op(f, s * along) + F.op(f, s * along + across) + F.op(f, s * along + 2 * across);
-  };
-  const double centre = side(1);
-  if (centre > 0.0) {
-    w0 = static_cast<float>(-side(0) / centre);
-    w1 = static_cast<float>(-side(2) / centre);
-  }
+// Doubles per scratch row of a coarse row of stride cs: a whole number of vectors, and never a
+// multiple of 2 KiB. Rows a multiple of 4 KiB apart share the L1 cache's sets, and the kernels
+// below stream up to 40 of them at once: at Milan_1_1024's stride (514) the first coarsening
+// took 29 ns per fine node, against 18-25 on the other large maps.
+std::size_t rowLength(std::ptrdiff_t cs) {
+  std::size_t len = (static_cast<std::size_t>(cs) + kLanes - 1) / kLanes * kLanes + kLanes;
+  if (len % 256 == 0) len += kLanes;
+  return len;
 }
 
-// The kTransfer slots of one coarse node in the slot planes of a transfer vector.
-template <class T>  // float or const float
-struct TransferRef {
-  T* at;              // slot 0 of the node
-  std::size_t plane;  // floats per slot plane
-  T& operator[](int slot) const { return at[static_cast<std::size_t>(slot) * plane]; }
+// The transfer planes of a coarse level (p or rt), offset to coarse row J.
+struct TransferRow {
+  float* t[kTransfer];
+  TransferRow(LevelArray<float>& v, std::size_t plane, std::ptrdiff_t row) {
+    for (int k = 0; k < kTransfer; ++k) t[k] = v.data() + static_cast<std::size_t>(k) * plane + row;
+  }
 };
 
-// Operator-dependent interpolation (Dendy's black-box multigrid): a fine node on a coarse
-// line takes the weights of its stencil collapsed onto that line, a fine node in a coarse
-// cell the stencil-weighted mean of its already interpolated neighbours. Near a wall the
-// weights sum to less than 1, which is the absorption the coarse grid could not see.
-template <class View>
-void interpolation(const View& F, int cw, int ch, std::ptrdiff_t cs, const CoarseBox& box,
-                   bool whole, LevelArray<float>& p, const std::uint8_t* open,
-                   const std::array<float, kTransfer>& open_p) {
-  // Pass 1 writes the coincident and edge slots, pass 2 the centre slots from them.
+// Pass 1 of the interpolation on coarse row J: the coincident weight (fine (2I, 2J)) and the
+// edge weights, of a fine node between two coarse nodes on a coarse row (fine (2I + 1, 2J):
+// `even1`) or column (fine (2I, 2J + 1): `odd0`), its stencil collapsed onto that line.
+template <bool kNine, class V>
+[[gnu::always_inline]] inline void edgeWeights(const OpRow& even0, const OpRow& even1,
+                                               const OpRow& odd0, const TransferRow& w,
+                                               std::ptrdiff_t I) {
+  auto op = [I](const OpRow& r, int k) __attribute__((always_inline)) {
+    return !kNine && isCorner(k) ? V{} : ld<V>(r.k[k] + I);
+  };
+  stf(w.t[kCoincident] + I, keep(op(even0, kLive) > 0.0, V{} + 1.0));
+  // Side s of the collapsed stencil: slots s * along + t * across, t = 0..2.
+  auto line = [&](const OpRow& r, int along, int across, int s0, int s1)
+      __attribute__((always_inline)) {
+    auto side = [&](int s) __attribute__((always_inline)) {
+      return op(r, s * along) + op(r, s * along + across) + op(r, s * along + 2 * across);
+    };
+    const V centre = side(1);
+    const auto ok = (centre > 0.0) & (op(r, kLive) > 0.0);
+    stf(w.t[s0] + I, keep(ok, -side(0) / centre));
+    stf(w.t[s1] + I, keep(ok, -side(2) / centre));
+  };
+  line(even1, 1, 3, kH0, kH1);
+  line(odd0, 3, 1, kV0, kV1);
+}
+
+// Pass 2 on coarse row J: a fine node in a coarse cell (fine (2I + 1, 2J + 1): `odd1`) takes
+// the stencil-weighted mean of its already interpolated neighbours: the corners are coincident
+// nodes of C, C + 1, C + cs, C + cs + 1, the sides edge nodes.
+template <bool kNine, class V>
+[[gnu::always_inline]] inline void cellWeights(const OpRow& odd1, const TransferRow& w,
+                                               std::ptrdiff_t cs, std::ptrdiff_t I) {
+  auto a = [&](int k) __attribute__((always_inline)) {
+    return !kNine && isCorner(k) ? V{} : ld<V>(odd1.k[k] + I);
+  };
+  auto t = [&](int slot, std::ptrdiff_t d) __attribute__((always_inline)) {
+    return ldf<V>(w.t[slot] + I + d);
+  };
+  const V centre = a(4);
+  const auto ok = (centre > 0.0) & (a(kLive) > 0.0);
+  const V d00 = a(0) * t(kCoincident, 0) + a(1) * t(kH0, 0) + a(3) * t(kV0, 0);
+  const V d10 = a(2) * t(kCoincident, 1) + a(1) * t(kH1, 0) + a(5) * t(kV0, 1);
+  const V d01 = a(6) * t(kCoincident, cs) + a(7) * t(kH0, cs) + a(3) * t(kV1, 0);
+  const V d11 = a(8) * t(kCoincident, cs + 1) + a(7) * t(kH1, cs) + a(5) * t(kV1, 1);
+  stf(w.t[kD00] + I, keep(ok, -d00 / centre));
+  stf(w.t[kD10] + I, keep(ok, -d10 / centre));
+  stf(w.t[kD01] + I, keep(ok, -d01 / centre));
+  stf(w.t[kD11] + I, keep(ok, -d11 / centre));
+}
+
+HBVP_SIMD_CLONES void edgeRow(const OpRow& even0, const OpRow& even1, const OpRow& odd0,
+                              const TransferRow& w, bool nine, int lo, int hi) {
+  auto run = [&]<bool kNine>() __attribute__((always_inline)) {
+    lanes(
+        lo, hi, [&](auto v, std::ptrdiff_t I) __attribute__((always_inline)) {
+          edgeWeights<kNine, decltype(v)>(even0, even1, odd0, w, I);
+        });
+  };
+  nine ? run.template operator()<true>() : run.template operator()<false>();
+}
+
+HBVP_SIMD_CLONES void cellRow(const OpRow& odd1, const TransferRow& w, std::ptrdiff_t cs, bool nine,
+                              int lo, int hi) {
+  auto run = [&]<bool kNine>() __attribute__((always_inline)) {
+    lanes(
+        lo, hi, [&](auto v, std::ptrdiff_t I) __attribute__((always_inline)) {
+          cellWeights<kNine, decltype(v)>(odd1, w, cs, I);
+        });
+  };
+  nine ? run.template operator()<true>() : run.template operator()<false>();
+}
+
+// Operator-dependent interpolation (Dendy's black-box multigrid) over the coarse rows and
+// columns of `box`: a fine node on a coarse line takes the weights of its stencil collapsed
+// onto that line, a fine node in a coarse cell the stencil-weighted mean of its already
+// interpolated neighbours. Near a wall the weights sum to less than 1, which is the
+// absorption the coarse grid could not see. P from the rows of A, R from the same
+// construction on those of A^T (the operator is non-symmetric for eps > 0). Cell weights of
+// row J read the edge weights of row J + 1, so they run one row behind.
+template <class Fine>
+void interpolation(const Fine& F, GalerkinLevel& G, const CoarseBox& box, bool whole,
+                   GalerkinScratch& scratch) {
+  const int cw = G.w, ch = G.h;
+  const std::ptrdiff_t cs = G.stride;
   const int I0 = std::max(box.x0, 0), I1 = std::min(box.x1, cw);
   const int J0 = std::max(box.y0, 0), J1 = std::min(box.y1, ch);
-  const std::size_t plane = static_cast<std::size_t>(cs) * static_cast<std::size_t>(ch + 2);
-  if (whole) p.assign(static_cast<std::size_t>(kTransfer) * plane, 0.0f);
-  auto slot = [&](std::ptrdiff_t C) { return TransferRef<float>{p.data() + C, plane}; };
-  for (int J = J0; J <= J1; ++J) {
-    for (int I = I0; I <= I1; ++I) {
-      const TransferRef<float> w = slot(J * cs + I);
-      if (open != nullptr && open[J * cs + I]) {
-        for (int k = 0; k < kTransfer; ++k) w[k] = open_p[static_cast<std::size_t>(k)];
-        continue;
-      }
-      if (!whole) {
-        for (int k = 0; k < kTransfer; ++k) w[k] = 0.0f;
-      }
-      const int X = 2 * I, Y = 2 * J;
-      if (F.inside(X, Y) && F.live(F.at(X, Y))) w[kCoincident] = 1.0f;
-      lineWeights(F, X + 1, Y, 1, 3, w[kH0], w[kH1]);  // on coarse row J
-      lineWeights(F, X, Y + 1, 3, 1, w[kV0], w[kV1]);  // on coarse column I
-    }
+  const std::size_t plane = G.padded();
+  if (whole) {
+    G.p.assign(static_cast<std::size_t>(kTransfer) * plane, 0.0f);
+    G.rt.assign(static_cast<std::size_t>(kTransfer) * plane, 0.0f);
   }
-  for (int J = J0; J <= J1; ++J) {
-    for (int I = I0; I <= I1; ++I) {
-      const std::ptrdiff_t C = J * cs + I;
-      const int X = 2 * I + 1, Y = 2 * J + 1;
-      if (open != nullptr && open[C]) continue;  // all slots written in pass 1
-      if (!F.inside(X, Y) || !F.live(F.at(X, Y))) continue;
-      const std::ptrdiff_t f = F.at(X, Y);
-      const double centre = F.op(f, 4);
-      if (!(centre > 0.0)) continue;
-      const TransferRef<float> c = slot(C);
-      const TransferRef<float> e = slot(C + 1);
-      const TransferRef<float> n = slot(C + cs);
-      const TransferRef<float> ne = slot(C + cs + 1);
-      // Neighbours of the cell-centre node: corners are coincident nodes, sides are edges.
-      const double d00 = F.op(f, 0) * c[kCoincident] + F.op(f, 1) * c[kH0] + F.op(f, 3) * c[kV0];
-      const double d10 = F.op(f, 2) * e[kCoincident] + F.op(f, 1) * c[kH1] + F.op(f, 5) * e[kV0];
-      const double d01 = F.op(f, 6) * n[kCoincident] + F.op(f, 7) * n[kH0] + F.op(f, 3) * c[kV1];
-      const double d11 = F.op(f, 8) * ne[kCoincident] + F.op(f, 7) * n[kH1] + F.op(f, 5) * e[kV1];
-      const TransferRef<float> w = slot(C);
-      w[kD00] = static_cast<float>(-d00 / centre);
-      w[kD10] = static_cast<float>(-d10 / centre);
-      w[kD01] = static_cast<float>(-d01 / centre);
-      w[kD11] = static_cast<float>(-d11 / centre);
-    }
-  }
-}
-
-// Prolongation of fine node g = (gx, gy) as a 2 x 2 block of weights towards the coarse nodes
-// owner(g) + (dx, dy), owner(g) = (gx >> 1, gy >> 1), dx, dy in {0, 1}, index dy * 2 + dx; 0
-// where g's parity has no such target. A fixed shape keeps the R A P loops free of branches.
-using PBlock = std::array<float, 4>;
-inline PBlock pblock(const float* p, std::size_t plane, std::ptrdiff_t cs, int gx, int gy) {
-  const TransferRef<const float> o{p + (gy >> 1) * cs + (gx >> 1), plane};
-  switch ((gx & 1) + 2 * (gy & 1)) {
-    case 0:
-      return {o[kCoincident], 0.0f, 0.0f, 0.0f};
-    case 1:
-      return {o[kH0], o[kH1], 0.0f, 0.0f};
-    case 2:
-      return {o[kV0], 0.0f, o[kV1], 0.0f};
-    default:
-      return {o[kD00], o[kD10], o[kD01], o[kD11]};
-  }
-}
-
-// The 9 restriction weights from fine nodes 2C + (a, b) to coarse node C, index
-// (b + 1) * 3 + (a + 1), a, b in {-1, 0, 1}.
-inline void restrictionWeights(const float* rt, std::size_t plane, std::ptrdiff_t C,
-                               std::ptrdiff_t cs, double r[9]) {
-  auto at = [&](std::ptrdiff_t o, int s) {
-    return static_cast<double>(
-        rt[static_cast<std::size_t>(s) * plane + static_cast<std::size_t>(o)]);
+  if (I0 > I1 || J0 > J1) return;
+  // For rows J and J - 1, A and A^T: four parity rows each, (2J, even), (2J, odd),
+  // (2J + 1, even), (2J + 1, odd).
+  const std::size_t len = rowLength(cs);
+  scratch.ops.resize(2 * 2 * 4 * kRowPlanes * len);
+  auto row = [&](int J, int t, int r) {
+    OpRow o;
+    double* base = scratch.ops.data() +
+                   static_cast<std::size_t>((((J & 1) * 2 + t) * 4 + r) * kRowPlanes) * len;
+    for (int k = 0; k < kRowPlanes; ++k) o.k[k] = base + static_cast<std::size_t>(k) * len;
+    return o;
   };
-  r[0] = at(C - cs - 1, kD11);
-  r[1] = at(C - cs, kV1);
-  r[2] = at(C - cs, kD01);
-  r[3] = at(C - 1, kH1);
-  r[4] = at(C, kCoincident);
-  r[5] = at(C, kH0);
-  r[6] = at(C - 1, kD10);
-  r[7] = at(C, kV0);
-  r[8] = at(C, kD00);
+  LevelArray<float>* out[2] = {&G.p, &G.rt};
+  for (int J = J0; J <= J1 + 1; ++J) {
+    if (J <= J1) {
+      for (int r = 0; r < 4; ++r) {
+        const OpRow at = row(J, 1, r);
+        F.gather(2 * J + (r >> 1), r & 1, I0, I1, row(J, 0, r), &at);
+      }
+      for (int t = 0; t < 2; ++t) {
+        edgeRow(row(J, t, 0), row(J, t, 1), row(J, t, 2), TransferRow(*out[t], plane, J * cs),
+                Fine::kNine, I0, I1);
+      }
+    }
+    if (J > J0) {
+      for (int t = 0; t < 2; ++t) {
+        cellRow(row(J - 1, t, 3), TransferRow(*out[t], plane, (J - 1) * cs), cs, Fine::kNine, I0,
+                I1);
+      }
+    }
+  }
 }
 
-// Calls f(std::integral_constant<int, k>) for k = 0..8: the stencil slot is a compile-time
-// constant in the body, so View::op's switch folds away.
-template <class F>
-inline void forEachSlot(F&& f) {
-  [&]<int... K>(std::integer_sequence<int, K...>) {
-    (f(std::integral_constant<int, K>{}), ...);
+// A P on fine row y, at the fine nodes of column parity PX (index I: fine 2I + PX) and row
+// parity PY = y & 1. (A P)(f, D) is non-zero only for coarse D within two of f's owner
+// (fx >> 1, fy >> 1): 16 keys, D - owner + 1 in {0..3}^2. Neighbour k of f lies at owner
+// offset ((PX + dx) >> 1, (PY + dy) >> 1) with parity ((PX + dx) & 1, (PY + dy) & 1), so its
+// prolongation slots and their keys are constants. `p`: the prolongation planes at f's owner
+// row; kNine: the fine operator has corner couplings (a Galerkin level).
+// The keys of (A P)(f, .) that can be non-zero at a fine node of parity (PX, PY), as bits:
+// the others are neither stored nor read (their products with R would add +0, which leaves a
+// sum unchanged, as no sum here is -0).
+constexpr unsigned usedKeys(int PX, int PY, bool nine) {
+  unsigned m = 0;
+  for (int k = 0; k < 9; ++k) {
+    if (!nine && isCorner(k)) continue;
+    const int gx = PX + kDx(k), gy = PY + kDy(k);
+    const int key = ((gy >> 1) + 1) * 4 + ((gx >> 1) + 1);
+    m |= 1u << key;
+    if (gx & 1) m |= 1u << (key + 1);
+    if (gy & 1) m |= 1u << (key + 4);
+    if ((gx & 1) && (gy & 1)) m |= 1u << (key + 5);
   }
-  (std::make_integer_sequence<int, 9>{});
+  return m;
+}
+
+template <int PX, int PY, bool kNine, class V>
+[[gnu::always_inline]] inline void apNodes(const OpRow& a, const float* const* p, std::ptrdiff_t cs,
+                                           double* const* out, std::ptrdiff_t I) {
+  V acc[16] = {};
+  unroll<9>([&](auto slot) __attribute__((always_inline)) {
+    constexpr int k = decltype(slot)::value;
+    if constexpr (kNine || !isCorner(k)) {
+      constexpr int gx = PX + kDx(k), gy = PY + kDy(k);
+      constexpr int ox = gx >> 1, oy = gy >> 1;  // owner offset, -1..1
+      constexpr int key = (oy + 1) * 4 + (ox + 1);
+      const std::ptrdiff_t at = oy * cs + ox + I;
+      const V c = ld<V>(a.k[k] + I);
+      auto w = [&](int s) __attribute__((always_inline)) {
+        return ldf<V>(p[s] + at);
+      };
+      if constexpr ((gx & 1) == 0 && (gy & 1) == 0) {
+        acc[key] += c * w(kCoincident);
+      } else if constexpr ((gy & 1) == 0) {
+        acc[key] += c * w(kH0);
+        acc[key + 1] += c * w(kH1);
+      } else if constexpr ((gx & 1) == 0) {
+        acc[key] += c * w(kV0);
+        acc[key + 4] += c * w(kV1);
+      } else {
+        acc[key] += c * w(kD00);
+        acc[key + 1] += c * w(kD10);
+        acc[key + 4] += c * w(kD01);
+        acc[key + 5] += c * w(kD11);
+      }
+    }
+  });
+  unroll<16>([&](auto key) __attribute__((always_inline)) {
+    if constexpr ((usedKeys(PX, PY, kNine) >> key.value) & 1u)
+      st(out[key.value] + I, acc[key.value]);
+  });
+}
+
+template <int PX, int PY, bool kNine>
+[[gnu::always_inline]] inline void apRowAt(const OpRow& a, const float* const* p, std::ptrdiff_t cs,
+                                           double* const* out, int lo, int hi) {
+  lanes(
+      lo, hi, [&](auto v, std::ptrdiff_t I) __attribute__((always_inline)) {
+        apNodes<PX, PY, kNine, decltype(v)>(a, p, cs, out, I);
+      });
+}
+
+// Both column parities of fine row y: odd ones over [lo - 1, hi], even ones over [lo, hi]
+// (coarse columns lo..hi read fine columns 2 lo - 1 .. 2 hi + 1).
+HBVP_SIMD_CLONES void apRow(const OpRow& even, const OpRow& odd, const float* const* p,
+                            std::ptrdiff_t cs, double* const* out_even, double* const* out_odd,
+                            int y, bool nine, int lo, int hi) {
+  auto run = [&]<bool kNine>() __attribute__((always_inline)) {
+    if (y & 1) {
+      apRowAt<0, 1, kNine>(even, p, cs, out_even, lo, hi);
+      apRowAt<1, 1, kNine>(odd, p, cs, out_odd, lo - 1, hi);
+    } else {
+      apRowAt<0, 0, kNine>(even, p, cs, out_even, lo, hi);
+      apRowAt<1, 0, kNine>(odd, p, cs, out_odd, lo - 1, hi);
+    }
+  };
+  if (nine) {
+    run.template operator()<true>();
+  } else {
+    run.template operator()<false>();
+  }
+}
+
+// A_c(C, C + e) = sum over the 9 fine nodes f = 2C + (a, b) of R(C, f) (A P)(f, C + e). f's
+// A P row: fine row 2J + b, column parity of 2I + a at index I - 1 (a = -1) or I, with key
+// e + 1 + (C - owner(f)). A row whose centre does not dominate 1e-6 of its sum is dead.
+struct RapArgs {
+  const float* rt[kTransfer];  // restriction planes at coarse row J
+  const double* ap[3][2][16];  // A P of fine rows 2J - 1 .. 2J + 1, parity, key
+  float* a[9];                 // coefficient planes at coarse row J
+  double* dinv;                // at coarse row J
+  std::ptrdiff_t cs;
+};
+
+template <bool kNine, class V>
+[[gnu::always_inline]] inline void rapNodes(const RapArgs& g, std::ptrdiff_t I) {
+  const std::ptrdiff_t cs = g.cs;
+  auto r = [&](int slot, std::ptrdiff_t d) __attribute__((always_inline)) {
+    return ldf<V>(g.rt[slot] + I + d);
+  };
+  // Restriction weight of fine 2C + (a, b), index (b + 1) * 3 + (a + 1).
+  const V rw[9] = {r(kD11, -cs - 1), r(kV1, -cs), r(kD01, -cs), r(kH1, -1), r(kCoincident, 0),
+                   r(kH0, 0),        r(kD10, -1), r(kV0, 0),    r(kD00, 0)};
+  V acc[9] = {};
+  unroll<3>([&](auto bb) __attribute__((always_inline)) {
+    constexpr int b = decltype(bb)::value - 1;
+    constexpr int sy = b < 0 ? 2 : 1;
+    unroll<3>([&](auto aa) __attribute__((always_inline)) {
+      constexpr int a = decltype(aa)::value - 1;
+      constexpr int sx = a < 0 ? 2 : 1;
+      constexpr int parity = a == 0 ? 0 : 1;
+      const V w = rw[(b + 1) * 3 + (a + 1)];
+      const std::ptrdiff_t at = I + (a < 0 ? -1 : 0);
+      unroll<3>([&](auto ey) __attribute__((always_inline)) {
+        unroll<3>([&](auto ex) __attribute__((always_inline)) {
+          constexpr int key = (ey.value + sy - 1) * 4 + (ex.value + sx - 1);
+          if constexpr ((usedKeys(parity, b != 0, kNine) >> key) & 1u) {
+            acc[ey.value * 3 + ex.value] += w * ld<V>(g.ap[b + 1][parity][key] + at);
+          }
+        });
+      });
+    });
+  });
+  V sum = V{} + 0.0;
+  for (const V& v : acc) sum += magnitude(v);
+  const auto ok = acc[4] > 1e-6 * sum;
+  for (int k = 0; k < 9; ++k) stf(g.a[k] + I, keep(ok, acc[k]));
+  st(g.dinv + I, keep(ok, 1.0 / roundToFloat(acc[4])));
+}
+
+HBVP_SIMD_CLONES void rapRow(const RapArgs& g, bool nine, int lo, int hi) {
+  auto run = [&]<bool kNine>() __attribute__((always_inline)) {
+    lanes(
+        lo, hi, [&](auto v, std::ptrdiff_t I) __attribute__((always_inline)) {
+          rapNodes<kNine, decltype(v)>(g, I);
+        });
+  };
+  nine ? run.template operator()<true>() : run.template operator()<false>();
 }
 
 // Into G's own buffers (a hierarchy rebuilt for a map of the same size reuses them). `box`:
 // only the coarse nodes in it are recomputed (GalerkinHierarchy::update); null: all of them.
-// `open`: flags of the coarse nodes that take the values `ov` (null: none).
-template <class View>
-void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box,
-             const std::uint8_t* open, const GalerkinScratch::OpenValues* ov) {
+template <class Fine>
+void coarsen(const Fine& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box) {
   const bool whole = box == nullptr;
   if (whole) {
-    G.w = F.w / 2;
-    G.h = F.h / 2;
+    G.w = F.w() / 2;
+    G.h = F.h() / 2;
     G.stride = G.w + 2;
   }
   const std::size_t n = G.padded();
   const std::ptrdiff_t cs = G.stride;
   const CoarseBox all{0, 0, G.w + 1, G.h + 1};
   const CoarseBox& B = whole ? all : *box;
-  static const GalerkinScratch::OpenValues kNone;
-  const GalerkinScratch::OpenValues& values = ov != nullptr ? *ov : kNone;
-  interpolation(F, G.w, G.h, cs, B, whole, G.p, open, values.p);
-  // R from the same construction on A^T: a^T(i, k) = a(i + off_k, 8 - k).
-  auto opT = [&F](std::ptrdiff_t i, int k) {
-    if (k == 4) return F.op(i, 4);
-    const std::ptrdiff_t j = i + F.off(k);
-    return F.live(j) ? F.op(j, 8 - k) : 0.0;
-  };
-  const FineView<decltype(opT), decltype(F.live)> FT{F.w, F.h, F.s, opT, F.live};
-  interpolation(FT, G.w, G.h, cs, B, whole, G.rt, open, values.rt);
+  interpolation(F, G, B, whole, scratch);
 
-  // The rows of A_c recomputed: the box's interior nodes.
+  // The rows of A_c recomputed: the box's interior nodes. Each is written in full below.
   const int I0 = std::max(B.x0, 1), I1 = std::min(B.x1, G.w);
   const int J0 = std::max(B.y0, 1), J1 = std::min(B.y1, G.h);
   if (whole) {
     G.a.assign(9 * n, 0.0f);
     G.dinv.assign(n, 0.0);
     for (LevelArray<double>* v : {&G.u, &G.f, &G.r}) v->assign(n, 0.0);
-  } else {
-    for (int J = J0; J <= J1; ++J) {
-      for (int I = I0; I <= I1; ++I) {
-        const std::size_t C = G.at(I, J);
-        for (int k = 0; k < 9; ++k) G.coef(k, C) = 0.0f;
-        G.dinv[C] = 0.0;
-      }
-    }
   }
   if (I0 > I1 || J0 > J1) return;
-  // A_c = R (A P), one fine row of A P at a time. (A P)(f, D) is non-zero only for D within
-  // two coarse nodes of f's owner (fx >> 1, fy >> 1): a row holds 16 values per fine node,
-  // keyed by D - owner(f) + 1 in {0..3}^2. Coarse row J reads fine rows 2J - 1 .. 2J + 1 of
-  // A P, and fine row fy of A P the prolongation blocks of rows fy - 1 .. fy + 1: two rings
-  // of 3 rows.
-  constexpr int kKeys = 16;
-  const std::size_t row_len = static_cast<std::size_t>(kKeys) * static_cast<std::size_t>(F.s);
-  scratch.ap.resize(3 * row_len);  // every row is filled before it is read
-  scratch.pblocks.resize(3 * static_cast<std::size_t>(F.s));
-  PBlock* pring = scratch.pblocks.data();
-  auto apRow = [&](int fy) {
-    return scratch.ap.data() + static_cast<std::size_t>(fy % 3) * row_len;
-  };
-  auto pRow = [&](int gy) { return pring + static_cast<std::size_t>(gy % 3) * F.s; };
-  // Fine columns of A P that coarse columns I0..I1 read, and the prolongation blocks they use.
-  const int fx0 = 2 * I0 - 1, fx1 = std::min(2 * I1 + 1, F.w + 1);
-  auto fillP = [&](int gy) {
-    PBlock* row = pRow(gy);
-    for (int gx = fx0 - 1; gx <= std::min(fx1 + 1, F.w + 1); ++gx) {
-      row[gx] = pblock(G.p.data(), G.padded(), cs, gx, gy);
+  // One fine operator row split by parity, and a ring of 3 fine rows of A P (coarse row J
+  // reads fine rows 2J - 1 .. 2J + 1), each 2 parities x 16 keys.
+  const std::size_t len = rowLength(cs);
+  scratch.ops.resize(std::max(scratch.ops.size(), 2 * kRowPlanes * len));
+  scratch.ap.resize(3 * 2 * 16 * len);
+  OpRow parts[2];
+  for (int par = 0; par < 2; ++par) {
+    for (int k = 0; k < kRowPlanes; ++k) {
+      parts[par].k[k] = scratch.ops.data() + static_cast<std::size_t>(par * kRowPlanes + k) * len;
     }
+  }
+  auto apPlanes = [&](int y, int par, auto* out) {
+    double* base = scratch.ap.data() + static_cast<std::size_t>(((y % 3) * 2 + par) * 16) * len;
+    for (int key = 0; key < 16; ++key) out[key] = base + static_cast<std::size_t>(key) * len;
   };
-  // Fine node (fx, fy) of parity (PX, PY): the owner offsets of its neighbours are constants,
-  // so its 16 values accumulate in registers rather than through memory (with the scratch
-  // kept between rebuilds: a 513^2 hierarchy's setup went from 20.4 to 17.4 ms).
-  auto node = [&]<int PX, int PY>(int fx, int fy, const PBlock* const* prow, double* out) {
-    const std::ptrdiff_t f = F.at(fx, fy);
-    double acc[kKeys] = {};
-    forEachSlot([&](auto slot) {
-      constexpr int k = decltype(slot)::value;
-      const double c = F.op(f, k);
-      if (c == 0.0) return;  // folds away for the 5-point fine operator's corners
-      constexpr int ox = ((PX + kDx(k)) >> 1) + 1, oy = ((PY + kDy(k)) >> 1) + 1;
-      const PBlock& b = prow[kDy(k) + 1][fx + kDx(k)];
-      acc[oy * 4 + ox] += c * b[0];
-      acc[oy * 4 + ox + 1] += c * b[1];
-      acc[(oy + 1) * 4 + ox] += c * b[2];
-      acc[(oy + 1) * 4 + ox + 1] += c * b[3];
-    });
-    std::copy(acc, acc + kKeys, out);
-  };
-  auto fillRow = [&](int fy) {
-    double* row = apRow(fy);
-    if (fy < 1 || fy > F.h) {
-      std::fill(row + kKeys * fx0, row + kKeys * (fx1 + 1), 0.0);
-      return;
+  auto fillRow = [&](int y) {
+    F.gather(y, 0, I0, I1, parts[0], nullptr);
+    F.gather(y, 1, I0 - 1, I1, parts[1], nullptr);
+    const float* p[kTransfer];
+    for (int k = 0; k < kTransfer; ++k) {
+      p[k] = G.p.data() + static_cast<std::size_t>(k) * n + (y >> 1) * cs;
     }
-    const PBlock* prow[3] = {pRow(fy - 1), pRow(fy), pRow(fy + 1)};
-    // Fine node (fx, fy) feeds coarse nodes (fx >> 1 .. (fx + 1) >> 1, the same in y); open
-    // ones do not read it.
-    auto unread = [&](int fx) {
-      if (open == nullptr) return false;
-      for (int J = fy >> 1; J <= (fy + 1) >> 1; ++J) {
-        for (int I = fx >> 1; I <= (fx + 1) >> 1; ++I) {
-          if (!open[J * cs + I]) return false;
-        }
-      }
-      return true;
-    };
-    for (int fx = fx0; fx <= fx1; ++fx) {
-      double* out = row + kKeys * fx;
-      if (unread(fx)) continue;
-      if (fx < 1 || fx > F.w || !F.live(F.at(fx, fy))) {
-        std::fill(out, out + kKeys, 0.0);
-        continue;
-      }
-      if (fy & 1) {
-        (fx & 1) ? node.template operator()<1, 1>(fx, fy, prow, out)
-                 : node.template operator()<0, 1>(fx, fy, prow, out);
-      } else {
-        (fx & 1) ? node.template operator()<1, 0>(fx, fy, prow, out)
-                 : node.template operator()<0, 0>(fx, fy, prow, out);
-      }
-    }
+    double* out[2][16];
+    apPlanes(y, 0, out[0]);
+    apPlanes(y, 1, out[1]);
+    apRow(parts[0], parts[1], p, cs, out[0], out[1], y, Fine::kNine, I0, I1);
   };
-  fillP(2 * J0 - 2);
-  fillP(2 * J0 - 1);
-  fillP(2 * J0);
+  RapArgs g;
+  g.cs = cs;
   fillRow(2 * J0 - 1);
   for (int J = J0; J <= J1; ++J) {
-    for (int fy = 2 * J; fy <= 2 * J + 1; ++fy) {
-      fillP(fy + 1);  // rows fy - 1 .. fy + 1 are in the ring
-      fillRow(fy);
+    fillRow(2 * J);
+    fillRow(2 * J + 1);
+    const std::ptrdiff_t row = J * cs;
+    for (int k = 0; k < kTransfer; ++k) {
+      g.rt[k] = G.rt.data() + static_cast<std::size_t>(k) * n + row;
     }
-    for (int I = I0; I <= I1; ++I) {
-      const std::ptrdiff_t C = J * cs + I;
-      if (open != nullptr && open[C]) {
-        const auto c = static_cast<std::size_t>(C);
-        for (int k = 0; k < 9; ++k) G.coef(k, c) = values.a[static_cast<std::size_t>(k)];
-        G.dinv[c] = values.dinv;
-        continue;
-      }
-      double r[9];
-      restrictionWeights(G.rt.data(), G.padded(), C, cs, r);
-      double acc[9] = {};
-      for (int b = -1; b <= 1; ++b) {
-        const double* row = apRow(2 * J + b);
-        // owner(2J - 1) = J - 1, owner(2J) = owner(2J + 1) = J: the key of coarse offset e
-        // from C is e + 1 + (C - owner(f)).
-        const int sy = b < 0 ? 2 : 1;
-        for (int a = -1; a <= 1; ++a) {
-          const double w = r[(b + 1) * 3 + (a + 1)];
-          const double* ap = row + kKeys * (2 * I + a);
-          const int sx = a < 0 ? 2 : 1;
-          for (int ey = 0; ey < 3; ++ey) {
-            for (int ex = 0; ex < 3; ++ex) {
-              acc[ey * 3 + ex] += w * ap[(ey + sy - 1) * 4 + (ex + sx - 1)];
-            }
-          }
-        }
-      }
-      double sum = 0.0;
-      for (double v : acc) sum += std::abs(v);
-      if (acc[4] > 1e-6 * sum) {
-        const auto c = static_cast<std::size_t>(C);
-        for (int k = 0; k < 9; ++k) G.coef(k, c) = static_cast<float>(acc[k]);
-        G.dinv[c] = 1.0 / static_cast<double>(G.coef(4, c));
-      }
+    for (int k = 0; k < 9; ++k) g.a[k] = G.a.data() + static_cast<std::size_t>(k) * n + row;
+    g.dinv = G.dinv.data() + row;
+    for (int b = 0; b < 3; ++b) {
+      for (int par = 0; par < 2; ++par) apPlanes(2 * J - 1 + b, par, g.ap[b][par]);
     }
+    rapRow(g, Fine::kNine, I0, I1);
   }
   // Dead nodes keep a zero correction: drop every coupling into them.
   for (int J = J0; J <= J1; ++J) {
@@ -337,44 +417,28 @@ void coarsen(const View& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
 
 }  // namespace
 
-void coarsenQLevelNodes(const QLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                        const CoarseBox* box, const std::uint8_t* open,
-                        const GalerkinScratch::OpenValues* ov) {
-  const std::ptrdiff_t s = L.stride;
-  const double* m = L.mask.data();
-  auto live = [m](std::ptrdiff_t i) { return m[i] != 0.0; };
-  // (I - W) on free nodes: centre 1, side k the negated weight of eq. (2) towards a free node.
-  auto op = [&L, m, s](std::ptrdiff_t i, int k) -> double {
-    const bool u = L.uniform;
-    switch (k) {
-      case 4:
-        return 1.0;
-      case 3:
-        return -(u ? L.s.left : L.wl[i]) * m[i - 1];
-      case 5:
-        return -(u ? L.s.right : L.wr[i]) * m[i + 1];
-      case 1:
-        return -(u ? L.s.up : L.wu[i]) * m[i - s];
-      case 7:
-        return -(u ? L.s.down : L.wd[i]) * m[i + s];
-      default:
-        return 0.0;
-    }
-  };
-  const FineView<decltype(op), decltype(live)> F{L.w, L.h, s, op, live};
-  coarsen(F, G, scratch, box, open, ov);
+void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
+                   const CoarseBox* box) {
+  coarsen(QFine{fine}, coarse, scratch, box);
 }
 
-void coarsenGalerkinNodes(const GalerkinLevel& L, GalerkinLevel& G, GalerkinScratch& scratch,
-                          const CoarseBox* box, const std::uint8_t* open,
-                          const GalerkinScratch::OpenValues* ov) {
-  const double* d = L.dinv.data();
-  auto live = [d](std::ptrdiff_t i) { return d[i] != 0.0; };
-  auto op = [&L](std::ptrdiff_t i, int k) {
-    return static_cast<double>(L.coef(k, static_cast<std::size_t>(i)));
-  };
-  const FineView<decltype(op), decltype(live)> F{L.w, L.h, L.stride, op, live};
-  coarsen(F, G, scratch, box, open, ov);
+void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
+                     const CoarseBox* box) {
+  coarsen(GFine{fine}, coarse, scratch, box);
+}
+
+GalerkinLevel coarsenQLevel(const QLevel& fine) {
+  GalerkinLevel G;
+  GalerkinScratch scratch;
+  coarsenQLevel(fine, G, scratch, nullptr);
+  return G;
+}
+
+GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine) {
+  GalerkinLevel G;
+  GalerkinScratch scratch;
+  coarsenGalerkin(fine, G, scratch, nullptr);
+  return G;
 }
 
 }  // namespace hbvp::detail
