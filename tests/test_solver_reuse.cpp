@@ -3,11 +3,13 @@
 // time must cover the setup. Core tests: no files on disk.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
 #include "hbvp/error.hpp"
 #include "hbvp/solver.hpp"
+#include "solve/level_memory.hpp"
 #include "solve_support.hpp"
 
 namespace hbvp {
@@ -108,6 +110,34 @@ TEST(SolverReuse, RejectsInvalidOptionsAtConstruction) {
   SolverOptions o;
   o.tolerance = -1.0;
   EXPECT_THROW(Solver s(o), InputError);
+}
+
+// Freed level arrays of 2 MiB and more are kept for the next array of the same rounded size
+// (level_memory.cpp), so that a fresh solve after another finds its memory faulted in, and
+// the memory kept is bounded: of five freed 64 MiB blocks (320 MiB), four (256 MiB) come
+// back. The blocks are never touched, so they cost address space only.
+TEST(LevelMemory, FreedBlocksAreReusedUpToTheCap) {
+#ifdef HBVP_SANITIZED_BUILD
+  GTEST_SKIP() << "AddressSanitizer builds give every array its own allocation";
+#else
+  const std::size_t small = std::size_t{5} << 20, big = std::size_t{64} << 20;
+  void* a = detail::allocateLevelMemory(small);
+  detail::freeLevelMemory(a, small);
+  void* b = detail::allocateLevelMemory(small - 1000);  // the same number of huge pages
+  EXPECT_EQ(a, b);
+  detail::freeLevelMemory(b, small - 1000);
+  std::vector<void*> freed;
+  for (int i = 0; i < 5; ++i) freed.push_back(detail::allocateLevelMemory(big));
+  for (void* p : freed) detail::freeLevelMemory(p, big);
+  int back = 0;
+  std::vector<void*> again;
+  for (int i = 0; i < 5; ++i) {
+    again.push_back(detail::allocateLevelMemory(big));
+    back += std::find(freed.begin(), freed.end(), again.back()) != freed.end();
+  }
+  EXPECT_EQ(back, 4);  // the four freed last fill the 256 MiB
+  for (void* p : again) detail::freeLevelMemory(p, big);
+#endif
 }
 
 }  // namespace
