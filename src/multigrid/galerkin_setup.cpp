@@ -6,18 +6,19 @@
 // 2I - 1, 2I and 2I + 1, whose column parities do not depend on I: every product of R, A and P
 // has the same shape at every coarse node, and reads R and P at coarse offsets and A at fine
 // offsets that are the same for all eight lanes. So each fine row of the operator is split
-// once by column parity (galerkin_rows.cpp), and everything else
-// runs on contiguous coarse-indexed rows. The row tails take the same templates with one lane
-// (double), the same operations in the same order, so a node's values do not depend on where
-// its row's vectors start: a box update (GalerkinHierarchy::update) matches a full rebuild bit
-// for bit. As a scalar loop node by node, this setup took 64 ns per fine node on a 513^2
-// random map (half of a fresh paper-mode solve), and it also needed a shortcut for open nodes
-// (whose neighbourhood is all free) to be affordable on large maps. See docs/numerics.md.
+// once by column parity (galerkin_rows.cpp), and everything else runs on contiguous
+// coarse-indexed rows. The row tails take the same templates with one lane (double), the same
+// operations in the same order, so a node's values do not depend on where its row's vectors
+// start: a box update (GalerkinHierarchy::update) matches a full rebuild bit for bit. As a scalar
+// loop node by node, this setup took 64 ns per fine node on a 513^2 random map (half of a fresh
+// paper-mode solve), and it also needed a shortcut for open nodes (whose neighbourhood is all free)
+// to be affordable on large maps. See docs/numerics.md.
 #include <algorithm>
 #include <cstdint>
 
 #include "multigrid/galerkin.hpp"
 #include "multigrid/galerkin_rows.hpp"
+
 namespace hbvp::detail {
 namespace {
 
@@ -185,12 +186,6 @@ void interpolation(const Fine& F, GalerkinLevel& G, const CoarseBox& box, bool w
   }
 }
 
-// A P on fine row y, at the fine nodes of column parity PX (index I: fine 2I + PX) and row
-// parity PY = y & 1. (A P)(f, D) is non-zero only for coarse D within two of f's owner
-// (fx >> 1, fy >> 1): 16 keys, D - owner + 1 in {0..3}^2. Neighbour k of f lies at owner
-// offset ((PX + dx) >> 1, (PY + dy) >> 1) with parity ((PX + dx) & 1, (PY + dy) & 1), so its
-// prolongation slots and their keys are constants. `p`: the prolongation planes at f's owner
-// row; kNine: the fine operator has corner couplings (a Galerkin level).
 // The keys of (A P)(f, .) that can be non-zero at a fine node of parity (PX, PY), as bits:
 // the others are neither stored nor read (their products with R would add +0, which leaves a
 // sum unchanged, as no sum here is -0).
@@ -208,6 +203,12 @@ constexpr unsigned usedKeys(int PX, int PY, bool nine) {
   return m;
 }
 
+// A P on fine row y, at the fine nodes of column parity PX (index I: fine 2I + PX) and row
+// parity PY = y & 1. (A P)(f, D) is non-zero only for coarse D within two of f's owner
+// (fx >> 1, fy >> 1): 16 keys, D - owner + 1 in {0..3}^2. Neighbour k of f lies at owner
+// offset ((PX + dx) >> 1, (PY + dy) >> 1) with parity ((PX + dx) & 1, (PY + dy) & 1), so its
+// prolongation slots and their keys are constants. `p`: the prolongation planes at f's owner
+// row; kNine: the fine operator has corner couplings (a Galerkin level).
 template <int PX, int PY, bool kNine, class V>
 [[gnu::always_inline]] inline void apNodes(const OpRow& a, const float* const* p, std::ptrdiff_t cs,
                                            double* const* out, std::ptrdiff_t I) {
@@ -268,11 +269,7 @@ HBVP_SIMD_CLONES void apRow(const OpRow& even, const OpRow& odd, const float* co
       apRowAt<1, 0, kNine>(odd, p, cs, out_odd, lo - 1, hi);
     }
   };
-  if (nine) {
-    run.template operator()<true>();
-  } else {
-    run.template operator()<false>();
-  }
+  nine ? run.template operator()<true>() : run.template operator()<false>();
 }
 
 // A_c(C, C + e) = sum over the 9 fine nodes f = 2C + (a, b) of R(C, f) (A P)(f, C + e). f's
