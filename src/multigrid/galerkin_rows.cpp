@@ -5,6 +5,18 @@
 namespace hbvp::detail::galerkin_rows {
 namespace {
 
+// x where `flag` (exactly 0 or 1, as QLevel::mask) is 1, +0 elsewhere: by the bits of the
+// flag (1.0 has bit 61 set, 0.0 none), integer operations that every x86-64 level vectorises.
+template <class V>
+[[gnu::always_inline]] inline V onlyWhere(V flag, V x) {
+  if constexpr (std::is_same_v<V, Vec>) {
+    const simd::Mask m = -((reinterpret_cast<simd::Mask>(flag) >> 61) & 1);
+    return reinterpret_cast<Vec>(reinterpret_cast<simd::Mask>(x) & m);
+  } else {
+    return flag != 0.0 ? x : 0.0;
+  }
+}
+
 // The rows of A (and with kT of A^T, a^T(i, k) = a(i + off_k, 8 - k) where that node is
 // live) of lanes from fine node i (padded), row index I. The problem's level: centre 1, side
 // k the negated weight of eq. (2) towards a free node, no corners.
@@ -13,8 +25,7 @@ template <bool kT, bool kUniform, class V>
                                           const OpRow& a, const OpRow* at) {
   const std::ptrdiff_t s = L.stride;
   const double* m = L.mask.data();
-  const V mc = ld2<V>(m + i);
-  const auto live = mc != 0.0;
+  const V mc = ld2<V>(m + i);  // 1 on free nodes: also the centre and the live flag
   const V mu = ld2<V>(m + i - s), ml = ld2<V>(m + i - 1), mr = ld2<V>(m + i + 1),
           md = ld2<V>(m + i + s);
   auto w = [&](double uniform, const LevelArray<double>& v, std::ptrdiff_t j)
@@ -25,49 +36,46 @@ template <bool kT, bool kUniform, class V>
       return ld2<V>(v.data() + j);
     }
   };
-  const V one = keep(live, V{} + 1.0);
   const auto put = [I](const OpRow& r, int k, V v) __attribute__((always_inline)) {
     st(r.k[k] + I, v);
   };
-  put(a, 1, keep(live, -w(L.s.up, L.wu, i) * mu));
-  put(a, 3, keep(live, -w(L.s.left, L.wl, i) * ml));
-  put(a, 5, keep(live, -w(L.s.right, L.wr, i) * mr));
-  put(a, 7, keep(live, -w(L.s.down, L.wd, i) * md));
+  put(a, 1, onlyWhere(mc, -w(L.s.up, L.wu, i) * mu));
+  put(a, 3, onlyWhere(mc, -w(L.s.left, L.wl, i) * ml));
+  put(a, 5, onlyWhere(mc, -w(L.s.right, L.wr, i) * mr));
+  put(a, 7, onlyWhere(mc, -w(L.s.down, L.wd, i) * md));
   auto fixed = [&](const OpRow& r) __attribute__((always_inline)) {
-    put(r, 4, one);
-    put(r, kLive, one);
+    put(r, 4, mc);
+    put(r, kLive, mc);
   };
   fixed(a);
   if constexpr (kT) {
     fixed(*at);
     // a(j, 8 - k) = -(weight of j towards i) * m[i].
-    put(*at, 1, keep(live & (mu != 0.0), -w(L.s.down, L.wd, i - s) * mc));
-    put(*at, 3, keep(live & (ml != 0.0), -w(L.s.right, L.wr, i - 1) * mc));
-    put(*at, 5, keep(live & (mr != 0.0), -w(L.s.left, L.wl, i + 1) * mc));
-    put(*at, 7, keep(live & (md != 0.0), -w(L.s.up, L.wu, i + s) * mc));
+    put(*at, 1, onlyWhere(mc, onlyWhere(mu, -w(L.s.down, L.wd, i - s) * mc)));
+    put(*at, 3, onlyWhere(mc, onlyWhere(ml, -w(L.s.right, L.wr, i - 1) * mc)));
+    put(*at, 5, onlyWhere(mc, onlyWhere(mr, -w(L.s.left, L.wl, i + 1) * mc)));
+    put(*at, 7, onlyWhere(mc, onlyWhere(md, -w(L.s.up, L.wu, i + s) * mc)));
   }
 }
 
-// The same on a Galerkin level: its 9 coefficients (dead rows and columns hold 0).
+// The same on a Galerkin level: its 9 coefficients as they are, since the rows of dead nodes
+// and the couplings into them hold +0 already (coarsen() writes them so), and so do ghosts.
 template <bool kT, class V>
 [[gnu::always_inline]] inline void gNodes(const GalerkinLevel& L, std::ptrdiff_t i,
                                           std::ptrdiff_t I, const OpRow& a, const OpRow* at) {
   const std::size_t n = L.padded();
-  const double* d = L.dinv.data();
-  const auto live = ld2<V>(d + i) != 0.0;
-  const V one = keep(live, V{} + 1.0);
+  const V one = ifNonzero(ld2<V>(L.dinv.data() + i), V{} + 1.0);
   unroll<9>([&](auto slot) __attribute__((always_inline)) {
     constexpr int k = decltype(slot)::value;
     const float* plane = L.a.data() + static_cast<std::size_t>(k) * n;
-    const V c = keep(live, ld2f<V>(plane + i));
+    const V c = ld2<V>(plane + i);
     st(a.k[k] + I, c);
     if constexpr (kT) {
       if constexpr (k == 4) {
         st(at->k[4] + I, c);
       } else {
         const std::ptrdiff_t j = i + kDx(k) + kDy(k) * L.stride;
-        const float* back = L.a.data() + static_cast<std::size_t>(8 - k) * n;
-        st(at->k[k] + I, keep(live & (ld2<V>(d + j) != 0.0), ld2f<V>(back + j)));
+        st(at->k[k] + I, ld2<V>(L.a.data() + static_cast<std::size_t>(8 - k) * n + j));
       }
     }
   });

@@ -65,13 +65,21 @@ using Floats = float __attribute__((vector_size(kLanes * sizeof(float))));
 [[gnu::always_inline]] inline double roundToFloat(double v) {
   return static_cast<double>(static_cast<float>(v));
 }
-/// a where m holds, +0 elsewhere.
-template <class M>  // a comparison's lane mask
-[[gnu::always_inline]] inline Vec keep(M m, Vec a) {
-  return simd::select(reinterpret_cast<simd::Mask>(m), a, Vec{});
+/// x where the comparison holds, +0 elsewhere. The comparison is written inside the ?: so
+/// that GCC lowers it as a vector blend: a ?: on a stored mask, or a select on combined
+/// masks, is expanded lane by lane for AVX2 and the baseline (GCC 12), which made those
+/// builds of this setup as slow as the scalar code. Combined conditions nest.
+template <class V>
+[[gnu::always_inline]] inline V ifNonzero(V c, V x) {
+  return c != 0.0 ? x : V{};
 }
-[[gnu::always_inline]] inline double keep(bool m, double a) {
-  return m ? a : 0.0;
+template <class V>
+[[gnu::always_inline]] inline V ifPositive(V c, V x) {
+  return c > 0.0 ? x : V{};
+}
+template <class V>
+[[gnu::always_inline]] inline V ifGreater(V a, V b, V x) {
+  return a > b ? x : V{};
 }
 [[gnu::always_inline]] inline Vec magnitude(Vec v) {
   return reinterpret_cast<Vec>(reinterpret_cast<simd::Mask>(v) & 0x7fffffffffffffffLL);
@@ -102,24 +110,25 @@ constexpr bool isCorner(int k) {
 }
 
 // Lanes p[0], p[2], ..., p[14] (V = Vec: reads p[0..15]) or p[0] (V = double): one column
-// parity of a fine row.
-template <class V>
-[[gnu::always_inline]] inline V ld2(const double* p) {
-  if constexpr (std::is_same_v<V, Vec>) {
-    const Vec a = simd::load(p), b = simd::load(p + kLanes);
-    return __builtin_shufflevector(a, b, 0, 2, 4, 6, 8, 10, 12, 14);
-  } else {
-    return *p;
-  }
+// parity of a fine row. Shuffled in halves of four: on AVX2 slightly faster than one 16-to-8
+// shuffle of two 8-double vectors, the same on AVX-512.
+using Vec4 = double __attribute__((vector_size(4 * sizeof(double))));
+[[gnu::always_inline]] inline Vec4 even4(const double* p) {
+  Vec4 a, b;
+  std::memcpy(&a, p, sizeof a);
+  std::memcpy(&b, p + 4, sizeof b);
+  return __builtin_shufflevector(a, b, 0, 2, 4, 6);
 }
-template <class V>
-[[gnu::always_inline]] inline V ld2f(const float* p) {
+[[gnu::always_inline]] inline Vec4 even4(const float* p) {
+  Floats f;
+  std::memcpy(&f, p, sizeof f);
+  return __builtin_convertvector(__builtin_shufflevector(f, f, 0, 2, 4, 6), Vec4);
+}
+template <class V, class T>
+[[gnu::always_inline]] inline V ld2(const T* p) {
   if constexpr (std::is_same_v<V, Vec>) {
-    using Floats16 = float __attribute__((vector_size(2 * kLanes * sizeof(float))));
-    Floats16 f;
-    std::memcpy(&f, p, sizeof f);
-    const Floats even = __builtin_shufflevector(f, f, 0, 2, 4, 6, 8, 10, 12, 14);
-    return __builtin_convertvector(even, Vec);
+    static_assert(kLanes == 8);
+    return __builtin_shufflevector(even4(p), even4(p + 8), 0, 1, 2, 3, 4, 5, 6, 7);
   } else {
     return static_cast<double>(*p);
   }

@@ -72,17 +72,16 @@ template <bool kNine, class V>
   auto op = [I](const OpRow& r, int k) __attribute__((always_inline)) {
     return !kNine && isCorner(k) ? V{} : ld<V>(r.k[k] + I);
   };
-  stf(w.t[kCoincident] + I, keep(op(even0, kLive) > 0.0, V{} + 1.0));
+  stf(w.t[kCoincident] + I, ifPositive(op(even0, kLive), V{} + 1.0));
   // Side s of the collapsed stencil: slots s * along + t * across, t = 0..2.
   auto line = [&](const OpRow& r, int along, int across, int s0, int s1)
       __attribute__((always_inline)) {
     auto side = [&](int s) __attribute__((always_inline)) {
       return op(r, s * along) + op(r, s * along + across) + op(r, s * along + 2 * across);
     };
-    const V centre = side(1);
-    const auto ok = (centre > 0.0) & (op(r, kLive) > 0.0);
-    stf(w.t[s0] + I, keep(ok, -side(0) / centre));
-    stf(w.t[s1] + I, keep(ok, -side(2) / centre));
+    const V centre = side(1), live = op(r, kLive);
+    stf(w.t[s0] + I, ifPositive(centre, ifPositive(live, -side(0) / centre)));
+    stf(w.t[s1] + I, ifPositive(centre, ifPositive(live, -side(2) / centre)));
   };
   line(even1, 1, 3, kH0, kH1);
   line(odd0, 3, 1, kV0, kV1);
@@ -100,16 +99,18 @@ template <bool kNine, class V>
   auto t = [&](int slot, std::ptrdiff_t d) __attribute__((always_inline)) {
     return ldf<V>(w.t[slot] + I + d);
   };
-  const V centre = a(4);
-  const auto ok = (centre > 0.0) & (a(kLive) > 0.0);
+  const V centre = a(4), live = a(kLive);
+  auto weight = [&](V d) __attribute__((always_inline)) {
+    return ifPositive(centre, ifPositive(live, -d / centre));
+  };
   const V d00 = a(0) * t(kCoincident, 0) + a(1) * t(kH0, 0) + a(3) * t(kV0, 0);
   const V d10 = a(2) * t(kCoincident, 1) + a(1) * t(kH1, 0) + a(5) * t(kV0, 1);
   const V d01 = a(6) * t(kCoincident, cs) + a(7) * t(kH0, cs) + a(3) * t(kV1, 0);
   const V d11 = a(8) * t(kCoincident, cs + 1) + a(7) * t(kH1, cs) + a(5) * t(kV1, 1);
-  stf(w.t[kD00] + I, keep(ok, -d00 / centre));
-  stf(w.t[kD10] + I, keep(ok, -d10 / centre));
-  stf(w.t[kD01] + I, keep(ok, -d01 / centre));
-  stf(w.t[kD11] + I, keep(ok, -d11 / centre));
+  stf(w.t[kD00] + I, weight(d00));
+  stf(w.t[kD10] + I, weight(d10));
+  stf(w.t[kD01] + I, weight(d01));
+  stf(w.t[kD11] + I, weight(d11));
 }
 
 HBVP_SIMD_CLONES void edgeRow(const OpRow& even0, const OpRow& even1, const OpRow& odd0,
@@ -212,37 +213,38 @@ constexpr unsigned usedKeys(int PX, int PY, bool nine) {
 template <int PX, int PY, bool kNine, class V>
 [[gnu::always_inline]] inline void apNodes(const OpRow& a, const float* const* p, std::ptrdiff_t cs,
                                            double* const* out, std::ptrdiff_t I) {
-  V acc[16] = {};
-  unroll<9>([&](auto slot) __attribute__((always_inline)) {
-    constexpr int k = decltype(slot)::value;
-    if constexpr (kNine || !isCorner(k)) {
-      constexpr int gx = PX + kDx(k), gy = PY + kDy(k);
-      constexpr int ox = gx >> 1, oy = gy >> 1;  // owner offset, -1..1
-      constexpr int key = (oy + 1) * 4 + (ox + 1);
-      const std::ptrdiff_t at = oy * cs + ox + I;
-      const V c = ld<V>(a.k[k] + I);
-      auto w = [&](int s) __attribute__((always_inline)) {
-        return ldf<V>(p[s] + at);
-      };
-      if constexpr ((gx & 1) == 0 && (gy & 1) == 0) {
-        acc[key] += c * w(kCoincident);
-      } else if constexpr ((gy & 1) == 0) {
-        acc[key] += c * w(kH0);
-        acc[key + 1] += c * w(kH1);
-      } else if constexpr ((gx & 1) == 0) {
-        acc[key] += c * w(kV0);
-        acc[key + 4] += c * w(kV1);
-      } else {
-        acc[key] += c * w(kD00);
-        acc[key + 1] += c * w(kD10);
-        acc[key + 4] += c * w(kD01);
-        acc[key + 5] += c * w(kD11);
-      }
-    }
-  });
+  // Key by key, each summing its terms in slot order: one accumulator live at a time (16 of
+  // them spilled on AVX2, where a vector of 8 doubles takes 2 of its 16 registers).
   unroll<16>([&](auto key) __attribute__((always_inline)) {
-    if constexpr ((usedKeys(PX, PY, kNine) >> key.value) & 1u)
-      st(out[key.value] + I, acc[key.value]);
+    constexpr int K = decltype(key)::value;
+    if constexpr ((usedKeys(PX, PY, kNine) >> K) & 1u) {
+      V acc{};
+      unroll<9>([&](auto slot) __attribute__((always_inline)) {
+        constexpr int k = decltype(slot)::value;
+        if constexpr (kNine || !isCorner(k)) {
+          constexpr int gx = PX + kDx(k), gy = PY + kDy(k);
+          constexpr int ox = gx >> 1, oy = gy >> 1;  // owner offset, -1..1
+          constexpr int base = (oy + 1) * 4 + (ox + 1);
+          // The prolongation slot of neighbour k towards key K, if any.
+          constexpr int s = (gx & 1) == 0 && (gy & 1) == 0 ? (K == base ? kCoincident : -1)
+                            : (gy & 1) == 0                ? (K == base       ? kH0
+                                                              : K == base + 1 ? kH1
+                                                                              : -1)
+                            : (gx & 1) == 0                ? (K == base       ? kV0
+                                                              : K == base + 4 ? kV1
+                                                                              : -1)
+                                                           : (K == base       ? kD00
+                                                              : K == base + 1 ? kD10
+                                                              : K == base + 4 ? kD01
+                                                              : K == base + 5 ? kD11
+                                                                              : -1);
+          if constexpr (s >= 0) {
+            acc += ld<V>(a.k[k] + I) * ldf<V>(p[s] + oy * cs + ox + I);
+          }
+        }
+      });
+      st(out[K] + I, acc);
+    }
   });
 }
 
@@ -292,31 +294,31 @@ template <bool kNine, class V>
   // Restriction weight of fine 2C + (a, b), index (b + 1) * 3 + (a + 1).
   const V rw[9] = {r(kD11, -cs - 1), r(kV1, -cs), r(kD01, -cs), r(kH1, -1), r(kCoincident, 0),
                    r(kH0, 0),        r(kD10, -1), r(kV0, 0),    r(kD00, 0)};
-  V acc[9] = {};
-  unroll<3>([&](auto bb) __attribute__((always_inline)) {
-    constexpr int b = decltype(bb)::value - 1;
-    constexpr int sy = b < 0 ? 2 : 1;
-    unroll<3>([&](auto aa) __attribute__((always_inline)) {
-      constexpr int a = decltype(aa)::value - 1;
-      constexpr int sx = a < 0 ? 2 : 1;
-      constexpr int parity = a == 0 ? 0 : 1;
-      const V w = rw[(b + 1) * 3 + (a + 1)];
-      const std::ptrdiff_t at = I + (a < 0 ? -1 : 0);
-      unroll<3>([&](auto ey) __attribute__((always_inline)) {
-        unroll<3>([&](auto ex) __attribute__((always_inline)) {
-          constexpr int key = (ey.value + sy - 1) * 4 + (ex.value + sx - 1);
-          if constexpr ((usedKeys(parity, b != 0, kNine) >> key) & 1u) {
-            acc[ey.value * 3 + ex.value] += w * ld<V>(g.ap[b + 1][parity][key] + at);
-          }
-        });
+  // Output by output, each summing over the fine nodes in (b, a) order.
+  V acc[9];
+  unroll<9>([&](auto e) __attribute__((always_inline)) {
+    constexpr int ey = decltype(e)::value / 3, ex = decltype(e)::value % 3;
+    V sum{};
+    unroll<3>([&](auto bb) __attribute__((always_inline)) {
+      constexpr int b = decltype(bb)::value - 1;
+      constexpr int sy = b < 0 ? 2 : 1;
+      unroll<3>([&](auto aa) __attribute__((always_inline)) {
+        constexpr int a = decltype(aa)::value - 1;
+        constexpr int sx = a < 0 ? 2 : 1;
+        constexpr int parity = a == 0 ? 0 : 1;
+        constexpr int key = (ey + sy - 1) * 4 + (ex + sx - 1);
+        if constexpr ((usedKeys(parity, b != 0, kNine) >> key) & 1u) {
+          sum += rw[(b + 1) * 3 + (a + 1)] * ld<V>(g.ap[b + 1][parity][key] + I + (a < 0 ? -1 : 0));
+        }
       });
     });
+    acc[decltype(e)::value] = sum;
   });
   V sum = V{} + 0.0;
   for (const V& v : acc) sum += magnitude(v);
-  const auto ok = acc[4] > 1e-6 * sum;
-  for (int k = 0; k < 9; ++k) stf(g.a[k] + I, keep(ok, acc[k]));
-  st(g.dinv + I, keep(ok, 1.0 / roundToFloat(acc[4])));
+  const V bound = 1e-6 * sum;
+  for (int k = 0; k < 9; ++k) stf(g.a[k] + I, ifGreater(acc[4], bound, acc[k]));
+  st(g.dinv + I, ifGreater(acc[4], bound, 1.0 / roundToFloat(acc[4])));
 }
 
 HBVP_SIMD_CLONES void rapRow(const RapArgs& g, bool nine, int lo, int hi) {
