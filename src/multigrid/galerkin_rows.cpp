@@ -121,8 +121,8 @@ template <class Nodes>
 
 }  // namespace
 
-HBVP_SIMD_CLONES void gatherQRow(const QLevel& L, int y, int parity, int lo, int hi, const OpRow& a,
-                                 const OpRow* at) {
+HBVP_SIMD_CLONES void gatherOpRow(const QLevel& L, int y, int parity, int lo, int hi,
+                                  const OpRow& a, const OpRow* at) {
   auto run = [&]<bool kT, bool kUniform>() __attribute__((always_inline)) {
     gatherRow(
         L.w, L.h, L.stride, L.padded(), y, parity, lo, hi, a,
@@ -137,8 +137,8 @@ HBVP_SIMD_CLONES void gatherQRow(const QLevel& L, int y, int parity, int lo, int
   }
 }
 
-HBVP_SIMD_CLONES void gatherGRow(const GalerkinLevel& L, int y, int parity, int lo, int hi,
-                                 const OpRow& a, const OpRow* at) {
+HBVP_SIMD_CLONES void gatherOpRow(const GalerkinLevel& L, int y, int parity, int lo, int hi,
+                                  const OpRow& a, const OpRow* at) {
   auto run = [&]<bool kT>() __attribute__((always_inline)) {
     gatherRow(
         L.w, L.h, L.stride, L.padded(), y, parity, lo, hi, a,

@@ -137,9 +137,9 @@ template <class V, class T>
 /// Fine row y of a level at column parity `parity`, for I in [lo, hi] (fine nodes
 /// 2I + parity): A into `a` and, unless null, A^T (a^T(i, k) = a(i + off_k, 8 - k) where
 /// that node is live) into `at`. On the problem's level the corner planes are not written.
-void gatherQRow(const QLevel& L, int y, int parity, int lo, int hi, const OpRow& a,
-                const OpRow* at);
-void gatherGRow(const GalerkinLevel& L, int y, int parity, int lo, int hi, const OpRow& a,
-                const OpRow* at);
+void gatherOpRow(const QLevel& L, int y, int parity, int lo, int hi, const OpRow& a,
+                 const OpRow* at);
+void gatherOpRow(const GalerkinLevel& L, int y, int parity, int lo, int hi, const OpRow& a,
+                 const OpRow* at);
 
 }  // namespace hbvp::detail::galerkin_rows

@@ -24,23 +24,16 @@ namespace {
 
 using namespace galerkin_rows;
 
-// A fine level for coarsen(): its size and its rows.
-struct QFine {
-  const QLevel& L;
-  static constexpr bool kNine = false;
+// A fine level for coarsen(): its size and its rows. kNine: its operator has corner
+// couplings (a Galerkin level; the problem's own level is 5-point).
+template <class Level, bool kNineSlots>
+struct Fine {
+  const Level& L;
+  static constexpr bool kNine = kNineSlots;
   int w() const { return L.w; }
   int h() const { return L.h; }
   void gather(int y, int parity, int lo, int hi, const OpRow& a, const OpRow* at) const {
-    gatherQRow(L, y, parity, lo, hi, a, at);
-  }
-};
-struct GFine {
-  const GalerkinLevel& L;
-  static constexpr bool kNine = true;
-  int w() const { return L.w; }
-  int h() const { return L.h; }
-  void gather(int y, int parity, int lo, int hi, const OpRow& a, const OpRow* at) const {
-    gatherGRow(L, y, parity, lo, hi, a, at);
+    gatherOpRow(L, y, parity, lo, hi, a, at);
   }
 };
 
@@ -142,8 +135,8 @@ HBVP_SIMD_CLONES void cellRow(const OpRow& odd1, const TransferRow& w, std::ptrd
 // absorption the coarse grid could not see. P from the rows of A, R from the same
 // construction on those of A^T (the operator is non-symmetric for eps > 0). Cell weights of
 // row J read the edge weights of row J + 1, so they run one row behind.
-template <class Fine>
-void interpolation(const Fine& F, GalerkinLevel& G, const CoarseBox& box, bool whole,
+template <class FineLevel>
+void interpolation(const FineLevel& F, GalerkinLevel& G, const CoarseBox& box, bool whole,
                    GalerkinScratch& scratch) {
   const int cw = G.w, ch = G.h;
   const std::ptrdiff_t cs = G.stride;
@@ -175,13 +168,13 @@ void interpolation(const Fine& F, GalerkinLevel& G, const CoarseBox& box, bool w
       }
       for (int t = 0; t < 2; ++t) {
         edgeRow(row(J, t, 0), row(J, t, 1), row(J, t, 2), TransferRow(*out[t], plane, J * cs),
-                Fine::kNine, I0, I1);
+                FineLevel::kNine, I0, I1);
       }
     }
     if (J > J0) {
       for (int t = 0; t < 2; ++t) {
-        cellRow(row(J - 1, t, 3), TransferRow(*out[t], plane, (J - 1) * cs), cs, Fine::kNine, I0,
-                I1);
+        cellRow(row(J - 1, t, 3), TransferRow(*out[t], plane, (J - 1) * cs), cs, FineLevel::kNine,
+                I0, I1);
       }
     }
   }
@@ -333,8 +326,8 @@ HBVP_SIMD_CLONES void rapRow(const RapArgs& g, bool nine, int lo, int hi) {
 
 // Into G's own buffers (a hierarchy rebuilt for a map of the same size reuses them). `box`:
 // only the coarse nodes in it are recomputed (GalerkinHierarchy::update); null: all of them.
-template <class Fine>
-void coarsen(const Fine& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box) {
+template <class FineLevel>
+void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box) {
   const bool whole = box == nullptr;
   if (whole) {
     G.w = F.w() / 2;
@@ -381,7 +374,7 @@ void coarsen(const Fine& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
     double* out[2][16];
     apPlanes(y, 0, out[0]);
     apPlanes(y, 1, out[1]);
-    apRow(parts[0], parts[1], p, cs, out[0], out[1], y, Fine::kNine, I0, I1);
+    apRow(parts[0], parts[1], p, cs, out[0], out[1], y, FineLevel::kNine, I0, I1);
   };
   RapArgs g;
   g.cs = cs;
@@ -398,7 +391,7 @@ void coarsen(const Fine& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
     for (int b = 0; b < 3; ++b) {
       for (int par = 0; par < 2; ++par) apPlanes(2 * J - 1 + b, par, g.ap[b][par]);
     }
-    rapRow(g, Fine::kNine, I0, I1);
+    rapRow(g, FineLevel::kNine, I0, I1);
   }
   // Dead nodes keep a zero correction: drop every coupling into them.
   for (int J = J0; J <= J1; ++J) {
@@ -418,12 +411,12 @@ void coarsen(const Fine& F, GalerkinLevel& G, GalerkinScratch& scratch, const Co
 
 void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
                    const CoarseBox* box) {
-  coarsen(QFine{fine}, coarse, scratch, box);
+  coarsen(Fine<QLevel, false>{fine}, coarse, scratch, box);
 }
 
 void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
                      const CoarseBox* box) {
-  coarsen(GFine{fine}, coarse, scratch, box);
+  coarsen(Fine<GalerkinLevel, true>{fine}, coarse, scratch, box);
 }
 
 GalerkinLevel coarsenQLevel(const QLevel& fine) {

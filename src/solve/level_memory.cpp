@@ -86,6 +86,12 @@ SlabPool& pool() {
 // process has solved before then finds its levels already faulted in: on willow_garage the
 // kernel's page faults and zeroing were 22% of a fresh default solve (perf). Memory a solve
 // needed stays with the process after it, up to that bound, as with a kept hbvp::Solver.
+// The bytes allocated for an array of `bytes` of 2 MiB and more (aligned_alloc needs whole
+// multiples of the alignment), and the size the cache matches on.
+constexpr std::size_t wholeHugePages(std::size_t bytes) {
+  return (bytes + kHugePage - 1) / kHugePage * kHugePage;
+}
+
 constexpr std::size_t kCacheBytes = std::size_t{256} << 20;
 constexpr int kCacheBlocks = 64;
 
@@ -157,7 +163,7 @@ void* allocateLevelMemory(std::size_t bytes) {
   // Whole huge pages hold the first floor(bytes / 2 MiB) * 2 MiB; the rest of the array stays
   // in small pages, so an array just over a multiple of 2 MiB does not touch (and zero) most
   // of one more huge page. The allocation itself is rounded up for aligned_alloc.
-  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  const std::size_t rounded = wholeHugePages(bytes);
   if (kCache) {
     if (void* p = cache().take(rounded)) return p;
   }
@@ -173,7 +179,7 @@ void freeLevelMemory(void* p, std::size_t bytes) noexcept {
   } else if (bytes < kHugePage) {
     ::operator delete(p);
   } else if (kCache) {
-    cache().put(p, (bytes + kHugePage - 1) / kHugePage * kHugePage);
+    cache().put(p, wholeHugePages(bytes));
   } else {
     std::free(p);
   }
