@@ -268,6 +268,22 @@ TEST(Galerkin, SmoothAndResidualMatchPlainLoops) {
       detail::galerkinSmooth(fused, sweeps);
       EXPECT_EQ(fused.u, one.u) << w << "x" << h << ", " << sweeps << " sweeps";
     }
+    // The smoothing that ends with the residual (the cycle's pre-smoothing) gives the same bits
+    // as the sweeps and then the residual.
+    for (const int sweeps : {0, 1, 3, 4}) {
+      GalerkinLevel ref = before, fused = before;
+      std::fill(fused.r.begin(), fused.r.end(), -7.0);  // every interior row is written
+      detail::galerkinSmooth(ref, sweeps);
+      detail::galerkinResidual(ref);
+      detail::galerkinSmooth(fused, sweeps, true);
+      EXPECT_EQ(fused.u, ref.u) << w << "x" << h << ", " << sweeps << " sweeps";
+      for (int y = 1; y <= G.h; ++y) {
+        for (int x = 1; x <= G.w; ++x) {
+          ASSERT_EQ(fused.r[G.at(x, y)], ref.r[G.at(x, y)])
+              << w << "x" << h << ", " << sweeps << " sweeps, at " << x << "," << y;
+        }
+      }
+    }
   }
 }
 

@@ -141,6 +141,49 @@ TEST(LevelKernels, PipelinedSweepsMatchSweepsInTurn) {
   }
 }
 
+// The smoothing pass that ends with the residual (the pre-smoothing of a cycle) gives the
+// same bits as the sweeps and the residual one after the other, for 0 to 4 sweeps, with and
+// without the drop of converged nodes; residualOfRows leaves the rows outside its range alone.
+TEST(LevelKernels, SweepThenResidualEqualsSweepsAndResidualInTurn) {
+  for (const auto& [w, h] : kSizes) {
+    for (bool per_node : {false, true}) {
+      const QLevel start = randomLevel(w, h, per_node, static_cast<std::uint64_t>(5 * w + h));
+      for (bool rhs : {false, true}) {
+        for (int sweeps : {0, 1, 2, 3, 4}) {
+          for (double drop : {0.0, 0.1}) {
+            QLevel fused = start;
+            QLevel ref = start;
+            std::fill(fused.r.begin(), fused.r.end(), -7.0);  // every interior row is written
+            detail::redBlackSweepThenResidual(fused, rhs, sweeps, drop);
+            if (sweeps > 0) detail::redBlackSweep(ref, rhs, false, sweeps);
+            drop > 0.0 ? detail::residualDroppingConverged(ref, drop) : detail::residual(ref);
+            EXPECT_EQ(fused.u, ref.u) << w << "x" << h << " sweeps " << sweeps;
+            for (int py = 1; py <= h; ++py) {
+              for (int px = 1; px <= w; ++px) {
+                const std::size_t i = ref.at(px, py);
+                ASSERT_EQ(fused.r[i], ref.r[i])
+                    << w << "x" << h << " sweeps " << sweeps << " rhs " << rhs << " drop " << drop
+                    << " at " << px << "," << py;
+              }
+            }
+          }
+        }
+      }
+      QLevel part = start;
+      std::fill(part.r.begin(), part.r.end(), -7.0);
+      detail::residualOfRows(part, 0, 2, 0.0);  // clipped to rows 1 and 2
+      QLevel full = start;
+      detail::residual(full);
+      for (int py = 1; py <= h; ++py) {
+        for (int px = 1; px <= w; ++px) {
+          const std::size_t i = full.at(px, py);
+          ASSERT_EQ(part.r[i], py <= 2 ? full.r[i] : -7.0) << w << "x" << h << " row " << py;
+        }
+      }
+    }
+  }
+}
+
 TEST(LevelKernels, ResidualIsFMinusTheOperator) {
   for (const auto& [w, h] : kSizes) {
     for (bool per_node : {false, true}) {

@@ -209,8 +209,7 @@ class LinearFmg {
     L.prev = L.u;         // same size: copies, never allocates
     while (j < cycles) {  // line 6
       ++j;
-      relaxTimes<false>(L, order_, mg.pre_smooth);  // line 7
-      relaxNearGoal(L);
+      preSmoothThenResidual(k);                      // line 7, and r for line 8
       coarseCorrection(k);                           // lines 8-11
       relaxTimes<false>(L, order_, mg.post_smooth);  // line 12
       const double update = takeChange(L);
@@ -261,15 +260,31 @@ class LinearFmg {
     return reason;
   }
 
-  // Algorithm 1, lines 8-11, on solution level k: restrict the residual, V-cycle on the
-  // coarse levels (Algorithm 2), correct.
+  // Algorithm 1, line 7 on solution level k and the local relaxation at the goal, then the
+  // residual that line 8 restricts. With red-black smoothing the residual is taken in the
+  // smoothing's pass over memory (the same values: redBlackSweepThenResidual), and only the
+  // rows around the goal are taken again after the local relaxation changed them.
+  void preSmoothThenResidual(int k) {
+    QLevel& L = levels_[k];
+    const double drop = k == 0 && dropsConverged() ? kDropBelow * opt_.tolerance : 0.0;
+    if (order_ != Order::RedBlack) {
+      relaxTimes<false>(L, order_, opt_.multigrid.pre_smooth);
+      relaxNearGoal(L);
+      residualOfRows(L, 1, L.h, drop);
+      return;
+    }
+    redBlackSweepThenResidual(L, false, opt_.multigrid.pre_smooth, drop);
+    if (local_sweeps_ > 0 && !L.near_goal.empty()) {
+      relaxNearGoal(L);
+      const auto row = [&L](std::size_t i) { return static_cast<int>(i / L.stride); };
+      residualOfRows(L, row(L.near_goal.front()) - 1, row(L.near_goal.back()) + 1, drop);
+    }
+  }
+
+  // Algorithm 1, lines 8-11, on solution level k, whose residual is in L.r: restrict it,
+  // V-cycle on the coarse levels (Algorithm 2), correct.
   void coarseCorrection(int k) {
     QLevel& L = levels_[k];
-    if (k == 0 && dropsConverged()) {
-      residualDroppingConverged(L, kDropBelow * opt_.tolerance);
-    } else {
-      residual(L);
-    }
     if (galerkin_) {
       galerkin_->correct(L);
       return;
@@ -294,14 +309,20 @@ class LinearFmg {
   void vcycle(int k) {
     QLevel& L = levels_[k];
     const MultigridOptions& mg = opt_.multigrid;
-    relaxTimes<true>(L, order_, mg.pre_smooth);      // line 1
     if (k + 1 < static_cast<int>(levels_.size())) {  // lines 2-4
       QLevel& C = levels_[k + 1];
-      residual(L);                             // line 5
+      if (order_ == Order::RedBlack) {  // line 1, and line 5 in the same pass over memory
+        redBlackSweepThenResidual(L, true, mg.pre_smooth, 0.0);
+      } else {
+        relaxTimes<true>(L, order_, mg.pre_smooth);  // line 1
+        residual(L);                                 // line 5
+      }
       restrictResidual(L, C);                  // line 6
       std::fill(C.u.begin(), C.u.end(), 0.0);  // line 7
       vcycle(k + 1);                           // line 8
       prolongAdd(C, L);                        // line 10
+    } else {
+      relaxTimes<true>(L, order_, mg.pre_smooth);  // line 1
     }
     relaxTimes<true>(L, order_, mg.post_smooth);  // line 11
   }

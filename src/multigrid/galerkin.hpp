@@ -128,12 +128,13 @@ class GalerkinHierarchy {
   void fmgStart(QLevel& fine, int cycles, std::vector<double>& ms);
 
  private:
-  void cycle(std::size_t l);  // levels_[l].u from zero or an initial guess, rhs levels_[l].f
-  // Of level l from level l + 1, then post-smoothing; `revisit`: the W-cycle's further visits
-  // of level l + 1 (none within such a visit itself: its own cycle(l + 2) has them).
-  void coarseCorrection(std::size_t l, bool revisit);
-  void smooth(GalerkinLevel& L, int sweeps);
-  void residual(GalerkinLevel& L);
+  // levels_[l].u from zero or an initial guess, rhs levels_[l].f; `residual_after`: leave
+  // the residual of the result in levels_[l].r.
+  void cycle(std::size_t l, bool residual_after);
+  // Of level l from level l + 1 (levels_[l].r holds the residual), then post-smoothing;
+  // `revisit`: the W-cycle's further visits of level l + 1 (none within such a visit itself:
+  // its own cycle(l + 2) has them).
+  void coarseCorrection(std::size_t l, bool revisit, bool residual_after);
   void solveCoarsest();
 
   std::vector<GalerkinLevel> levels_;
@@ -168,7 +169,7 @@ GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);
 /// Kernels of a Galerkin level (galerkin_smooth.cpp): `sweeps` lexicographic Gauss-Seidel
 /// sweeps of A u = f (in one pass over memory), and r = f - A u on live nodes (0 on dead
 /// nodes and ghosts).
-void galerkinSmooth(GalerkinLevel& L, int sweeps = 1);
+void galerkinSmooth(GalerkinLevel& L, int sweeps = 1, bool then_residual = false);
 void galerkinResidual(GalerkinLevel& L);
 
 void factorCoarsest(const GalerkinLevel& L, BandedLu& lu);

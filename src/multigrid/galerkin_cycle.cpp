@@ -221,17 +221,6 @@ void GalerkinHierarchy::update(const QLevel& fine, CoarseBox changed, int pre_sm
   factorCoarsest(levels_.back(), coarsest_);
 }
 
-// Lexicographic Gauss-Seidel (galerkin_smooth.cpp). One pass streams the 9 coefficients of each
-// node once (a four-colour sweep, the 9-point analogue of red-black, reads each cache line of
-// the coefficients about twice and measured 3x slower as a scalar loop).
-void GalerkinHierarchy::smooth(GalerkinLevel& L, int sweeps) {
-  if (sweeps > 0) galerkinSmooth(L, sweeps);
-}
-
-void GalerkinHierarchy::residual(GalerkinLevel& L) {
-  galerkinResidual(L);
-}
-
 void GalerkinHierarchy::solveCoarsest() {
   GalerkinLevel& L = levels_.back();
   solveBanded(coarsest_, L.f, L.u);
@@ -245,35 +234,38 @@ void GalerkinHierarchy::solveCoarsest() {
 // first visit's post-smoothing serves as the second one's pre-smoothing, the second visit is a
 // coarse correction and post-smoothing only. (The textbook W-cycle, pre-smoothing included,
 // measured the same cycle counts on the shared maps and cost more.)
-void GalerkinHierarchy::cycle(std::size_t l) {
+// The smoother is lexicographic Gauss-Seidel (galerkin_smooth.cpp): one pass streams the 9
+// coefficients of each node once (a four-colour sweep, the 9-point analogue of red-black,
+// reads each cache line of the coefficients about twice and measured 3x slower as a scalar
+// loop). Each residual is taken in the pass of the smoothing before it.
+// `residual_after`: leave the residual of the final u in L.r (a revisit follows).
+void GalerkinHierarchy::cycle(std::size_t l, bool residual_after) {
   if (l + 1 == levels_.size()) {
-    solveCoarsest();
+    solveCoarsest();  // never revisited: a revisit needs a level below
     return;
   }
-  smooth(levels_[l], pre_);
-  coarseCorrection(l, true);
+  galerkinSmooth(levels_[l], pre_, true);
+  coarseCorrection(l, true, residual_after);
 }
 
-void GalerkinHierarchy::coarseCorrection(std::size_t l, bool revisit) {
+void GalerkinHierarchy::coarseCorrection(std::size_t l, bool revisit, bool residual_after) {
   GalerkinLevel& L = levels_[l];
   GalerkinLevel& C = levels_[l + 1];
-  residual(L);
-  galerkinRestrict(L.r.data(), L.stride, C, C.f);
+  galerkinRestrict(L.r.data(), L.stride, C, C.f);  // L.r: the residual of L.u
   std::fill(C.u.begin(), C.u.end(), 0.0);
-  cycle(l + 1);
   // The coarsest level was solved exactly: a second visit needs a level below C.
-  for (int v = 1; revisit && v < visits_ && l + 2 < levels_.size(); ++v) {
-    coarseCorrection(l + 1, false);
-  }
+  const bool again = revisit && visits_ > 1 && l + 2 < levels_.size();
+  cycle(l + 1, again);
+  for (int v = 1; again && v < visits_; ++v) coarseCorrection(l + 1, false, v + 1 < visits_);
   galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h);
-  smooth(L, post_);
+  galerkinSmooth(L, post_, residual_after);
 }
 
 void GalerkinHierarchy::correct(QLevel& fine) {
   GalerkinLevel& C = levels_.front();
   galerkinRestrict(fine.r.data(), fine.stride, C, C.f);
   std::fill(C.u.begin(), C.u.end(), 0.0);
-  cycle(0);
+  cycle(0, false);
   // The correction is accurate in absolute terms, but far from the goal q is smaller than its
   // error, and a plain add leaves q < 0 there. q > 0 on every reachable cell is what the
   // relative criterion (and ln q) needs, so a correction may shrink q at most tenfold; near
@@ -309,7 +301,7 @@ void GalerkinHierarchy::fmgStart(QLevel& fine, int cycles, std::vector<double>& 
     std::fill(L.u.begin(), L.u.end(), 0.0);
     galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h);  // line 5
     L.f = L.b;
-    for (int j = 0; j < cycles; ++j) cycle(l);
+    for (int j = 0; j < cycles; ++j) cycle(l, false);
     lap(ms[l]);
   }
   GalerkinLevel& C = levels_.front();

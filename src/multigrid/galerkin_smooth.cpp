@@ -75,9 +75,28 @@ struct Planes {
   }
 };
 
+// The residual r = f - A u of interior row y (0 on dead nodes).
+[[gnu::always_inline]] inline void residualRow(GalerkinLevel& L, const Planes& c, int y) {
+  const double* u = L.u.data();
+  const double* f = L.f.data();
+  const double* d = L.dinv.data();
+  double* r = L.r.data();
+  const std::ptrdiff_t s = L.stride;
+  const std::ptrdiff_t b = y * s + 1, e = b + L.w;
+  std::ptrdiff_t i = b;
+  for (; i + kLanes <= e; i += kLanes) {
+    const Vec au = c.apply<true>(u, i, s);
+    const Vec live = simd::load(d + i);
+    simd::store(r + i, live != 0.0 ? simd::load(f + i) - au : Vec{});
+  }
+  for (; i < e; ++i) {
+    r[i] = d[i] != 0.0 ? f[i] - c.apply1<true>(u, i, s) : 0.0;
+  }
+}
+
 }  // namespace
 
-HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps) {
+HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps, bool then_residual) {
   double* u = L.u.data();
   const double* f = L.f.data();
   const double* d = L.dinv.data();
@@ -109,34 +128,22 @@ HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps) {
   // hold exactly what sweep k + 1 would see one sweep after the other (a 9-point row reads
   // only its own row and the two beside it), so the result is the same and the level streams
   // through the cache once per call instead of once per sweep.
+  // With then_residual, row y's residual is taken as soon as rows y - 1 .. y + 1 are final
+  // (the last sweep has passed row y + 1), while they are still in cache.
   for (int t = 1; t <= L.h + sweeps - 1; ++t) {
     for (int k = 0; k < sweeps; ++k) {
       const int y = t - k;
       if (y < 1) break;
       if (y <= L.h) row(y);
     }
+    if (then_residual && t - sweeps >= 1) residualRow(L, c, t - sweeps);
   }
+  if (then_residual && L.h >= 1) residualRow(L, c, L.h);  // the loop took rows 1 .. h - 1
 }
 
 HBVP_SIMD_CLONES void galerkinResidual(GalerkinLevel& L) {
-  const double* u = L.u.data();
-  const double* f = L.f.data();
-  const double* d = L.dinv.data();
-  double* r = L.r.data();
   const Planes c(L);
-  const std::ptrdiff_t s = L.stride;
-  for (int y = 1; y <= L.h; ++y) {
-    const std::ptrdiff_t b = y * s + 1, e = b + L.w;
-    std::ptrdiff_t i = b;
-    for (; i + kLanes <= e; i += kLanes) {
-      const Vec au = c.apply<true>(u, i, s);
-      const Vec live = simd::load(d + i);
-      simd::store(r + i, live != 0.0 ? simd::load(f + i) - au : Vec{});
-    }
-    for (; i < e; ++i) {
-      r[i] = d[i] != 0.0 ? f[i] - c.apply1<true>(u, i, s) : 0.0;
-    }
-  }
+  for (int y = 1; y <= L.h; ++y) residualRow(L, c, y);
 }
 
 }  // namespace hbvp::detail

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "solve/relax.hpp"
+#include "solve/residual_row.hpp"
 #include "solve/simd.hpp"
 
 namespace hbvp::detail {
@@ -17,33 +18,10 @@ using simd::kLanes;
 using simd::Vec;
 
 template <bool kUniform, bool kDrop>
-[[gnu::always_inline]] inline void residualRows(QLevel& L, double drop) {
-  const double* u = L.u.data();
-  const double* f = L.f.data();
-  const double* m = L.mask.data();
-  double* r = L.r.data();
+[[gnu::always_inline]] inline void residualRows(QLevel& L, int first, int last, double drop) {
   const kernel::Weights<kUniform> w(L);
   const simd::Weights<kUniform> vw(L);
-  const std::ptrdiff_t s = L.stride;
-  for (int py = 1; py <= L.h; ++py) {
-    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
-    const std::ptrdiff_t e = b + L.w;
-    std::ptrdiff_t i = b;
-    for (; i + kLanes <= e; i += kLanes) {
-      const Vec sum = vw.sumAt(u, i, s);
-      const Vec c = simd::load(u + i);
-      const Vec ri = simd::load(m + i) * (sum + simd::load(f + i) - c);
-      if constexpr (kDrop) {
-        simd::store(r + i, simd::abs(ri) < simd::splat(drop) * c ? Vec{} : ri);
-      } else {
-        simd::store(r + i, ri);
-      }
-    }
-    for (; i < e; ++i) {
-      const double ri = m[i] * (kernel::neighbourSum<kUniform>(u, w, i, s) + f[i] - u[i]);
-      r[i] = kDrop && std::abs(ri) < drop * u[i] ? 0.0 : ri;
-    }
-  }
+  for (int py = first; py <= last; ++py) residualRow<kUniform, kDrop>(L, w, vw, py, drop);
 }
 
 template <bool kUniform>
@@ -101,12 +79,24 @@ template <bool kUniform>
 
 }  // namespace
 
-HBVP_SIMD_CLONES void residual(QLevel& L) {
-  L.uniform ? residualRows<true, false>(L, 0.0) : residualRows<false, false>(L, 0.0);
+HBVP_SIMD_CLONES void residualOfRows(QLevel& L, int first, int last, double drop) {
+  first = std::max(first, 1);
+  last = std::min(last, L.h);
+  if (drop > 0.0) {
+    L.uniform ? residualRows<true, true>(L, first, last, drop)
+              : residualRows<false, true>(L, first, last, drop);
+  } else {
+    L.uniform ? residualRows<true, false>(L, first, last, drop)
+              : residualRows<false, false>(L, first, last, drop);
+  }
 }
 
-HBVP_SIMD_CLONES void residualDroppingConverged(QLevel& L, double drop) {
-  L.uniform ? residualRows<true, true>(L, drop) : residualRows<false, true>(L, drop);
+void residual(QLevel& L) {
+  residualOfRows(L, 1, L.h, 0.0);
+}
+
+void residualDroppingConverged(QLevel& L, double drop) {
+  residualOfRows(L, 1, L.h, drop);
 }
 
 HBVP_SIMD_CLONES RelativeResidual relativeResidual(const QLevel& L) {

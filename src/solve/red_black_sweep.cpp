@@ -17,6 +17,7 @@
 // minus u, plus f, times the mask), so both give the same result (hbvp_core is built without
 // contraction into FMA).
 #include "solve/relax.hpp"
+#include "solve/residual_row.hpp"
 #include "solve/simd.hpp"
 
 namespace hbvp::detail {
@@ -75,7 +76,36 @@ template <bool kUniform, bool kRhs, bool kNorm>
       });
 }
 
+template <bool kUniform, bool kRhs, bool kDrop>
+[[gnu::always_inline]] inline void sweepThenResidual(QLevel& L, int sweeps, double drop) {
+  const kernel::Weights<kUniform> w(L);
+  const simd::Weights<kUniform> vw(L);
+  kernel::fusedRedBlack(
+      L.h, sweeps,
+      [&](int py, int colour, bool) __attribute__((always_inline)) {
+        return colourRow<kUniform, kRhs, false>(L, w, vw, py, colour);
+      },
+      [&](int py)
+          __attribute__((always_inline)) { residualRow<kUniform, kDrop>(L, w, vw, py, drop); });
+}
+
+template <bool kUniform>
+[[gnu::always_inline]] inline void sweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop) {
+  if (drop > 0.0) {
+    rhs ? sweepThenResidual<kUniform, true, true>(L, sweeps, drop)
+        : sweepThenResidual<kUniform, false, true>(L, sweeps, drop);
+  } else {
+    rhs ? sweepThenResidual<kUniform, true, false>(L, sweeps, drop)
+        : sweepThenResidual<kUniform, false, false>(L, sweeps, drop);
+  }
+}
+
 }  // namespace
+
+HBVP_SIMD_CLONES void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop) {
+  L.uniform ? sweepThenResidual<true>(L, rhs, sweeps, drop)
+            : sweepThenResidual<false>(L, rhs, sweeps, drop);
+}
 
 HBVP_SIMD_CLONES double redBlackSweep(QLevel& L, bool rhs, bool norm, int sweeps) {
   const int n = sweeps;

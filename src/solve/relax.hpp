@@ -132,8 +132,11 @@ inline double sweepColourRow(QLevel& L, const Weights<kUniform>& w, int py, int 
 // row(py, colour, last) relaxes one row of one colour and returns its max |change| (wanted
 // only when `last`, the final sweep). Always inlined, so that the vector kernels' clones
 // (simd.hpp) keep their instruction set through it.
-template <class Row>
-[[gnu::always_inline]] inline double fusedRedBlack(int h, int sweeps, Row row) {
+// settled(py) is called once for each row py, in order, as soon as rows py - 1, py and py + 1
+// hold their final values (a pass that reads a row and its two neighbours, such as the
+// residual, can then run on it while they are still in cache).
+template <class Row, class Settled>
+[[gnu::always_inline]] inline double fusedRedBlack(int h, int sweeps, Row row, Settled settled) {
   double worst = 0.0;
   for (int t = 1; t <= h + 1 + 2 * (sweeps - 1); ++t) {
     for (int k = 0; k < sweeps; ++k) {
@@ -143,8 +146,17 @@ template <class Row>
       if (py <= h) worst = std::max(worst, row(py, 0, last));
       if (py >= 2 && py <= h + 1) worst = std::max(worst, row(py - 1, 1, last));
     }
+    // The last sweep's black row t - 2 (sweeps - 1) - 1 is done: it and every row above it
+    // are final.
+    const int final_row = t - 2 * (sweeps - 1) - 1;
+    if (final_row >= 2) settled(final_row - 1);
   }
+  if (h >= 1) settled(h);  // below row h is the ghost border
   return worst;
+}
+template <class Row>
+[[gnu::always_inline]] inline double fusedRedBlack(int h, int sweeps, Row row) {
+  return fusedRedBlack(h, sweeps, row, [](int) {});
 }
 
 // The scalar red-black sweep: the reference that redBlackSweep (8 nodes per vector) is tested
@@ -171,6 +183,11 @@ inline double relax(QLevel& L, Order order, double omega = 1.0) {
                    : kernel::sweepLex<false, kRhs, kNorm>(L, omega);
 }
 
+/// `sweeps` red-black sweeps without the norm, then the residual (residual(), or with `drop`
+/// > 0 residualDroppingConverged()), in the same pass over memory: each row's residual is
+/// taken as soon as its neighbour rows are final. The same result as the two calls.
+void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop);
+
 /// `count` sweeps without the norm (the smoothing steps of a V-cycle).
 template <bool kRhs>
 inline void relaxTimes(QLevel& L, Order order, int count) {
@@ -187,6 +204,9 @@ void residual(QLevel& L);
 /// The same, with r = 0 also where |r| < drop * u: nodes whose relative residual is already
 /// far below the tolerance (fmg_linear.cpp, "Converged nodes leave the coarse correction").
 void residualDroppingConverged(QLevel& L, double drop);
+/// The residual (with `drop` > 0: residualDroppingConverged's) of padded rows first..last
+/// only, clipped to the interior; the other rows of r keep their values.
+void residualOfRows(QLevel& L, int first, int last, double drop);
 
 /// Relative residual of the solution level (f = 0): max over free reachable nodes with q > 0
 /// of |sum w q_nb - q_c| / q_c. `underflowed` counts free reachable nodes where q == 0 (or

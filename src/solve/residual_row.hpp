@@ -1,0 +1,44 @@
+#pragma once
+// One row of the residual r = f - (I - W) u, eight nodes per vector: shared by the residual
+// pass (level_kernels.cpp) and the smoothing pass that ends with it (red_black_sweep.cpp),
+// so both give the same bits.
+#include <cmath>
+#include <cstddef>
+
+#include "solve/relax.hpp"
+#include "solve/simd.hpp"
+
+namespace hbvp::detail {
+
+/// r on padded row py; with kDrop, r = 0 where |r| < drop * u (residualDroppingConverged).
+template <bool kUniform, bool kDrop>
+[[gnu::always_inline]] inline void residualRow(QLevel& L, const kernel::Weights<kUniform>& w,
+                                               const simd::Weights<kUniform>& vw, int py,
+                                               double drop) {
+  using simd::kLanes;
+  using simd::Vec;
+  const double* u = L.u.data();
+  const double* f = L.f.data();
+  const double* m = L.mask.data();
+  double* r = L.r.data();
+  const std::ptrdiff_t s = L.stride;
+  const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
+  const std::ptrdiff_t e = b + L.w;
+  std::ptrdiff_t i = b;
+  for (; i + kLanes <= e; i += kLanes) {
+    const Vec sum = vw.sumAt(u, i, s);
+    const Vec c = simd::load(u + i);
+    const Vec ri = simd::load(m + i) * (sum + simd::load(f + i) - c);
+    if constexpr (kDrop) {
+      simd::store(r + i, simd::abs(ri) < simd::splat(drop) * c ? Vec{} : ri);
+    } else {
+      simd::store(r + i, ri);
+    }
+  }
+  for (; i < e; ++i) {
+    const double ri = m[i] * (kernel::neighbourSum<kUniform>(u, w, i, s) + f[i] - u[i]);
+    r[i] = kDrop && std::abs(ri) < drop * u[i] ? 0.0 : ri;
+  }
+}
+
+}  // namespace hbvp::detail
