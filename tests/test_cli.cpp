@@ -147,7 +147,7 @@ TEST(Cli, PlanOnATreeReportsTheExactPath) {
   EXPECT_TRUE(j["paths"][0]["reached"].get<bool>()) << j["paths"][0]["reason"];
   const testing::CliResult t = runCli("plan " + maze + " --goal 1,1 --start 1,3");
   ASSERT_EQ(t.code, 0) << t.err;
-  EXPECT_NE(t.out.find("solve path: exact tree elimination"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("solve path: exact elimination"), std::string::npos) << t.out;
 }
 
 TEST(Cli, PlanJsonAndOutputs) {

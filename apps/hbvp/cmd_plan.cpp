@@ -164,7 +164,7 @@ int runPlan(const PlanArgs& a) {
                 s["iterations"].get<int>(), s["residual"].get<double>(), computed.time_ms,
                 s["reason"].get<std::string>().c_str());
     if (a.solve.method == "hbvp" && !a.solve.paper && s.contains("linear_path")) {
-      const char* path = s["tree_path"].get<bool>()     ? "exact tree elimination"
+      const char* path = s["tree_path"].get<bool>()     ? "exact elimination"
                          : s["linear_path"].get<bool>() ? "q-space FMG"
                                                         : "log space";
       std::printf("solve path: %s\n", path);

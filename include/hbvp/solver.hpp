@@ -57,8 +57,10 @@ struct MultigridOptions {
   bool linear_first = true;
   /// Default mode only: where the free cells reachable from the goals form a tree (no loop of
   /// free cells; perfect mazes), solve exactly by elimination along the tree, in log space,
-  /// in one O(n) pass, before any iterative path. Other maps are rejected by a scan that
-  /// usually stops at the first rows. false: the iterative paths only.
+  /// in one O(n) pass, before any iterative path; where free space is a tree of corridors
+  /// (mazes with wide corridors), by block elimination along the breadth-first layers from
+  /// the goals. Open maps are rejected by scans that usually stop at the first rows.
+  /// false: the iterative paths only.
   bool tree_solve = true;
   /// Paper mode only, with Dilated or Galerkin coarse levels (not Injection, the paper line
   /// by line): local relaxation at the goal (docs/solvers.md). A goal of a few cells is a
@@ -112,7 +114,9 @@ struct SolveReport {
   /// Default Method::Hbvp: the field is the q-space FMG's (MultigridOptions::linear_first),
   /// not the log-space solver's.
   bool linear_path = false;
-  /// Default Method::Hbvp: the field is the exact tree solver's (MultigridOptions::tree_solve).
+  /// Default Method::Hbvp: the field is an exact elimination's (MultigridOptions::tree_solve):
+  /// along the tree of free cells, or along the breadth-first layers where free space is a
+  /// tree of corridors (`note` says which).
   bool tree_path = false;
   bool converged() const { return reason == StopReason::Converged; }
 };

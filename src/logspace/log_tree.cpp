@@ -35,34 +35,6 @@ bool hasFreeSquare(const Problem& pb) {
   return false;
 }
 
-// The problem on the padded grid, with the stencil of padded cell c. Not PaddedProblem
-// (log_common.hpp): its four per-cell weight arrays would be 32 bytes a cell to fill and
-// first-touch, where a uniform stencil needs none.
-struct PaddedTree {
-  const Problem& pb;
-  int pw;  // padded width
-  std::array<std::ptrdiff_t, 4> offset;
-  std::array<double, 4> uniform;
-
-  explicit PaddedTree(const Problem& problem)
-      : pb(problem),
-        pw(problem.width() + 2),
-        offset{-1, 1, -static_cast<std::ptrdiff_t>(problem.width() + 2), problem.width() + 2} {
-    const Stencil s = problem.stencil(0, 0);
-    uniform = {s.left, s.right, s.up, s.down};
-  }
-  std::size_t size() const { return static_cast<std::size_t>(pw) * (pb.height() + 2); }
-  std::uint32_t at(int x, int y) const { return static_cast<std::uint32_t>((y + 1) * pw + x + 1); }
-  std::array<double, 4> weights(std::uint32_t c) const {
-    if (pb.uniform()) return uniform;
-    const Stencil s = pb.stencil(static_cast<int>(c % pw) - 1, static_cast<int>(c / pw) - 1);
-    return {s.left, s.right, s.up, s.down};
-  }
-  std::uint32_t next(std::uint32_t c, int k) const {
-    return static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(c) + offset[k]);
-  }
-};
-
 // Breadth first from every free cell next to a goal that no earlier search reached: each
 // reached cell records its parent. A free neighbour already reached that is not the parent
 // closes a loop, and the problem is not a tree: false.

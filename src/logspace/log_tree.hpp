@@ -5,6 +5,8 @@
 // beta_c its factors are well scaled however small q gets, so ln q follows in one pass from
 // the roots: O(n), exact to rounding, where iterative solvers need hundreds of band solves
 // (docs/numerics.md, "Trees first").
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -13,6 +15,34 @@
 #include "solve/level_memory.hpp"
 
 namespace hbvp::detail {
+
+/// The problem on the padded grid, with the stencil of padded cell c. Not PaddedProblem
+/// (log_common.hpp): its four per-cell weight arrays would be 32 bytes a cell to fill and
+/// first-touch, where a uniform stencil needs none.
+struct PaddedTree {
+  const Problem& pb;
+  int pw;  // padded width
+  std::array<std::ptrdiff_t, 4> offset;
+  std::array<double, 4> uniform;
+
+  explicit PaddedTree(const Problem& problem)
+      : pb(problem),
+        pw(problem.width() + 2),
+        offset{-1, 1, -static_cast<std::ptrdiff_t>(problem.width() + 2), problem.width() + 2} {
+    const Stencil s = problem.stencil(0, 0);
+    uniform = {s.left, s.right, s.up, s.down};
+  }
+  std::size_t size() const { return static_cast<std::size_t>(pw) * (pb.height() + 2); }
+  std::uint32_t at(int x, int y) const { return static_cast<std::uint32_t>((y + 1) * pw + x + 1); }
+  std::array<double, 4> weights(std::uint32_t c) const {
+    if (pb.uniform()) return uniform;
+    const Stencil s = pb.stencil(static_cast<int>(c % pw) - 1, static_cast<int>(c / pw) - 1);
+    return {s.left, s.right, s.up, s.down};
+  }
+  std::uint32_t next(std::uint32_t c, int k) const {
+    return static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(c) + offset[k]);
+  }
+};
 
 /// Arrays of one tree solve, kept by a Solver between solves. Cells are indices into the map
 /// padded by one obstacle ring, so neighbour k of c is c + offset[k] without bounds checks.

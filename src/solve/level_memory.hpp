@@ -19,6 +19,8 @@
 // Where the kernel has no transparent huge pages (or another OS), the advice is ignored and
 // the arrays are ordinary memory. Under AddressSanitizer every array is its own allocation.
 #include <cstddef>
+#include <new>
+#include <utility>
 #include <vector>
 
 namespace hbvp::detail {
@@ -41,5 +43,29 @@ struct LevelAllocator {
 /// A level array (QLevel, GalerkinLevel).
 template <class T>
 using LevelArray = std::vector<T, LevelAllocator<T>>;
+
+/// The same memory, but resize() leaves new elements of a trivial type uninitialised: for a
+/// large array that is written in full before it is read (the layer solver's factor pool,
+/// 110 MB on epic/large_maze, whose zero-fill alone was 5% of the solve).
+template <class T>
+struct UninitialisedLevelAllocator : LevelAllocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitialisedLevelAllocator<U>;
+  };
+  UninitialisedLevelAllocator() = default;
+  template <class U>
+  UninitialisedLevelAllocator(const UninitialisedLevelAllocator<U>&) noexcept {}  // NOLINT
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;  // default-initialised: no zeroing for trivial types
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <class T>
+using UninitialisedLevelArray = std::vector<T, UninitialisedLevelAllocator<T>>;
 
 }  // namespace hbvp::detail

@@ -143,13 +143,17 @@ detail::LogScratch* logScratch(detail::SolverWorkspace* ws) {
   return ws != nullptr ? &ws->log : nullptr;
 }
 
-// Free space shaped as a tree (perfect mazes): the exact solve, in O(n). nullopt elsewhere.
+// Free space shaped as a tree of cells (perfect mazes: O(n)) or of corridors (mazes with wide
+// corridors: elimination along breadth-first layers): an exact solve. nullopt elsewhere.
 std::optional<Solution> solveTree(const Problem& problem, const SolverOptions& options,
                                   detail::SolverWorkspace* ws) {
   if (!options.multigrid.tree_solve) return std::nullopt;
-  if (ws != nullptr) return detail::solveLogTree(problem, options, ws->tree);
-  detail::TreeScratch local;
-  return detail::solveLogTree(problem, options, local);
+  detail::TreeScratch local_tree;
+  std::optional<Solution> s =
+      detail::solveLogTree(problem, options, ws != nullptr ? ws->tree : local_tree);
+  if (s) return s;
+  detail::LayerScratch local_layers;
+  return detail::solveLogLayers(problem, options, ws != nullptr ? ws->layers : local_layers);
 }
 
 // The default Method::Hbvp: the exact tree solve where free space is a tree; else the q-space

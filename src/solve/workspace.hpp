@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hbvp/solver.hpp"
+#include "logspace/log_layers.hpp"
 #include "logspace/log_tree.hpp"
 #include "logspace/log_workspace.hpp"
 #include "multigrid/galerkin.hpp"
@@ -21,6 +22,7 @@ struct SolverWorkspace {
   std::vector<QLevel> dilated;  // the levels of the dilated and injected coarse masks
   LogScratch log;               // the log-space solver's
   TreeScratch tree;             // the tree solver's
+  LayerScratch layers;          // the layer solver's (log_layers.hpp)
 };
 
 /// The Galerkin mode's solution level and coarse levels for `pb` in `fine` and `galerkin`. With

@@ -1,0 +1,396 @@
+#include "logspace/log_layers.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+#include "logspace/log_common.hpp"
+#include "logspace/log_tree.hpp"
+#include "solve/simd.hpp"
+
+namespace hbvp::detail {
+namespace {
+
+constexpr std::uint32_t kNone = 0xffffffffu;
+constexpr std::uint32_t kNoGroup = 0xffffffffu;
+// A free square this wide has wavefronts longer than kMaxLayerGroup: checked first, so that
+// open maps leave before the breadth-first pass.
+constexpr int kOpenSquare = kMaxLayerGroup / 2 + 1;
+// The factor pool holds sum m n doubles, the elimination costs about sum m^2 (m / 3 + n)
+// multiply-adds; beyond these per reached cell the iterative paths are faster. Measured:
+// large_maze and small_maze 17 doubles and 430-460 operations a cell, solved at about 260 ns
+// a cell; AR0500SR needs 35 and 2260 (24 ms, where the q-space FMG takes 33 ms), the default's
+// q-space path about 200-750 ns a cell on the open shared maps.
+constexpr std::size_t kPoolPerCell = 40;
+constexpr double kFlopsPerCell = 1000.0;
+// Within a group one scale serves every value; below this fraction of the group's largest the
+// smaller ones would lose digits.
+constexpr double kSmallestInGroup = 1e-250;
+
+// A free square of kOpenSquare x kOpenSquare cells, found row by row from the top: open maps
+// have one within their first rooms.
+bool hasOpenSquare(const Problem& pb) {
+  const int w = pb.width();
+  std::vector<int> run(static_cast<std::size_t>(w), 0);  // free cells up to this row
+  for (int y = 0; y < pb.height(); ++y) {
+    int wide = 0;
+    for (int x = 0; x < w; ++x) {
+      int& r = run[static_cast<std::size_t>(x)];
+      r = pb.nodes(x, y) == Node::Free ? r + 1 : 0;
+      wide = r >= kOpenSquare ? wide + 1 : 0;
+      if (wide >= kOpenSquare) return true;
+    }
+  }
+  return false;
+}
+
+std::uint32_t findRoot(LevelArray<std::uint32_t>& link, std::uint32_t p) {
+  while (link[p] != p) {
+    link[p] = link[link[p]];  // path halving
+    p = link[p];
+  }
+  return p;
+}
+
+// Breadth first from all goals at once: order holds the reached free cells by layer.
+void layersFromGoals(const PaddedTree& T, LayerScratch& s) {
+  const Problem& pb = T.pb;
+  s.nodes.assign(T.size(), Node::Obstacle);
+  for (int y = 0; y < pb.height(); ++y) {
+    std::copy_n(&pb.nodes(0, y), pb.width(), s.nodes.begin() + T.at(0, y));
+  }
+  s.slot.assign(T.size(), 0);
+  s.order.clear();
+  s.layer.clear();
+  s.order.reserve(T.size());
+  s.layer.reserve(T.size());
+  auto reach = [&](std::uint32_t c, std::uint32_t d) {
+    s.order.push_back(c);
+    s.layer.push_back(d);
+    s.slot[c] = static_cast<std::uint32_t>(s.order.size());
+  };
+  for (std::uint32_t g = 0; g < s.nodes.size(); ++g) {
+    if (s.nodes[g] != Node::Goal) continue;
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t r = T.next(g, k);
+      if (s.nodes[r] == Node::Free && s.slot[r] == 0) reach(r, 1);
+    }
+  }
+  for (std::size_t head = 0; head < s.order.size(); ++head) {
+    const std::uint32_t c = s.order[head];
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t t = T.next(c, k);
+      if (s.nodes[t] == Node::Free && s.slot[t] == 0) reach(t, s.layer[head] + 1);
+    }
+  }
+}
+
+// Groups from the outermost layer inwards: the layer-(d - 1) neighbours of each group of
+// layer d are joined into one group. False when a group grows beyond kMaxLayerGroup.
+bool groupLayers(const PaddedTree& T, LayerScratch& s) {
+  const std::size_t n = s.order.size();
+  s.link.resize(n);
+  s.anchor.assign(n, kNone);
+  s.place.assign(n, 1);  // group sizes at the roots, for now
+  for (std::uint32_t p = 0; p < n; ++p) s.link[p] = p;
+  // Unites two roots (by size); false when the group grows beyond kMaxLayerGroup.
+  auto join = [&s](std::uint32_t a, std::uint32_t b) {
+    if (a == b) return true;
+    const auto [big, small] = s.place[a] >= s.place[b] ? std::pair{a, b} : std::pair{b, a};
+    s.link[small] = big;
+    s.place[big] += s.place[small];
+    return s.place[big] <= static_cast<std::uint32_t>(kMaxLayerGroup);
+  };
+  // Layers are contiguous in `order`; walk them from the last.
+  std::size_t end = n;
+  while (end > 0) {
+    const std::uint32_t d = s.layer[end - 1];
+    std::size_t begin = end;
+    while (begin > 0 && s.layer[begin - 1] == d) --begin;
+    // Goals of both parities (two goal cells side by side) leave neighbours within a layer;
+    // they share a group.
+    for (std::size_t p = begin; p < end; ++p) {
+      for (int k = 0; k < 4; ++k) {
+        const std::uint32_t slot = s.slot[T.next(s.order[p], k)];
+        if (slot == 0 || s.layer[slot - 1] != d) continue;
+        if (!join(findRoot(s.link, static_cast<std::uint32_t>(p)), findRoot(s.link, slot - 1))) {
+          return false;
+        }
+      }
+    }
+    if (d >= 2) {
+      for (std::size_t p = begin; p < end; ++p) {
+        const std::uint32_t root = findRoot(s.link, static_cast<std::uint32_t>(p));
+        for (int k = 0; k < 4; ++k) {
+          const std::uint32_t slot = s.slot[T.next(s.order[p], k)];
+          if (slot == 0 || s.layer[slot - 1] != d - 1) continue;
+          const std::uint32_t t = findRoot(s.link, slot - 1);
+          if (s.anchor[root] == kNone) {
+            s.anchor[root] = t;
+            continue;
+          }
+          if (!join(findRoot(s.link, s.anchor[root]), t)) return false;
+        }
+      }
+    }
+    end = begin;
+  }
+  return true;
+}
+
+// Group ids in breadth-first order (so by layer), members listed group by group, each group's
+// parent group and the offsets of its factor X. False when the pool or the elimination would
+// be too large.
+bool collectGroups(LayerScratch& s) {
+  const std::size_t n = s.order.size();
+  for (std::uint32_t p = 0; p < n; ++p) s.link[p] = findRoot(s.link, p);  // link: the root
+  LevelArray<std::uint32_t>& id = s.id;                                   // per root: its group id
+  id.assign(n, kNone);
+  std::uint32_t groups = 0;
+  s.group_at.assign(1, 0);
+  for (std::uint32_t p = 0; p < n; ++p) {
+    std::uint32_t& g = id[s.link[p]];
+    if (g == kNone) {
+      g = groups++;
+      s.group_at.push_back(0);
+    }
+    ++s.group_at[g + 1];
+  }
+  for (std::uint32_t g = 0; g < groups; ++g) s.group_at[g + 1] += s.group_at[g];
+  s.members.resize(n);
+  LevelArray<std::uint32_t>& fill = s.parent;  // per group: the next free member slot
+  fill.assign(s.group_at.begin(), s.group_at.end() - 1);
+  for (std::uint32_t p = 0; p < n; ++p) {
+    const std::uint32_t g = id[s.link[p]];
+    s.place[p] = fill[g] - s.group_at[g];
+    s.members[fill[g]++] = p;
+  }
+  s.parent.assign(groups, kNoGroup);
+  s.x_at.assign(groups + 1, 0);
+  for (std::uint32_t g = 0; g < groups; ++g) {
+    // The parent group is that of the root's anchor (any layer-(d - 1) neighbour).
+    const std::uint32_t a = s.anchor[s.link[s.members[s.group_at[g]]]];
+    if (a != kNone) s.parent[g] = id[s.link[a]];
+    const std::size_t m = s.group_at[g + 1] - s.group_at[g];
+    const std::size_t pn =
+        s.parent[g] == kNoGroup ? 1 : s.group_at[s.parent[g] + 1] - s.group_at[s.parent[g]];
+    s.x_at[g + 1] = s.x_at[g] + m * pn;
+  }
+  for (std::uint32_t p = 0; p < n; ++p) s.link[p] = id[s.link[p]];  // link: the group id now
+  double flops = 0.0;
+  for (std::uint32_t g = 0; g < groups; ++g) {
+    const double m = s.group_at[g + 1] - s.group_at[g];
+    const double pn = static_cast<double>(s.x_at[g + 1] - s.x_at[g]) / m;
+    flops += m * m * (m / 3.0 + pn);
+  }
+  return s.x_at[groups] <= kPoolPerCell * n && flops <= kFlopsPerCell * static_cast<double>(n);
+}
+
+// X_g = M^-1 B for every group, the outermost first: M = I - sum over the children of
+// A_(g, child) X_child, B = A_(g, parent) (the goals' weight for layer 1). False if a pivot
+// is not positive (cannot happen for eps < 2: M is an M-matrix).
+HBVP_SIMD_CLONES bool eliminate(const PaddedTree& T, LayerScratch& s) {
+  using simd::kLanes;
+  using simd::Vec;
+  const std::size_t groups = s.parent.size();
+  s.x.resize(s.x_at[groups]);
+  // Scratch rows padded to whole vectors (zeros beyond the last column), so that the row
+  // operations below run on whole vectors: at m of about 14 the scalar tails of plain loops
+  // took most of the time.
+  auto whole = [](std::size_t k) { return (k + kLanes - 1) / kLanes * kLanes; };
+  const std::size_t cap = whole(kMaxLayerGroup);
+  std::vector<double> M(kMaxLayerGroup * cap), B(kMaxLayerGroup * cap), X(kMaxLayerGroup * cap);
+  auto axpy = [](double* y, double f, const double* x, std::size_t from, std::size_t to) {
+    for (std::size_t j = from; j < to; j += kLanes) {
+      simd::store(y + j, simd::load(y + j) - simd::splat(f) * simd::load(x + j));
+    }
+  };
+  for (std::size_t g = groups; g-- > 0;) {
+    const std::uint32_t* cells = s.members.data() + s.group_at[g];
+    const std::size_t m = s.group_at[g + 1] - s.group_at[g];
+    const std::size_t pn = (s.x_at[g + 1] - s.x_at[g]) / m;
+    const std::size_t sm = whole(m), sb = whole(pn);
+    std::fill_n(M.begin(), m * sm, 0.0);
+    std::fill_n(B.begin(), m * sb, 0.0);
+    for (std::size_t i = 0; i < m; ++i) {
+      double* mi = &M[i * sm];
+      double* bi = &B[i * sb];
+      mi[i] = 1.0;
+      const std::uint32_t c = s.order[cells[i]];
+      const std::uint32_t d = s.layer[cells[i]];
+      const std::array<double, 4> a = T.weights(c);
+      for (int k = 0; k < 4; ++k) {
+        const std::uint32_t t = T.next(c, k);
+        if (s.nodes[t] == Node::Goal) {
+          bi[0] += a[k];  // layer 1: the goals, q = 1
+          continue;
+        }
+        const std::uint32_t slot = s.slot[t];
+        if (slot == 0) continue;  // obstacle (or not reached: cannot neighbour a reached cell)
+        const std::uint32_t q = slot - 1;
+        if (s.layer[q] + 1 == d) {
+          bi[s.place[q]] += a[k];
+        } else if (s.layer[q] == d) {  // same group (groupLayers)
+          mi[s.place[q]] -= a[k];
+        } else {  // layer d + 1: a child group, whose X maps this group's values to its own
+          const std::uint32_t child = s.link[q];
+          const double* xr = s.x.data() + s.x_at[child] + s.place[q] * m;
+          for (std::size_t j = 0; j < m; ++j) mi[j] -= a[k] * xr[j];
+        }
+      }
+    }
+    // Gaussian elimination without pivoting (M is row diagonally dominant, an M-matrix),
+    // applied to B alongside. A row update starts at the vector holding column k + 1: the
+    // few columns left of it are below the diagonal, and nothing reads them again.
+    for (std::size_t k = 0; k < m; ++k) {
+      const double pivot = M[k * sm + k];
+      if (!(pivot > 0.0)) return false;
+      const double inverse = 1.0 / pivot;
+      const std::size_t from = (k + 1) / kLanes * kLanes;
+      for (std::size_t i = k + 1; i < m; ++i) {
+        const double f = M[i * sm + k] * inverse;
+        if (f == 0.0) continue;
+        axpy(&M[i * sm], f, &M[k * sm], from, sm);
+        axpy(&B[i * sb], f, &B[k * sb], 0, sb);
+      }
+    }
+    // Back substitution, a row of X at a time.
+    for (std::size_t i = m; i-- > 0;) {
+      double* xi = &X[i * sb];
+      std::copy_n(&B[i * sb], sb, xi);
+      for (std::size_t k = i + 1; k < m; ++k) axpy(xi, M[i * sm + k], &X[k * sb], 0, sb);
+      const Vec d = simd::splat(M[i * sm + i]);
+      for (std::size_t j = 0; j < sb; j += kLanes) {
+        const Vec v = simd::load(xi + j) / d;
+        simd::store(xi + j, v > 0.0 ? v : Vec{});  // probabilities, to rounding
+      }
+      std::copy_n(xi, pn, s.x.data() + s.x_at[g] + i * pn);
+    }
+  }
+  return true;
+}
+
+// q = e^scale v group by group from the goals, v = X v_parent / max. False where a value
+// falls below kSmallestInGroup of its group's largest (or is not positive).
+bool substitute(LayerScratch& s) {
+  const std::size_t groups = s.parent.size();
+  s.v.resize(s.members.size());
+  s.scale.resize(groups);
+  for (std::size_t g = 0; g < groups; ++g) {
+    const std::size_t first = s.group_at[g];
+    const std::size_t m = s.group_at[g + 1] - first;
+    const std::size_t pn = (s.x_at[g + 1] - s.x_at[g]) / m;
+    const double* x = s.x.data() + s.x_at[g];
+    const std::uint32_t p = s.parent[g];
+    const double* vp = p == kNoGroup ? nullptr : s.v.data() + s.group_at[p];
+    double largest = 0.0;
+    for (std::size_t i = 0; i < m; ++i) {
+      double sum = 0.0;
+      for (std::size_t j = 0; j < pn; ++j) sum += x[i * pn + j] * (vp ? vp[j] : 1.0);
+      s.v[first + i] = sum;
+      largest = std::max(largest, sum);
+    }
+    if (!(largest > 0.0)) return false;
+    for (std::size_t i = 0; i < m; ++i) {
+      s.v[first + i] /= largest;
+      if (!(s.v[first + i] >= kSmallestInGroup)) return false;
+    }
+    s.scale[g] = (p == kNoGroup ? 0.0 : s.scale[p]) + std::log(largest);
+  }
+  return true;
+}
+
+// ln q of every reached cell (by position) into s.l: scale + ln v.
+void logOfQ(LayerScratch& s) {
+  const std::size_t n = s.order.size();
+  s.l.resize(n);
+  for (std::uint32_t p = 0; p < n; ++p) {
+    const std::uint32_t g = s.link[p];
+    s.l[p] = std::min(s.scale[g] + std::log(s.v[s.group_at[g] + s.place[p]]), 0.0);  // q <= 1
+  }
+}
+
+// Eq. (2) on the stored ln q, as hbvp::maxRelativeResidual evaluates it, with one exponential
+// per pair of neighbours (serving both ends) instead of one per neighbour. Overwrites s.v.
+double relativeResidual(const PaddedTree& T, LayerScratch& s) {
+  constexpr int kOpposite[4] = {1, 0, 3, 2};
+  const std::size_t n = s.order.size();
+  LevelArray<double>& sum = s.v;  // v is no longer needed
+  sum.assign(n, 0.0);
+  for (std::uint32_t p = 0; p < n; ++p) {
+    const std::uint32_t c = s.order[p];
+    const std::array<double, 4> a = T.weights(c);
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t t = T.next(c, k);
+      if (s.nodes[t] == Node::Goal) {
+        sum[p] += a[k] * std::exp(-s.l[p]);
+        continue;
+      }
+      const std::uint32_t slot = s.slot[t];
+      if (slot == 0 || slot - 1 < p) continue;  // obstacle, or the pair was done from t
+      const std::uint32_t q = slot - 1;
+      const double ratio = std::exp(s.l[q] - s.l[p]);  // q_t / q_c
+      sum[p] += a[k] * ratio;
+      sum[q] += T.weights(t)[kOpposite[k]] / ratio;
+    }
+  }
+  double worst = 0.0;
+  for (std::uint32_t p = 0; p < n; ++p) {
+    const double r = std::abs(sum[p] - 1.0);
+    if (!(r <= worst)) worst = r;  // NaN wins
+  }
+  return worst;
+}
+
+}  // namespace
+
+std::optional<Solution> solveLogLayers(const Problem& problem, const SolverOptions& options,
+                                       LayerScratch& s) {
+  const Stopwatch clock;
+  if (hasOpenSquare(problem)) return std::nullopt;
+  const PaddedTree T(problem);
+  layersFromGoals(T, s);
+  if (s.order.empty() || !groupLayers(T, s) || !collectGroups(s) || !eliminate(T, s) ||
+      !substitute(s)) {
+    return std::nullopt;
+  }
+  logOfQ(s);
+  const int w = problem.width(), h = problem.height();
+  Solution sol{Field{Grid<double>(w, h, kNegInf)}, {}};
+  for (int y = 0; y < h; ++y) {
+    const std::uint32_t row = T.at(0, y);
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t slot = s.slot[row + x];
+      if (s.nodes[row + x] == Node::Goal) {
+        sol.field.log_q(x, y) = 0.0;
+      } else if (slot != 0) {
+        sol.field.log_q(x, y) = s.l[slot - 1];
+      }
+    }
+  }
+  const double worst = relativeResidual(T, s);
+  SolveReport& rep = sol.report;
+  rep.method = Method::Hbvp;
+  rep.criterion = options.criterion;
+  rep.max_relative_residual = worst;
+  const bool by_residual = options.criterion == StopCriterion::RelativeResidual;
+  if (by_residual && !(worst <= options.tolerance)) return std::nullopt;
+  rep.reason = StopReason::Converged;
+  rep.tree_path = true;
+  rep.residual = by_residual ? worst : 0.0;  // exact: no update left
+  rep.history = {rep.residual};
+  rep.time_ms = clock.ms();
+  rep.per_level = {{w, h, 0, rep.residual, rep.time_ms}};
+  std::size_t largest = 0;
+  for (std::size_t g = 0; g + 1 < s.group_at.size(); ++g) {
+    largest = std::max<std::size_t>(largest, s.group_at[g + 1] - s.group_at[g]);
+  }
+  rep.note = "solved exactly by elimination along the " +
+             std::to_string(s.layer.empty() ? 0 : s.layer.back()) +
+             " breadth-first layers from the goals (" + std::to_string(s.parent.size()) +
+             " groups of at most " + std::to_string(largest) + " cells), in log space";
+  return sol;
+}
+
+}  // namespace hbvp::detail

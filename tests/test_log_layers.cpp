@@ -1,0 +1,186 @@
+// The layer solver (src/logspace/log_layers.cpp): free space shaped as a tree of corridors
+// several cells wide, solved exactly by block elimination along breadth-first layers, in log
+// space. Checked against Eigen's SparseLU where q is representable and by its residual where
+// q lies far below double's range; open maps are rejected; the default solver takes this path
+// and says so.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "hbvp/solver.hpp"
+#include "logspace/log_layers.hpp"
+#include "solve_oracle.hpp"
+#include "solve_support.hpp"
+#include "test_field_checks.hpp"
+#include "test_logspace_util.hpp"
+
+namespace hbvp {
+namespace {
+
+/// A perfect maze (depth-first backtracker) of cw x ch maze cells, each k x k free cells,
+/// walls one cell thick, with openings as wide as the corridors: free space is a tree of
+/// k-wide corridors (loops of free cells everywhere at the scale of cells).
+OccupancyMap wideMaze(int cw, int ch, int k, unsigned seed) {
+  OccupancyMap m;
+  const int p = k + 1;  // period
+  m.cells = Grid<Occupancy>(cw * p + 1, ch * p + 1, Occupancy::Obstacle);
+  auto open = [&](int x0, int y0, int w, int h) {
+    for (int y = y0; y < y0 + h; ++y) {
+      for (int x = x0; x < x0 + w; ++x) m.cells[{x, y}] = Occupancy::Free;
+    }
+  };
+  std::mt19937 rng(seed);
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(cw * ch), 0);
+  std::vector<std::pair<int, int>> stack = {{0, 0}};
+  seen[0] = 1;
+  open(1, 1, k, k);
+  while (!stack.empty()) {
+    const auto [x, y] = stack.back();
+    std::vector<std::pair<int, int>> next;
+    for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+      const int nx = x + dx, ny = y + dy;
+      if (nx >= 0 && ny >= 0 && nx < cw && ny < ch && !seen[ny * cw + nx]) next.push_back({nx, ny});
+    }
+    if (next.empty()) {
+      stack.pop_back();
+      continue;
+    }
+    const auto [nx, ny] = next[rng() % next.size()];
+    seen[ny * cw + nx] = 1;
+    open(nx * p + 1, ny * p + 1, k, k);
+    if (nx != x) {
+      open(std::max(x, nx) * p, y * p + 1, 1, k);  // the wall column between them
+    } else {
+      open(x * p + 1, std::max(y, ny) * p, k, 1);
+    }
+    stack.push_back({nx, ny});
+  }
+  return m;
+}
+
+Problem withGoals(const OccupancyMap& m, std::vector<Cell> goals, double eps = 0.0,
+                  Vec2 dir = {1.0, 0.0}) {
+  ProblemOptions po;
+  po.perturbation.epsilon = eps;
+  po.perturbation.direction = dir;
+  return makeProblem(m, goals, po);
+}
+
+std::optional<Solution> layers(const Problem& pb, const SolverOptions& so = {}) {
+  detail::LayerScratch scratch;
+  return detail::solveLogLayers(pb, so, scratch);
+}
+
+void expectExactField(const Problem& pb, const Solution& s) {
+  EXPECT_TRUE(s.report.converged());
+  EXPECT_TRUE(s.report.tree_path);
+  EXPECT_LE(s.report.max_relative_residual, 1e-11);
+  // The solver's one-exp-per-pair residual is the library's one-exp-per-neighbour one.
+  EXPECT_NEAR(s.report.max_relative_residual, maxRelativeResidual(pb, s.field), 1e-13);
+  EXPECT_EQ(testutil::validFraction(pb, s.field), 1.0);
+  testutil::expectInfExactlyAtCutCells(pb, s.field);
+}
+
+void expectSparseLu(const Problem& pb, const Solution& s, int at_least) {
+  const Grid<double> q = testing::directSolveQ(pb);
+  int compared = 0;
+  for (int y = 0; y < pb.height(); ++y) {
+    for (int x = 0; x < pb.width(); ++x) {
+      if (pb.nodes(x, y) != Node::Free || !(q(x, y) > 1e-250)) continue;
+      ASSERT_NEAR(s.field.log_q(x, y), std::log(q(x, y)), 1e-9) << x << "," << y;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, at_least);
+}
+
+TEST(LogLayers, WideCorridorMazesMatchSparseLu) {
+  const OccupancyMap m = wideMaze(7, 5, 3, 5);  // 29 x 21, corridors 3 cells wide
+  for (const double eps : {0.0, 0.5, 1.5}) {
+    SCOPED_TRACE("eps " + std::to_string(eps));
+    const Problem pb = withGoals(m, {{14, 10}}, eps, {0.6, 0.8});
+    const std::optional<Solution> s = layers(pb);
+    ASSERT_TRUE(s.has_value());
+    expectExactField(pb, *s);
+    expectSparseLu(pb, *s, 400);
+  }
+}
+
+// Per-cell directions, and goals of both parities side by side (their neighbours share a
+// breadth-first layer: the case that needs groups within a layer).
+TEST(LogLayers, PerCellDirectionsAndAdjacentGoalsMatchSparseLu) {
+  const OccupancyMap m = wideMaze(6, 6, 4, 9);
+  Problem pb = withGoals(m, {{1, 1}, {2, 1}, {28, 27}}, 1.2);
+  pb.direction_field = Grid<Vec2>(pb.width(), pb.height(), Vec2{1.0, 0.0});
+  for (int y = 0; y < pb.height(); ++y) {
+    for (int x = 0; x < pb.width(); ++x) {
+      const double a = 0.37 * x - 0.21 * y;
+      pb.direction_field(x, y) = {std::cos(a), std::sin(a)};
+    }
+  }
+  const std::optional<Solution> s = layers(pb);
+  ASSERT_TRUE(s.has_value());
+  expectExactField(pb, *s);
+  expectSparseLu(pb, *s, 600);
+}
+
+// A maze of 3-wide corridors 40 x 40 cells of the maze long: the far end lies at ln q of
+// about -1500, beyond double's q (1e-308 = e^-709), and every cell still satisfies eq. (2) to
+// rounding and descends to the goal.
+TEST(LogLayers, DeepMazeIsExactBelowUnderflow) {
+  const Problem pb = withGoals(wideMaze(40, 40, 3, 21), {{1, 1}});
+  const std::optional<Solution> s = layers(pb);
+  ASSERT_TRUE(s.has_value());
+  expectExactField(pb, *s);
+  double lowest = 0.0;
+  for (const double l : s->field.log_q.values()) {
+    if (std::isfinite(l)) lowest = std::min(lowest, l);
+  }
+  EXPECT_LT(lowest, -800.0);
+}
+
+// Free cells cut off from the goal keep -inf; an open room or a field of random blocks
+// (loops everywhere, long wavefronts) is rejected and left to the iterative paths.
+TEST(LogLayers, CutOffCellsAndOpenMaps) {
+  OccupancyMap m = wideMaze(5, 5, 3, 2);
+  for (int y = 0; y < m.cells.height(); ++y) m.cells[{10, y}] = Occupancy::Obstacle;  // a cut
+  const Problem cut = withGoals(m, {{1, 1}});
+  const std::optional<Solution> s = layers(cut);
+  ASSERT_TRUE(s.has_value());
+  expectExactField(cut, *s);
+
+  OccupancyMap room;
+  room.cells = Grid<Occupancy>(80, 60, Occupancy::Free);
+  EXPECT_FALSE(layers(withGoals(room, {{40, 30}})).has_value());
+  const OccupancyMap blocks = testing::randomBlockMap(160, 160, 0.12, 3, 7);
+  EXPECT_FALSE(layers(withGoals(blocks, {testing::firstFreeFrom(blocks, 80, 80)})).has_value());
+}
+
+// The default solver takes the layer path (after the tree solver, which needs 1-wide
+// corridors), cold and warm, and says so; with tree_solve off it takes the iterative paths.
+TEST(LogLayers, DefaultSolverTakesItAndSaysSo) {
+  const Problem pb = withGoals(wideMaze(12, 12, 5, 4), {{3, 3}});
+  const Solution cold = solve(pb);
+  expectExactField(pb, cold);
+  EXPECT_NE(cold.report.note.find("breadth-first layers"), std::string::npos) << cold.report.note;
+  EXPECT_FALSE(cold.report.linear_path);
+  const Solution warm = solve(pb, SolverOptions{}, cold.field);
+  EXPECT_TRUE(warm.report.tree_path);
+  EXPECT_EQ(warm.field.log_q.values(), cold.field.log_q.values());
+  SolverOptions iterative;
+  iterative.multigrid.tree_solve = false;
+  const Solution it = solve(pb, iterative);
+  EXPECT_FALSE(it.report.tree_path);
+  EXPECT_LE(it.report.max_relative_residual, iterative.tolerance);
+  // A RelativeResidual tolerance below rounding level leaves the map to the iterative paths.
+  SolverOptions tight;
+  tight.tolerance = 1e-16;
+  EXPECT_FALSE(layers(pb, tight).has_value());
+}
+
+}  // namespace
+}  // namespace hbvp
