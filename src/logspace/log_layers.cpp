@@ -24,6 +24,8 @@ constexpr int kOpenSquare = kMaxLayerGroup / 2 + 1;
 // q-space path about 200-750 ns a cell on the open shared maps.
 constexpr std::size_t kPoolPerCell = 40;
 constexpr double kFlopsPerCell = 1000.0;
+// And at most 1 GiB of factors in all (a maze like large_maze of 8 million cells).
+constexpr std::size_t kPoolLimit = std::size_t{1} << 27;
 // Within a group one scale serves every value; below this fraction of the group's largest the
 // smaller ones would lose digits.
 constexpr double kSmallestInGroup = 1e-250;
@@ -184,13 +186,15 @@ bool collectGroups(LayerScratch& s) {
     const double pn = static_cast<double>(s.x_at[g + 1] - s.x_at[g]) / m;
     flops += m * m * (m / 3.0 + pn);
   }
-  return s.x_at[groups] <= kPoolPerCell * n && flops <= kFlopsPerCell * static_cast<double>(n);
+  return s.x_at[groups] <= std::min(kPoolPerCell * n, kPoolLimit) &&
+         flops <= kFlopsPerCell * static_cast<double>(n);
 }
 
 // X_g = M^-1 B for every group, the outermost first: M = I - sum over the children of
 // A_(g, child) X_child, B = A_(g, parent) (the goals' weight for layer 1). False if a pivot
-// is not positive (cannot happen for eps < 2: M is an M-matrix).
-HBVP_SIMD_CLONES bool eliminate(const PaddedTree& T, LayerScratch& s) {
+// is not positive (cannot happen for eps < 2: M is an M-matrix), or past the time limit.
+HBVP_SIMD_CLONES bool eliminate(const PaddedTree& T, LayerScratch& s, const Stopwatch& clock,
+                                double time_limit_ms) {
   using simd::kLanes;
   using simd::Vec;
   const std::size_t groups = s.parent.size();
@@ -207,6 +211,7 @@ HBVP_SIMD_CLONES bool eliminate(const PaddedTree& T, LayerScratch& s) {
     }
   };
   for (std::size_t g = groups; g-- > 0;) {
+    if (time_limit_ms > 0.0 && g % 1024 == 0 && clock.ms() > time_limit_ms) return false;
     const std::uint32_t* cells = s.members.data() + s.group_at[g];
     const std::size_t m = s.group_at[g + 1] - s.group_at[g];
     const std::size_t pn = (s.x_at[g + 1] - s.x_at[g]) / m;
@@ -351,8 +356,8 @@ std::optional<Solution> solveLogLayers(const Problem& problem, const SolverOptio
   if (hasOpenSquare(problem)) return std::nullopt;
   const PaddedTree T(problem);
   layersFromGoals(T, s);
-  if (s.order.empty() || !groupLayers(T, s) || !collectGroups(s) || !eliminate(T, s) ||
-      !substitute(s)) {
+  if (s.order.empty() || !groupLayers(T, s) || !collectGroups(s) ||
+      !eliminate(T, s, clock, 1e3 * options.time_limit_s) || !substitute(s)) {
     return std::nullopt;
   }
   logOfQ(s);

@@ -17,7 +17,8 @@
 //   as at e^-1.
 // Cost: O(sum m^2 n) over the groups. The field's relative residual is evaluated at the end;
 // a RelativeResidual tolerance it does not meet, a group with values too far apart for one
-// scale, or too large a factor pool hand the map back to the iterative paths.
+// scale, too large a factor pool or elimination, or the time limit hand the map back to the
+// iterative paths (docs/numerics.md, "Trees of corridors").
 #include <cstdint>
 #include <optional>
 
