@@ -260,15 +260,27 @@ HBVP_SIMD_CLONES bool eliminate(const PaddedTree& T, LayerScratch& s, const Stop
         axpy(&B[i * sb], f, &B[k * sb], 0, sb);
       }
     }
-    // Back substitution, a row of X at a time.
+    // Back substitution, a row of X at a time, two vectors of it at a time in registers
+    // (through memory, each update of the row waited for the last one's store).
     for (std::size_t i = m; i-- > 0;) {
       double* xi = &X[i * sb];
-      std::copy_n(&B[i * sb], sb, xi);
-      for (std::size_t k = i + 1; k < m; ++k) axpy(xi, M[i * sm + k], &X[k * sb], 0, sb);
-      const Vec d = simd::splat(M[i * sm + i]);
-      for (std::size_t j = 0; j < sb; j += kLanes) {
-        const Vec v = simd::load(xi + j) / d;
-        simd::store(xi + j, v > 0.0 ? v : Vec{});  // probabilities, to rounding
+      const double* mi = &M[i * sm];
+      const Vec d = simd::splat(mi[i]);
+      for (std::size_t j = 0; j < sb; j += 2 * kLanes) {
+        const bool two = j + kLanes < sb;
+        Vec a0 = simd::load(&B[i * sb + j]);
+        Vec a1 = two ? simd::load(&B[i * sb + j + kLanes]) : Vec{};
+        for (std::size_t k = i + 1; k < m; ++k) {
+          const Vec f = simd::splat(mi[k]);
+          a0 -= f * simd::load(&X[k * sb + j]);
+          if (two) a1 -= f * simd::load(&X[k * sb + j + kLanes]);
+        }
+        a0 /= d;
+        simd::store(xi + j, a0 > 0.0 ? a0 : Vec{});  // probabilities, to rounding
+        if (two) {
+          a1 /= d;
+          simd::store(xi + j + kLanes, a1 > 0.0 ? a1 : Vec{});
+        }
       }
       std::copy_n(xi, pn, s.x.data() + s.x_at[g] + i * pn);
     }
