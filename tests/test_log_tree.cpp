@@ -8,7 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <random>
 #include <vector>
 
 #include "hbvp/reachability.hpp"
@@ -17,47 +16,17 @@
 #include "solve_oracle.hpp"
 #include "test_field_checks.hpp"
 #include "test_logspace_util.hpp"
+#include "test_mazes.hpp"
 
 namespace hbvp {
 namespace {
 
-/// A perfect maze (depth-first backtracker): maze cells at odd coordinates of a
-/// (2 cw + 1) x (2 ch + 1) grid, walls one cell thick; the free cells form a tree.
+// A perfect maze: corridors one cell wide, the free cells form a tree.
 OccupancyMap perfectMaze(int cw, int ch, unsigned seed) {
-  OccupancyMap m;
-  m.cells = Grid<Occupancy>(2 * cw + 1, 2 * ch + 1, Occupancy::Obstacle);
-  std::mt19937 rng(seed);
-  std::vector<std::uint8_t> seen(static_cast<std::size_t>(cw * ch), 0);
-  std::vector<std::pair<int, int>> stack = {{0, 0}};
-  seen[0] = 1;
-  m.cells[{1, 1}] = Occupancy::Free;
-  while (!stack.empty()) {
-    const auto [x, y] = stack.back();
-    std::vector<std::pair<int, int>> next;
-    for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-      const int nx = x + dx, ny = y + dy;
-      if (nx >= 0 && ny >= 0 && nx < cw && ny < ch && !seen[ny * cw + nx]) next.push_back({nx, ny});
-    }
-    if (next.empty()) {
-      stack.pop_back();
-      continue;
-    }
-    const auto [nx, ny] = next[rng() % next.size()];
-    seen[ny * cw + nx] = 1;
-    m.cells[{x + nx + 1, y + ny + 1}] = Occupancy::Free;  // the wall between them
-    m.cells[{2 * nx + 1, 2 * ny + 1}] = Occupancy::Free;
-    stack.push_back({nx, ny});
-  }
-  return m;
+  return testutil::wideMaze(cw, ch, 1, seed);
 }
 
-Problem withGoals(const OccupancyMap& m, std::vector<Cell> goals, double eps = 0.0,
-                  Vec2 dir = {1.0, 0.0}) {
-  ProblemOptions po;
-  po.perturbation.epsilon = eps;
-  po.perturbation.direction = dir;
-  return makeProblem(m, goals, po);
-}
+using testutil::withGoals;
 
 std::optional<Solution> tree(const Problem& pb, const SolverOptions& so = {}) {
   detail::TreeScratch scratch;

@@ -57,11 +57,7 @@ std::uint32_t findRoot(LevelArray<std::uint32_t>& link, std::uint32_t p) {
 
 // Breadth first from all goals at once: order holds the reached free cells by layer.
 void layersFromGoals(const PaddedTree& T, LayerScratch& s) {
-  const Problem& pb = T.pb;
-  s.nodes.assign(T.size(), Node::Obstacle);
-  for (int y = 0; y < pb.height(); ++y) {
-    std::copy_n(&pb.nodes(0, y), pb.width(), s.nodes.begin() + T.at(0, y));
-  }
+  T.copyNodes(s.nodes);
   s.slot.assign(T.size(), 0);
   s.order.clear();
   s.layer.clear();
@@ -387,26 +383,17 @@ std::optional<Solution> solveLogLayers(const Problem& problem, const SolverOptio
     }
   }
   const double worst = relativeResidual(T, s);
-  SolveReport& rep = sol.report;
-  rep.method = Method::Hbvp;
-  rep.criterion = options.criterion;
-  rep.max_relative_residual = worst;
-  const bool by_residual = options.criterion == StopCriterion::RelativeResidual;
-  if (by_residual && !(worst <= options.tolerance)) return std::nullopt;
-  rep.reason = StopReason::Converged;
-  rep.tree_path = true;
-  rep.residual = by_residual ? worst : 0.0;  // exact: no update left
-  rep.history = {rep.residual};
-  rep.time_ms = clock.ms();
-  rep.per_level = {{w, h, 0, rep.residual, rep.time_ms}};
   std::size_t largest = 0;
   for (std::size_t g = 0; g + 1 < s.group_at.size(); ++g) {
     largest = std::max<std::size_t>(largest, s.group_at[g + 1] - s.group_at[g]);
   }
-  rep.note = "solved exactly by elimination along the " +
-             std::to_string(s.layer.empty() ? 0 : s.layer.back()) +
-             " breadth-first layers from the goals (" + std::to_string(s.parent.size()) +
-             " groups of at most " + std::to_string(largest) + " cells), in log space";
+  if (!exactReport(sol.report, options, worst, clock.ms(), w, h,
+                   "solved exactly by elimination along the " +
+                       std::to_string(s.layer.empty() ? 0 : s.layer.back()) +
+                       " breadth-first layers from the goals (" + std::to_string(s.parent.size()) +
+                       " groups of at most " + std::to_string(largest) + " cells), in log space")) {
+    return std::nullopt;
+  }
   return sol;
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 
 #include "logspace/log_common.hpp"
 
@@ -39,11 +40,7 @@ bool hasFreeSquare(const Problem& pb) {
 // reached cell records its parent. A free neighbour already reached that is not the parent
 // closes a loop, and the problem is not a tree: false.
 bool buildForest(const PaddedTree& T, TreeScratch& s) {
-  const Problem& pb = T.pb;
-  s.nodes.assign(T.size(), Node::Obstacle);
-  for (int y = 0; y < pb.height(); ++y) {
-    std::copy_n(&pb.nodes(0, y), pb.width(), s.nodes.begin() + T.at(0, y));
-  }
+  T.copyNodes(s.nodes);
   s.slot.assign(T.size(), 0);
   s.order.clear();
   s.parent.clear();
@@ -164,22 +161,29 @@ std::optional<Solution> solveLogTree(const Problem& problem, const SolverOptions
       }
     }
   }
-  SolveReport& rep = sol.report;
+  if (!exactReport(sol.report, options, worst, clock.ms(), w, h,
+                   "the free cells reachable from the goals form a tree: solved exactly by "
+                   "elimination along it, in log space")) {
+    return std::nullopt;
+  }
+  return sol;
+}
+
+bool exactReport(SolveReport& rep, const SolverOptions& options, double worst, double time_ms,
+                 int width, int height, std::string note) {
   rep.method = Method::Hbvp;
   rep.criterion = options.criterion;
   rep.max_relative_residual = worst;
   const bool by_residual = options.criterion == StopCriterion::RelativeResidual;
-  if (by_residual && !(worst <= options.tolerance)) return std::nullopt;
+  if (by_residual && !(worst <= options.tolerance)) return false;
   rep.reason = StopReason::Converged;
   rep.tree_path = true;
   rep.residual = by_residual ? worst : 0.0;  // exact: no update left
   rep.history = {rep.residual};
-  rep.time_ms = clock.ms();
-  rep.per_level = {{w, h, 0, rep.residual, rep.time_ms}};
-  rep.note =
-      "the free cells reachable from the goals form a tree: solved exactly by elimination "
-      "along it, in log space";
-  return sol;
+  rep.time_ms = time_ms;
+  rep.per_level = {{width, height, 0, rep.residual, time_ms}};
+  rep.note = std::move(note);
+  return true;
 }
 
 }  // namespace hbvp::detail

@@ -5,10 +5,12 @@
 // beta_c its factors are well scaled however small q gets, so ln q follows in one pass from
 // the roots: O(n), exact to rounding, where iterative solvers need hundreds of band solves
 // (docs/numerics.md, "Trees first").
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "hbvp/solver.hpp"
@@ -42,6 +44,13 @@ struct PaddedTree {
   std::uint32_t next(std::uint32_t c, int k) const {
     return static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(c) + offset[k]);
   }
+  /// `nodes` = the padded map (its ring obstacle).
+  void copyNodes(LevelArray<Node>& nodes) const {
+    nodes.assign(size(), Node::Obstacle);
+    for (int y = 0; y < pb.height(); ++y) {
+      std::copy_n(&pb.nodes(0, y), pb.width(), nodes.begin() + at(0, y));
+    }
+  }
 };
 
 /// Arrays of one tree solve, kept by a Solver between solves. Cells are indices into the map
@@ -58,6 +67,12 @@ struct TreeScratch {
   LevelArray<double> alpha;          // per position: q_c = alpha q_parent + beta
   LevelArray<double> log_beta;       // per position: ln beta (-inf: no goal in the subtree)
 };
+
+/// The report of an exact elimination (this solver or the layer solver, log_layers.hpp) whose
+/// field has relative residual `worst`; false when a RelativeResidual tolerance is not met
+/// (the field is then not kept).
+bool exactReport(SolveReport& rep, const SolverOptions& options, double worst, double time_ms,
+                 int width, int height, std::string note);
 
 /// The field of `problem` when its reachable free cells form a forest whose trees each touch a
 /// goal (every reachable cell does), with a report that says so; nullopt when a loop of free
