@@ -69,13 +69,7 @@ TEST(LogLayers, WideCorridorMazesMatchSparseLu) {
 TEST(LogLayers, PerCellDirectionsAndAdjacentGoalsMatchSparseLu) {
   const OccupancyMap m = wideMaze(6, 6, 4, 9);
   Problem pb = withGoals(m, {{1, 1}, {2, 1}, {28, 27}}, 1.2);
-  pb.direction_field = Grid<Vec2>(pb.width(), pb.height(), Vec2{1.0, 0.0});
-  for (int y = 0; y < pb.height(); ++y) {
-    for (int x = 0; x < pb.width(); ++x) {
-      const double a = 0.37 * x - 0.21 * y;
-      pb.direction_field(x, y) = {std::cos(a), std::sin(a)};
-    }
-  }
+  testutil::setTurningDirections(pb);
   const std::optional<Solution> s = layers(pb);
   ASSERT_TRUE(s.has_value());
   expectExactField(pb, *s);

@@ -79,13 +79,7 @@ TEST(LogTree, PerfectMazesMatchSparseLu) {
 TEST(LogTree, PerCellDirectionsMatchSparseLu) {
   const OccupancyMap m = perfectMaze(9, 7, 11);
   Problem pb = withGoals(m, {{1, 1}, {17, 13}}, 1.2);  // two goals: beta terms
-  pb.direction_field = Grid<Vec2>(pb.width(), pb.height(), Vec2{1.0, 0.0});
-  for (int y = 0; y < pb.height(); ++y) {
-    for (int x = 0; x < pb.width(); ++x) {
-      const double a = 0.37 * x - 0.21 * y;
-      pb.direction_field(x, y) = {std::cos(a), std::sin(a)};
-    }
-  }
+  testutil::setTurningDirections(pb);
   const std::optional<Solution> s = tree(pb);
   ASSERT_TRUE(s.has_value());
   expectExactField(pb, *s);

@@ -1,6 +1,7 @@
 #pragma once
 // Test maps of the exact solvers' tests (test_log_tree, test_log_layers): perfect mazes with
 // corridors one or more cells wide, and a problem with given goals and perturbation.
+#include <cmath>
 #include <random>
 #include <utility>
 #include <vector>
@@ -58,6 +59,17 @@ inline Problem withGoals(const OccupancyMap& m, std::vector<Cell> goals, double 
   po.perturbation.epsilon = eps;
   po.perturbation.direction = dir;
   return makeProblem(m, goals, po);
+}
+
+/// Gives `pb` a per-cell direction field that turns across the map (angle 0.37 x - 0.21 y).
+inline void setTurningDirections(Problem& pb) {
+  pb.direction_field = Grid<Vec2>(pb.width(), pb.height(), Vec2{1.0, 0.0});
+  for (int y = 0; y < pb.height(); ++y) {
+    for (int x = 0; x < pb.width(); ++x) {
+      const double a = 0.37 * x - 0.21 * y;
+      pb.direction_field(x, y) = {std::cos(a), std::sin(a)};
+    }
+  }
 }
 
 }  // namespace hbvp::testutil
