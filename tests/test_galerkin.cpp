@@ -110,7 +110,7 @@ TEST(Galerkin, CoarseOperatorIsTheTripleProduct) {
             for (int fy = 2 * J - 1; fy <= 2 * J + 1; ++fy) {
               for (int fx = 2 * I - 1; fx <= 2 * I + 1; ++fx) {
                 if (!inside(fx, fy)) continue;
-                const double r = transferWeight(G, G.rt, fx, fy, I, J);
+                const double r = transferWeight(G, G.restriction(), fx, fy, I, J);
                 for (int gy = fy - 1; gy <= fy + 1; ++gy) {
                   for (int gx = fx - 1; gx <= fx + 1; ++gx) {
                     if (!inside(gx, gy)) continue;
@@ -212,6 +212,36 @@ TEST(Galerkin, CoarseOperatorsSymmetricForEpsZeroAndPositiveDiagonals) {
   }
 }
 
+// For eps = 0 the levels keep no restriction of their own (R = P^T, GalerkinLevel::symmetric).
+// The shortcut must change nothing: the construction on A^T, forced by marking the same fine
+// level non-symmetric, gives R equal to P and the same coarse operators, bit for bit, on every
+// level; with eps > 0 the levels store an R that differs from P.
+TEST(Galerkin, SymmetricLevelsShareTheirTransfers) {
+  detail::QLevel fine = detail::makeFineLevel(
+      testing::problemOf(testing::randomBlockMap(97, 81, 0.2, 3, 2), 0.0, {0.8, 0.6}));
+  GalerkinLevel shared = detail::coarsenQLevel(fine);
+  fine.epsilon = 1e-300;  // the weights stay 1/4: only the symmetry shortcut is off
+  GalerkinLevel full = detail::coarsenQLevel(fine);
+  for (int level = 0; level < 3; ++level) {
+    ASSERT_TRUE(shared.symmetric);
+    EXPECT_TRUE(shared.rt.empty());
+    EXPECT_EQ(&shared.restriction(), &shared.p);
+    ASSERT_FALSE(full.symmetric);
+    EXPECT_EQ(full.rt, full.p) << "level " << level;
+    EXPECT_EQ(shared.p, full.p) << "level " << level;
+    EXPECT_EQ(shared.a, full.a) << "level " << level;
+    EXPECT_EQ(shared.dinv, full.dinv) << "level " << level;
+    shared = detail::coarsenGalerkin(shared);
+    full = detail::coarsenGalerkin(full);
+  }
+  const detail::QLevel perturbed = detail::makeFineLevel(
+      testing::problemOf(testing::randomBlockMap(97, 81, 0.2, 3, 2), 1.0, {0.8, 0.6}));
+  const GalerkinLevel G = detail::coarsenQLevel(perturbed);
+  EXPECT_FALSE(G.symmetric);
+  EXPECT_EQ(&G.restriction(), &G.rt);
+  EXPECT_NE(G.rt, G.p);
+}
+
 // The vector kernels of a Galerkin level (galerkin_smooth.cpp) against plain loops over the 9
 // coefficients: one lexicographic Gauss-Seidel sweep and the residual, on levels whose rows are
 // shorter and longer than one vector, for random u and f; several sweeps in one pass against
@@ -306,7 +336,7 @@ TEST(Galerkin, TransfersMatchPlainLoops) {
     for (int J = 1; J <= G.h; ++J) {
       for (int I = 1; I <= G.w; ++I) e[G.at(I, J)] = G.dinv[G.at(I, J)] != 0.0 ? unit(rng) : 0.0;
     }
-    auto R = [&](int I, int J, int s) { return static_cast<double>(slot(G, G.rt, I, J, s)); };
+    auto R = [&](int I, int J, int s) { return static_cast<double>(slot(G, G.restriction(), I, J, s)); };
     auto P = [&](int I, int J, int s) { return static_cast<double>(slot(G, G.p, I, J, s)); };
     auto rf = [&](int x, int y) { return r[fine.at(x, y)]; };
     detail::LevelArray<double> out(G.padded(), 0.0);
@@ -469,7 +499,7 @@ TEST(Galerkin, LocalUpdateEqualsRebuild) {
           const GalerkinLevel& a = updated.level(l);
           const GalerkinLevel& b = rebuilt.level(l);
           EXPECT_EQ(a.p, b.p) << "P, level " << l << ", edit at " << e.x0 << "," << e.y0;
-          EXPECT_EQ(a.rt, b.rt) << "R, level " << l << ", edit at " << e.x0 << "," << e.y0;
+          EXPECT_EQ(a.restriction(), b.restriction()) << "R, level " << l << ", edit at " << e.x0 << "," << e.y0;
           EXPECT_EQ(a.a, b.a) << "A_c, level " << l << ", edit at " << e.x0 << "," << e.y0;
           EXPECT_EQ(a.dinv, b.dinv) << "level " << l << ", edit at " << e.x0 << "," << e.y0;
         }

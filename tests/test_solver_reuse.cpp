@@ -39,8 +39,9 @@ SolverOptions galerkinPaper() {
   return o;
 }
 
-// Sizes that shrink, grow and repeat, two maps of one size, and a local edit: levels are
-// dropped, added, rebuilt in place over another map's values, and updated around an edit.
+// Sizes that shrink, grow and repeat, two maps of one size, a local edit, and eps switching
+// on one size: levels are dropped, added, rebuilt in place over another map's values, and
+// updated around an edit.
 TEST(SolverReuse, SameFieldsAsFreshSolvesAcrossMapSizes) {
   const Problem a = problemOf(randomBlockMap(96, 80, 0.12, 3, 1));
   const Problem b = problemOf(randomBlockMap(61, 47, 0.10, 4, 2), 0.5);
@@ -53,13 +54,15 @@ TEST(SolverReuse, SameFieldsAsFreshSolvesAcrossMapSizes) {
   }
   edited.cells[edited.goals[0]] = Occupancy::Free;
   const Problem e = problemOf(edited);
+  // d perturbed: the same size, levels that store their own restriction (R != P^T).
+  const Problem f = problemOf(randomBlockMap(96, 80, 0.20, 5, 7), 1.0);
   SolverOptions log_space;  // the log-space solver alone, with its own workspace
   log_space.multigrid.linear_first = false;
   SolverOptions dilated_paper = galerkinPaper();  // the paper's hierarchy, kept as well
   dilated_paper.multigrid.coarse_mask = MultigridOptions::CoarseMask::Dilated;
   for (const SolverOptions& o : {SolverOptions{}, galerkinPaper(), dilated_paper, log_space}) {
     Solver solver(o);
-    for (const Problem* p : {&a, &b, &a, &d, &e, &d, &c, &c, &b}) {
+    for (const Problem* p : {&a, &b, &a, &d, &e, &d, &f, &d, &c, &c, &b}) {
       const Solution fresh = solve(*p, o);
       const Solution reused = solver.solve(*p);
       expectSameField(fresh, reused);

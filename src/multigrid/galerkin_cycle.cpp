@@ -36,7 +36,7 @@ HBVP_SIMD_CLONES void galerkinRestrict(const double* r, std::ptrdiff_t fs, const
                                        LevelArray<double>& out) {
   const std::size_t n = G.padded();
   const float* t[kTransfer];
-  for (int k = 0; k < kTransfer; ++k) t[k] = GalerkinLevel::plane(G.rt, n, k);
+  for (int k = 0; k < kTransfer; ++k) t[k] = GalerkinLevel::plane(G.restriction(), n, k);
   auto w = [&](std::ptrdiff_t C, int slot) __attribute__((always_inline)) {
     return static_cast<double>(t[slot][C]);
   };

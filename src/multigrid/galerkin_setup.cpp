@@ -15,6 +15,7 @@
 // to be affordable on large maps. See docs/numerics.md.
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 
 #include "multigrid/galerkin.hpp"
 #include "multigrid/galerkin_rows.hpp"
@@ -32,6 +33,15 @@ struct Fine {
   static constexpr bool kNine = kNineSlots;
   int w() const { return L.w; }
   int h() const { return L.h; }
+  /// A = A^T: eps = 0 on the problem's level (uniform weights 1/4 whatever the direction),
+  /// inherited by R A P with R = P^T.
+  bool symmetric() const {
+    if constexpr (std::is_same_v<Level, QLevel>) {
+      return L.epsilon == 0.0;
+    } else {
+      return L.symmetric;
+    }
+  }
   void gather(int y, int parity, int lo, int hi, const OpRow& a, const OpRow* at) const {
     gatherOpRow(L, y, parity, lo, hi, a, at);
   }
@@ -143,9 +153,15 @@ void interpolation(const FineLevel& F, GalerkinLevel& G, const CoarseBox& box, b
   const int I0 = std::max(box.x0, 0), I1 = std::min(box.x1, cw);
   const int J0 = std::max(box.y0, 0), J1 = std::min(box.y1, ch);
   const std::size_t plane = G.padded();
+  // A box update (GalerkinHierarchy::update) is for the same stencil: the same symmetry.
+  const int transfers = G.symmetric ? 1 : 2;  // p, and rt unless R = P^T
   if (whole) {
     G.p.assign(static_cast<std::size_t>(kTransfer) * plane, 0.0f);
-    G.rt.assign(static_cast<std::size_t>(kTransfer) * plane, 0.0f);
+    if (G.symmetric) {
+      G.rt.clear();  // a level reused from a non-symmetric problem keeps only the capacity
+    } else {
+      G.rt.assign(static_cast<std::size_t>(kTransfer) * plane, 0.0f);
+    }
   }
   if (I0 > I1 || J0 > J1) return;
   // For rows J and J - 1, A and A^T: four parity rows each, (2J, even), (2J, odd),
@@ -164,15 +180,15 @@ void interpolation(const FineLevel& F, GalerkinLevel& G, const CoarseBox& box, b
     if (J <= J1) {
       for (int r = 0; r < 4; ++r) {
         const OpRow at = row(J, 1, r);
-        F.gather(2 * J + (r >> 1), r & 1, I0, I1, row(J, 0, r), &at);
+        F.gather(2 * J + (r >> 1), r & 1, I0, I1, row(J, 0, r), transfers == 2 ? &at : nullptr);
       }
-      for (int t = 0; t < 2; ++t) {
+      for (int t = 0; t < transfers; ++t) {
         edgeRow(row(J, t, 0), row(J, t, 1), row(J, t, 2), TransferRow(*out[t], plane, J * cs),
                 FineLevel::kNine, I0, I1);
       }
     }
     if (J > J0) {
-      for (int t = 0; t < 2; ++t) {
+      for (int t = 0; t < transfers; ++t) {
         cellRow(row(J - 1, t, 3), TransferRow(*out[t], plane, (J - 1) * cs), cs, FineLevel::kNine,
                 I0, I1);
       }
@@ -333,6 +349,7 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
     G.w = F.w() / 2;
     G.h = F.h() / 2;
     G.stride = G.w + 2;
+    G.symmetric = F.symmetric();
   }
   const std::size_t n = G.padded();
   const std::ptrdiff_t cs = G.stride;
@@ -384,7 +401,7 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
     fillRow(2 * J + 1);
     const std::ptrdiff_t row = J * cs;
     for (int k = 0; k < kTransfer; ++k) {
-      g.rt[k] = G.rt.data() + static_cast<std::size_t>(k) * n + row;
+      g.rt[k] = G.restriction().data() + static_cast<std::size_t>(k) * n + row;
     }
     for (int k = 0; k < 9; ++k) g.a[k] = G.a.data() + static_cast<std::size_t>(k) * n + row;
     g.dinv = G.dinv.data() + row;
