@@ -413,26 +413,29 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   Solution s = fmg.run(initial);
   s.report.method = Method::Hbvp;
   // Their corrections can stall in the tail of q, where dilated-mask V-cycles, whose coarse
-  // levels see no tail at all, still converge. Near the tolerance (nav2_warehouse: relative
-  // residual 3e-4 after 51 cycles) they continue from the field reached so far. Far from it
-  // (small_maze: 2e5, q wrong by whole factors in the tail) that field is a worse start than
-  // none: measured, the continuation gave up after 53 cycles while a fresh dilated FMG
-  // converges in 0.6 s. So the dilated attempt starts where the Galerkin one started.
+  // levels see no tail at all, still converge. Near the tolerance (nav2_warehouse once stalled
+  // at a relative residual of 3e-4 after 51 cycles) they continue from the field reached so
+  // far. Far from it nothing is tried: a dilated FMG from the start was the remedy for
+  // small_maze (2e5, q wrong by whole factors in the tail; 0.6 s), which the layer solver now
+  // takes, and on the 16 shared maps at eps 0 and 1 it never converged since (measured
+  // 2026-12-16: it gave up or diverged on AR0500SR, Berlin_0_512, small_mine, large_mine,
+  // willow_garage and nav2_warehouse at eps = 1, costing up to 2.6 s before the log-space
+  // solver ran).
   constexpr double kContinueBelow = 1e-2;
-  if (!fmg.stagnated() || !withinTime(options, s.report.time_ms)) return s;
-  const bool near = s.report.residual <= kContinueBelow;
+  if (!fmg.stagnated() || !withinTime(options, s.report.time_ms) ||
+      !(s.report.residual <= kContinueBelow)) {
+    return s;
+  }
   SolverOptions dilated = attemptOptions(options, MultigridOptions::CoarseMask::Dilated);
   if (options.time_limit_s > 0.0) {
     dilated.time_limit_s = options.time_limit_s - 1e-3 * s.report.time_ms;
   }
   LinearFmg dil(problem, dilated, true, ws);
-  Solution t = dil.run(near ? &s.field : initial);
+  Solution t = dil.run(&s.field);
   t.report.method = Method::Hbvp;
   t.report.time_ms += s.report.time_ms;
-  t.report.note =
-      s.report.note +
-      (near ? "; dilated-mask V-cycles from its field" : "; dilated-mask FMG from the start") +
-      (t.report.note.empty() ? "" : ": " + t.report.note);
+  t.report.note = s.report.note + "; dilated-mask V-cycles from its field" +
+                  (t.report.note.empty() ? "" : ": " + t.report.note);
   return t;
 }
 
