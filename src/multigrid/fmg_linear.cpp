@@ -419,7 +419,7 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   // small_maze (2e5, q wrong by whole factors in the tail; 0.6 s), which the layer solver now
   // takes, and on the 16 shared maps at eps 0 and 1 it never converged since (measured
   // 2026-12-16: it gave up or diverged on AR0500SR, Berlin_0_512, small_mine, large_mine,
-  // willow_garage and nav2_warehouse at eps = 1, costing up to 2.6 s before the log-space
+  // willow_garage and nav2_warehouse at eps = 1, costing up to 1.8 s before the log-space
   // solver ran).
   constexpr double kContinueBelow = 1e-2;
   if (!fmg.stagnated() || !withinTime(options, s.report.time_ms) ||
