@@ -336,7 +336,9 @@ TEST(Galerkin, TransfersMatchPlainLoops) {
     for (int J = 1; J <= G.h; ++J) {
       for (int I = 1; I <= G.w; ++I) e[G.at(I, J)] = G.dinv[G.at(I, J)] != 0.0 ? unit(rng) : 0.0;
     }
-    auto R = [&](int I, int J, int s) { return static_cast<double>(slot(G, G.restriction(), I, J, s)); };
+    auto R = [&](int I, int J, int s) {
+      return static_cast<double>(slot(G, G.restriction(), I, J, s));
+    };
     auto P = [&](int I, int J, int s) { return static_cast<double>(slot(G, G.p, I, J, s)); };
     auto rf = [&](int x, int y) { return r[fine.at(x, y)]; };
     detail::LevelArray<double> out(G.padded(), 0.0);
@@ -499,7 +501,8 @@ TEST(Galerkin, LocalUpdateEqualsRebuild) {
           const GalerkinLevel& a = updated.level(l);
           const GalerkinLevel& b = rebuilt.level(l);
           EXPECT_EQ(a.p, b.p) << "P, level " << l << ", edit at " << e.x0 << "," << e.y0;
-          EXPECT_EQ(a.restriction(), b.restriction()) << "R, level " << l << ", edit at " << e.x0 << "," << e.y0;
+          EXPECT_EQ(a.restriction(), b.restriction())
+              << "R, level " << l << ", edit at " << e.x0 << "," << e.y0;
           EXPECT_EQ(a.a, b.a) << "A_c, level " << l << ", edit at " << e.x0 << "," << e.y0;
           EXPECT_EQ(a.dinv, b.dinv) << "level " << l << ", edit at " << e.x0 << "," << e.y0;
         }

@@ -20,8 +20,8 @@ Solution solveMultigridLinear(const Problem& problem, const SolverOptions& optio
                               SolverWorkspace* ws = nullptr);
 /// The default solver's first try: the q-space FMG with Galerkin coarse levels to half the
 /// relative-residual tolerance (dilated-mask V-cycles continue from its field if it
-/// stagnates near the tolerance), giving up early (with a note) when it cannot get there. With `initial`
-/// (replanning): V-cycles on the finest level from that field instead of the FMG.
+/// stagnates near the tolerance), giving up early (with a note) when it cannot get there. With
+/// `initial` (replanning): V-cycles on the finest level from that field instead of the FMG.
 Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
                             const Field* initial = nullptr, SolverWorkspace* ws = nullptr);
 /// Method::LogGs; logspace/.
