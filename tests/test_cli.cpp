@@ -114,11 +114,16 @@ TEST(Cli, BadInputsExitTwoWithOneLine) {
   expectUsageError(runCli("plan " + small + " --goal 4,1"), "obstacle");
   expectUsageError(runCli("plan " + small + " --goal 9,1"), "outside");
   expectUsageError(runCli("plan " + small), "goal");
-  expectUsageError(runCli("plan " + small + " --goal 0,0 --start 4,0"), "obstacle");
+  expectUsageError(runCli("plan " + small + " --goal 0,0 --start 4,0"), "--start 4,0 is on");
   expectUsageError(runCli("plan " + small + " --goal a,b"), "--goal");
   expectUsageError(runCli("plan " + small + " --goal 0,0 --tolerance -1"), "tolerance");
   expectUsageError(runCli("plan " + small + " --goal 0,0 --method bogus"), "method");
   expectUsageError(runCli("plan " + small + " --goal 0,0 --no-such-flag"), "no-such-flag");
+  // Output paths are checked before the solve.
+  expectUsageError(runCli("plan " + small + " --goal 0,0 --png " + tmp.file("no/such/dir.png")),
+                   "--png: directory");
+  expectUsageError(runCli("plan " + small + " --goal 0,0 --field " + tmp.file("")),
+                   "is a directory");
 }
 
 TEST(Cli, BadInputWritesNoFile) {

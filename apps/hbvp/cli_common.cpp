@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 
@@ -42,6 +43,29 @@ double parseNumber(const std::string& s, const std::string& what, const std::str
 }
 
 }  // namespace
+
+std::string gridPointText(GridPoint p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g,%g", p.x, p.y);
+  return buf;
+}
+
+CLI::Validator outputFile() {
+  return CLI::Validator(
+      [](std::string& path) -> std::string {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        if (fs::is_directory(path, ec)) return "'" + path + "' is a directory, not a file";
+        fs::path dir = fs::path(path).parent_path();
+        if (dir.empty()) dir = ".";
+        if (!fs::is_directory(dir, ec)) return "directory '" + dir.string() + "' does not exist";
+        if (access(dir.c_str(), W_OK | X_OK) != 0) {
+          return "directory '" + dir.string() + "' is not writable";
+        }
+        return "";
+      },
+      "FILE", "writable output file");
+}
 
 void MapArgs::add(CLI::App& app, bool with_goals) {
   app.add_option("map", file, "Map file: Moving AI .map, ROS map_server .yaml, or .png/.pgm")
@@ -234,8 +258,7 @@ PlannedPath planPath(const Problem& problem, const Field& field, const Grid<doub
   PlannedPath out;
   out.start = start;
   const Cell sc = cellOf(start);
-  const std::string where =
-      "start (" + std::to_string(start.x) + "," + std::to_string(start.y) + ")";
+  const std::string where = "start (" + gridPointText(start) + ")";
   if (!problem.nodes.contains(sc)) throw InputError(where + " is outside the map");
   if (problem.nodes[sc] == Node::Obstacle) throw InputError(where + " is on an obstacle");
   if (use_astar) {

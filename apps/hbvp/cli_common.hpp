@@ -60,8 +60,15 @@ struct Computed {
 /// per goal: the levels are updated around the moved goal instead of rebuilt).
 Computed computeField(const Problem& problem, const SolveArgs& args, Solver* solver = nullptr);
 
+/// For output-file options: the file's directory must exist and be writable, and the path
+/// must not be a directory. Checked when the arguments are parsed, so that a typo in an output
+/// path is a usage error (exit 2) before the solve, not a failure after it.
+CLI::Validator outputFile();
+
 Cell parseCell(const std::string& text, const std::string& what);
 GridPoint parseGridPoint(const std::string& text, const std::string& what);
+/// "X,Y" as the user would type it (%g: 268,190.5).
+std::string gridPointText(GridPoint p);
 Vec2 parseVec2(const std::string& text, const std::string& what);
 
 nlohmann::json toJson(const SolveReport& report);

@@ -67,7 +67,7 @@ int runPlan(const PlanArgs& a) {
   // Reject bad starts before the (possibly long) solve.
   for (GridPoint s : starts) {
     const Cell c = cellOf(s);
-    const std::string where = "--start " + std::to_string(s.x) + "," + std::to_string(s.y);
+    const std::string where = "--start " + gridPointText(s);
     if (!in.problem.nodes.contains(c)) throw InputError(where + " is outside the map");
     if (in.problem.nodes[c] == Node::Obstacle) throw InputError(where + " is on an obstacle");
   }
@@ -212,9 +212,11 @@ void addPlanCommand(CLI::App& parent, Action& run) {
   args->map.add(*cmd);
   args->solve.add(*cmd);
   cmd->add_option("--start", args->starts, "Start X,Y in cells, sub-cell allowed (repeatable)");
-  cmd->add_option("--field", args->field_out, "Write ln q as float64 .npy, shape (height, width)");
-  cmd->add_option("--png", args->png_out, "Write a PNG of the field with the paths");
-  cmd->add_option("--csv", args->csv_out, "Write the paths as CSV");
+  cmd->add_option("--field", args->field_out, "Write ln q as float64 .npy, shape (height, width)")
+      ->check(outputFile());
+  cmd->add_option("--png", args->png_out, "Write a PNG of the field with the paths")
+      ->check(outputFile());
+  cmd->add_option("--csv", args->csv_out, "Write the paths as CSV")->check(outputFile());
   cmd->add_flag("--arrows", args->arrows, "Draw descent arrows in the PNG");
   cmd->add_flag("--json", args->json, "Print a JSON object");
   cmd->add_flag("--anytime", args->anytime,
