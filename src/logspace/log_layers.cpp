@@ -186,6 +186,84 @@ bool collectGroups(LayerScratch& s) {
          flops <= kFlopsPerCell * static_cast<double>(n);
 }
 
+// Gaussian elimination without pivoting (M is row diagonally dominant, an M-matrix) of the
+// m rows of M (sm doubles apart), applied to B (sb apart) alongside. A row update starts at
+// the vector holding column k + 1: the few columns left of it are below the diagonal, and
+// nothing reads them again. False at a pivot that is not positive.
+[[gnu::always_inline]] inline bool factorRows(double* M, double* B, std::size_t m, std::size_t sm,
+                                              std::size_t sb) {
+  using simd::kLanes;
+  auto axpy = [](double* y, double f, const double* x, std::size_t from, std::size_t to) {
+    for (std::size_t j = from; j < to; j += kLanes) {
+      simd::store(y + j, simd::load(y + j) - simd::splat(f) * simd::load(x + j));
+    }
+  };
+  for (std::size_t k = 0; k < m; ++k) {
+    const double pivot = M[k * sm + k];
+    if (!(pivot > 0.0)) return false;
+    const double inverse = 1.0 / pivot;
+    const std::size_t from = (k + 1) / kLanes * kLanes;
+    for (std::size_t i = k + 1; i < m; ++i) {
+      const double f = M[i * sm + k] * inverse;
+      if (f == 0.0) continue;
+      axpy(&M[i * sm], f, &M[k * sm], from, sm);
+      axpy(&B[i * sb], f, &B[k * sb], 0, sb);
+    }
+  }
+  return true;
+}
+// The same for rows of kM and kB vectors: the pivot row stays in registers while the rows
+// below it are updated (the generic loop reloads it for every row, as it cannot tell the rows
+// apart), and the row loops are unrolled. The same operations in the same order, so the same
+// bits. Measured on epic/large_maze (groups of 14 cells in corridors, 15-54 at junctions,
+// which take two thirds of the work), whole-vector child rows and these together: the
+// elimination 88 -> 76 ms (medians of 12 solves in kept scratch, 2026-12-17).
+template <int kM, int kB>
+[[gnu::always_inline]] inline bool factorRows(double* M, double* B, std::size_t m) {
+  using simd::kLanes;
+  using simd::Vec;
+  constexpr std::size_t sm = kM * kLanes, sb = kB * kLanes;
+  for (std::size_t k = 0; k < m; ++k) {
+    const double pivot = M[k * sm + k];
+    if (!(pivot > 0.0)) return false;
+    const double inverse = 1.0 / pivot;
+    const int from = static_cast<int>((k + 1) / kLanes);
+    Vec mk[kM], bk[kB];
+    for (int v = 0; v < kM; ++v) mk[v] = simd::load(M + k * sm + v * kLanes);
+    for (int v = 0; v < kB; ++v) bk[v] = simd::load(B + k * sb + v * kLanes);
+    for (std::size_t i = k + 1; i < m; ++i) {
+      const double f = M[i * sm + k] * inverse;
+      if (f == 0.0) continue;
+      const Vec fv = simd::splat(f);
+      for (int v = from; v < kM; ++v) {
+        double* y = M + i * sm + v * kLanes;
+        simd::store(y, simd::load(y) - fv * mk[v]);
+      }
+      for (int v = 0; v < kB; ++v) {
+        double* y = B + i * sb + v * kLanes;
+        simd::store(y, simd::load(y) - fv * bk[v]);
+      }
+    }
+  }
+  return true;
+}
+
+// factorRows<kM, kB> for rows of up to kMaxRowVectors vectors (groups of up to 40 cells and
+// parents of as many), the generic loop beyond.
+inline constexpr int kMaxRowVectors = 5;
+template <int kM, int kB>
+[[gnu::always_inline]] inline bool factorAny(double* M, double* B, std::size_t m, std::size_t sm,
+                                             std::size_t sb) {
+  if constexpr (kM > kMaxRowVectors) {
+    return factorRows(M, B, m, sm, sb);
+  } else if constexpr (kB > kMaxRowVectors) {
+    return factorAny<kM + 1, 1>(M, B, m, sm, sb);
+  } else {
+    if (sm == kM * simd::kLanes && sb == kB * simd::kLanes) return factorRows<kM, kB>(M, B, m);
+    return factorAny<kM, kB + 1>(M, B, m, sm, sb);
+  }
+}
+
 // X_g = M^-1 B for every group, the outermost first: M = I - sum over the children of
 // A_(g, child) X_child, B = A_(g, parent) (the goals' weight for layer 1). False if a pivot
 // is not positive (cannot happen for eps < 2: M is an M-matrix), or past the time limit.
@@ -194,18 +272,14 @@ HBVP_SIMD_CLONES bool eliminate(const PaddedTree& T, LayerScratch& s, const Stop
   using simd::kLanes;
   using simd::Vec;
   const std::size_t groups = s.parent.size();
-  s.x.resize(s.x_at[groups]);
+  s.x.resize(s.x_at[groups] + kLanes);
+  std::fill_n(s.x.end() - kLanes, kLanes, 0.0);  // the slack whole-vector reads reach
   // Scratch rows padded to whole vectors (zeros beyond the last column), so that the row
   // operations below run on whole vectors: at m of about 14 the scalar tails of plain loops
   // took most of the time.
   auto whole = [](std::size_t k) { return (k + kLanes - 1) / kLanes * kLanes; };
   const std::size_t cap = whole(kMaxLayerGroup);
   std::vector<double> M(kMaxLayerGroup * cap), B(kMaxLayerGroup * cap), X(kMaxLayerGroup * cap);
-  auto axpy = [](double* y, double f, const double* x, std::size_t from, std::size_t to) {
-    for (std::size_t j = from; j < to; j += kLanes) {
-      simd::store(y + j, simd::load(y + j) - simd::splat(f) * simd::load(x + j));
-    }
-  };
   for (std::size_t g = groups; g-- > 0;) {
     if (time_limit_ms > 0.0 && g % 1024 == 0 && clock.ms() > time_limit_ms) return false;
     const std::uint32_t* cells = s.members.data() + s.group_at[g];
@@ -236,26 +310,17 @@ HBVP_SIMD_CLONES bool eliminate(const PaddedTree& T, LayerScratch& s, const Stop
           mi[s.place[q]] -= a[k];
         } else {  // layer d + 1: a child group, whose X maps this group's values to its own
           const std::uint32_t child = s.link[q];
+          // Whole vectors: the lanes past column m read the next row of the pool (or its
+          // zeroed slack) into M's padding, which nothing reads.
           const double* xr = s.x.data() + s.x_at[child] + s.place[q] * m;
-          for (std::size_t j = 0; j < m; ++j) mi[j] -= a[k] * xr[j];
+          const Vec f = simd::splat(a[k]);
+          for (std::size_t j = 0; j < sm; j += kLanes) {
+            simd::store(mi + j, simd::load(mi + j) - f * simd::load(xr + j));
+          }
         }
       }
     }
-    // Gaussian elimination without pivoting (M is row diagonally dominant, an M-matrix),
-    // applied to B alongside. A row update starts at the vector holding column k + 1: the
-    // few columns left of it are below the diagonal, and nothing reads them again.
-    for (std::size_t k = 0; k < m; ++k) {
-      const double pivot = M[k * sm + k];
-      if (!(pivot > 0.0)) return false;
-      const double inverse = 1.0 / pivot;
-      const std::size_t from = (k + 1) / kLanes * kLanes;
-      for (std::size_t i = k + 1; i < m; ++i) {
-        const double f = M[i * sm + k] * inverse;
-        if (f == 0.0) continue;
-        axpy(&M[i * sm], f, &M[k * sm], from, sm);
-        axpy(&B[i * sb], f, &B[k * sb], 0, sb);
-      }
-    }
+    if (!factorAny<1, 1>(M.data(), B.data(), m, sm, sb)) return false;
     // Back substitution, a row of X at a time, two vectors of it at a time in registers
     // (through memory, each update of the row waited for the last one's store).
     for (std::size_t i = m; i-- > 0;) {
