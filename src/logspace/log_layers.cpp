@@ -100,19 +100,25 @@ bool groupLayers(const PaddedTree& T, LayerScratch& s) {
     s.place[big] += s.place[small];
     return s.place[big] <= static_cast<std::uint32_t>(kMaxLayerGroup);
   };
-  // Layers are contiguous in `order`; walk them from the last.
-  std::size_t end = n;
+  // Layers are contiguous in `order`; walk them from the last. Layer d holds the positions
+  // [begin, end), layer d - 1 [lower, begin): a neighbour's layer is a range test on its
+  // position (slot - 1; slot 0 wraps to a position past every range).
+  auto layerStart = [&s](std::size_t end) {
+    const std::uint32_t d = s.layer[end - 1];
+    while (end > 0 && s.layer[end - 1] == d) --end;
+    return end;
+  };
+  std::size_t end = n, begin = n > 0 ? layerStart(n) : 0;
   while (end > 0) {
     const std::uint32_t d = s.layer[end - 1];
-    std::size_t begin = end;
-    while (begin > 0 && s.layer[begin - 1] == d) --begin;
+    const std::size_t lower = d >= 2 ? layerStart(begin) : begin;
     // Goals of both parities (two goal cells side by side) leave neighbours within a layer;
     // they share a group.
     for (std::size_t p = begin; p < end; ++p) {
       for (int k = 0; k < 4; ++k) {
-        const std::uint32_t slot = s.slot[T.next(s.order[p], k)];
-        if (slot == 0 || s.layer[slot - 1] != d) continue;
-        if (!join(findRoot(s.link, static_cast<std::uint32_t>(p)), findRoot(s.link, slot - 1))) {
+        const std::uint32_t q = s.slot[T.next(s.order[p], k)] - 1;
+        if (q < begin || q >= end) continue;
+        if (!join(findRoot(s.link, static_cast<std::uint32_t>(p)), findRoot(s.link, q))) {
           return false;
         }
       }
@@ -121,9 +127,9 @@ bool groupLayers(const PaddedTree& T, LayerScratch& s) {
       for (std::size_t p = begin; p < end; ++p) {
         const std::uint32_t root = findRoot(s.link, static_cast<std::uint32_t>(p));
         for (int k = 0; k < 4; ++k) {
-          const std::uint32_t slot = s.slot[T.next(s.order[p], k)];
-          if (slot == 0 || s.layer[slot - 1] != d - 1) continue;
-          const std::uint32_t t = findRoot(s.link, slot - 1);
+          const std::uint32_t q = s.slot[T.next(s.order[p], k)] - 1;
+          if (q < lower || q >= begin) continue;
+          const std::uint32_t t = findRoot(s.link, q);
           if (s.anchor[root] == kNone) {
             s.anchor[root] = t;
             continue;
@@ -133,6 +139,7 @@ bool groupLayers(const PaddedTree& T, LayerScratch& s) {
       }
     }
     end = begin;
+    begin = lower;
   }
   return true;
 }
