@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "hbvp/error.hpp"
@@ -141,6 +142,26 @@ TEST(LevelMemory, FreedBlocksAreReusedUpToTheCap) {
   EXPECT_EQ(back, 4);  // the four freed last fill the 256 MiB
   for (void* p : again) detail::freeLevelMemory(p, big);
 #endif
+}
+
+// A solve's output grid: the same values as a Grid filled in place, at every size (whole huge
+// pages inside the buffer are advised, the rest is ordinary memory).
+TEST(LevelMemory, OutputGridIsAFilledGrid) {
+  for (const auto& [w, h] : {std::pair{0, 0}, {3, 2}, {700, 500}, {1397, 1213}}) {
+    const Grid<double> g = detail::outputGrid(w, h, -0.5);
+    EXPECT_EQ(g, Grid<double>(w, h, -0.5)) << w << " x " << h;
+  }
+}
+
+TEST(Grid, FromValuesAdoptsTheBufferAndChecksItsSize) {
+  std::vector<int> v{1, 2, 3, 4, 5, 6};
+  const int* data = v.data();
+  const Grid<int> g = Grid<int>::fromValues(3, 2, std::move(v));
+  EXPECT_EQ(g.data(), data);  // no copy
+  EXPECT_EQ(g(2, 1), 6);
+  EXPECT_EQ(g(0, 1), 4);
+  EXPECT_THROW(Grid<int>::fromValues(4, 2, {1, 2, 3}), InputError);
+  EXPECT_THROW(Grid<int>::fromValues(-1, 0, {}), InputError);
 }
 
 }  // namespace

@@ -4,8 +4,11 @@
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "hbvp/error.hpp"
 #include "hbvp/geometry.hpp"
 
 namespace hbvp {
@@ -23,6 +26,21 @@ class Grid {
   Grid(int width, int height, const T& fill = T{})
       : width_(width), height_(height), data_(static_cast<std::size_t>(width) * height, fill) {
     assert(width >= 0 && height >= 0);
+  }
+
+  /// A grid that adopts `values`, row-major, width * height of them (a buffer filled
+  /// elsewhere: no copy). Throws InputError when the count differs.
+  static Grid fromValues(int width, int height, std::vector<T> values) {
+    if (width < 0 || height < 0 ||
+        values.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
+      throw InputError("Grid::fromValues: " + std::to_string(values.size()) + " values for a " +
+                       std::to_string(width) + " x " + std::to_string(height) + " grid");
+    }
+    Grid g;
+    g.width_ = width;
+    g.height_ = height;
+    g.data_ = std::move(values);
+    return g;
   }
 
   int width() const { return width_; }

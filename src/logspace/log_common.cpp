@@ -1,4 +1,5 @@
 #include "logspace/log_common.hpp"
+#include "solve/level_memory.hpp"
 
 namespace hbvp::detail {
 
@@ -27,7 +28,7 @@ void PaddedProblem::assign(const Problem& problem) {
 
 Field unpadField(const PaddedProblem& pp, const std::vector<double>& l) {
   const int w = pp.width - 2, h = pp.height - 2;
-  Field f{Grid<double>(w, h, kNegInf)};
+  Field f{outputGrid(w, h, kNegInf)};
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) f.log_q(x, y) = l[pp.index(x, y)];
   }

@@ -7,6 +7,7 @@
 
 #include "logspace/log_common.hpp"
 #include "logspace/log_tree.hpp"
+#include "solve/level_memory.hpp"
 #include "solve/simd.hpp"
 
 namespace hbvp::detail {
@@ -442,7 +443,7 @@ std::optional<Solution> solveLogLayers(const Problem& problem, const SolverOptio
   }
   logOfQ(s);
   const int w = problem.width(), h = problem.height();
-  Solution sol{Field{Grid<double>(w, h, kNegInf)}, {}};
+  Solution sol{Field{outputGrid(w, h, kNegInf)}, {}};
   for (int y = 0; y < h; ++y) {
     const std::uint32_t row = T.at(0, y);
     for (int x = 0; x < w; ++x) {

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "logspace/log_common.hpp"
+#include "solve/level_memory.hpp"
 
 namespace hbvp::detail {
 namespace {
@@ -148,7 +149,7 @@ std::optional<Solution> solveLogTree(const Problem& problem, const SolverOptions
   }
 
   const int w = problem.width(), h = problem.height();
-  Solution sol{Field{Grid<double>(w, h, kNegInf)}, {}};
+  Solution sol{Field{outputGrid(w, h, kNegInf)}, {}};
   for (int y = 0; y < h; ++y) {
     const std::uint32_t row = T.at(0, y);
     for (int x = 0; x < w; ++x) {

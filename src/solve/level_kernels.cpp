@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "solve/level_memory.hpp"
 #include "solve/relax.hpp"
 #include "solve/residual_row.hpp"
 #include "solve/simd.hpp"
@@ -133,7 +134,7 @@ HBVP_SIMD_CLONES Field toField(const QLevel& L) {
   // As Field::fromQ, without the intermediate grid of q: the output is the one fresh array.
   // std::log per node was a tenth of a kept 513^2 paper solve; simd::log runs 8 per vector,
   // the row tails through the same function (padded with 1), so every node rounds alike.
-  Field field{Grid<double>(L.w, L.h)};
+  Field field{outputGrid(L.w, L.h, 0.0)};
   const double ninf = -std::numeric_limits<double>::infinity();
   const auto* node = reinterpret_cast<const unsigned char*>(L.node.data());
   const unsigned char* reach = L.reach.data();

@@ -186,3 +186,22 @@ void freeLevelMemory(void* p, std::size_t bytes) noexcept {
 }
 
 }  // namespace hbvp::detail
+
+namespace hbvp::detail {
+
+Grid<double> outputGrid(int width, int height, double fill) {
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  std::vector<double> values;
+  values.reserve(n);  // allocated, not yet touched
+  if (n * sizeof(double) >= 2 * kHugePage) {
+    // madvise takes whole pages: the 2 MiB pages inside the buffer.
+    const auto begin = reinterpret_cast<std::uintptr_t>(values.data());
+    const std::uintptr_t first = (begin + kHugePage - 1) / kHugePage * kHugePage;
+    const std::uintptr_t last = (begin + n * sizeof(double)) / kHugePage * kHugePage;
+    if (last > first) adviseHuge(reinterpret_cast<void*>(first), last - first);
+  }
+  values.assign(n, fill);
+  return Grid<double>::fromValues(width, height, std::move(values));
+}
+
+}  // namespace hbvp::detail

@@ -23,7 +23,16 @@
 #include <utility>
 #include <vector>
 
+#include "hbvp/grid.hpp"
+
 namespace hbvp::detail {
+
+/// A grid for a solve's output (the Field every solve returns), filled with `fill`. Its
+/// memory is the caller's to keep, so it is a plain std::vector; but the kernel is advised to
+/// back its whole 2 MiB pages with huge pages before the fill first-touches them. Measured on
+/// the development VM: the 7.4 MB field of epic/large_maze took 24 ms to create in a fresh
+/// process (small-page faults), 3 ms in memory touched before.
+Grid<double> outputGrid(int width, int height, double fill);
 
 /// `bytes` of memory, 64-byte aligned from 16 KiB, as above. Thread-safe. Throws std::bad_alloc.
 void* allocateLevelMemory(std::size_t bytes);
