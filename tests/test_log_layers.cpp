@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "hbvp/solver.hpp"
@@ -61,6 +62,28 @@ TEST(LogLayers, WideCorridorMazesMatchSparseLu) {
     ASSERT_TRUE(s.has_value());
     expectExactField(pb, *s);
     expectSparseLu(pb, *s, 400);
+  }
+}
+
+// Corridors of one vector (8 cells) and of three (22): cross-sections of 8 and 22 cells and
+// junction groups of up to 43, so that the elimination runs its unrolled kernels for rows of
+// 1 to 5 vectors and its generic loop beyond (groups of more than 40 cells).
+TEST(LogLayers, CorridorsOfManyWidthsMatchSparseLu) {
+  for (const int k : {8, 22}) {
+    const OccupancyMap m = wideMaze(3, 3, k, 11);
+    for (const double eps : {0.0, 1.5}) {
+      SCOPED_TRACE("corridors " + std::to_string(k) + ", eps " + std::to_string(eps));
+      const Problem pb = withGoals(m, {{1, 1}}, eps, {0.6, 0.8});
+      const std::optional<Solution> s = layers(pb);
+      ASSERT_TRUE(s.has_value());
+      expectExactField(pb, *s);
+      expectSparseLu(pb, *s, 8 * k * k);
+      // The note's "groups of at most N cells": N > 40 reaches the generic loop.
+      const std::size_t at = s->report.note.find("at most ");
+      ASSERT_NE(at, std::string::npos) << s->report.note;
+      const int largest = std::stoi(s->report.note.substr(at + 8));
+      EXPECT_GT(largest, k == 22 ? 40 : 8) << s->report.note;
+    }
   }
 }
 
