@@ -185,10 +185,6 @@ void freeLevelMemory(void* p, std::size_t bytes) noexcept {
   }
 }
 
-}  // namespace hbvp::detail
-
-namespace hbvp::detail {
-
 Grid<double> outputGrid(int width, int height, double fill) {
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   std::vector<double> values;
