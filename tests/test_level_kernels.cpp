@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hbvp/reachability.hpp"
+#include "logspace/log_residual.hpp"
 #include "multigrid/hierarchy.hpp"
 #include "solve/relax.hpp"
 #include "solve/simd.hpp"
@@ -386,6 +387,104 @@ TEST(LevelKernels, VectorLogIsWithinTwoUlpOfStdLog) {
       const double x = xs[i + static_cast<std::size_t>(k)], want = std::log(x);
       // std::log is within an ulp of the exact value; simd::log claims 2.
       ASSERT_LE(std::abs(got[k] - want), 3.0 * ulp(want)) << "x = " << x;
+    }
+  }
+}
+
+TEST(LevelKernels, VectorExpIsWithinTwoUlpOfStdExp) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            1.0,
+                            -1.0,
+                            0.34657359027997264,
+                            -0.34657359027997264,
+                            709.0,
+                            709.78,
+                            -708.0,
+                            -740.0,
+                            -744.4,
+                            -745.1,
+                            1e-17,
+                            -1e-17,
+                            -1e-300};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> wide(-745.1, 709.7);  // below -708.4: subnormal
+  std::uniform_real_distribution<double> near_zero(-1e-3, 1e-3);
+  for (int k = 0; k < 40000; ++k) xs.push_back(wide(rng));
+  for (int k = 0; k < 4000; ++k) xs.push_back(near_zero(rng));
+  while (xs.size() % detail::simd::kLanes != 0) xs.push_back(0.0);
+  for (std::size_t i = 0; i < xs.size(); i += detail::simd::kLanes) {
+    const detail::simd::Vec got = detail::simd::exp(detail::simd::load(xs.data() + i));
+    for (int k = 0; k < detail::simd::kLanes; ++k) {
+      const double x = xs[i + static_cast<std::size_t>(k)], want = std::exp(x);
+      // std::exp is within an ulp of the exact value; simd::exp claims 2.
+      ASSERT_LE(std::abs(got[k] - want), 3.0 * ulp(want)) << "x = " << x;
+    }
+  }
+  const std::vector<double> edges = {
+      -kInf, -1e4, -1080.0, 710.0, 1e4, kInf, std::numeric_limits<double>::quiet_NaN(), 0.0};
+  const detail::simd::Vec got = detail::simd::exp(detail::simd::load(edges.data()));
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(got[k], 0.0) << "x = " << edges[k];
+  for (int k = 3; k < 6; ++k) EXPECT_EQ(got[k], kInf) << "x = " << edges[k];
+  EXPECT_TRUE(std::isnan(got[6]));
+  EXPECT_EQ(got[7], 1.0);
+}
+
+// hbvp::maxRelativeResidual as plain scalar loops: every free cell with a finite ln q.
+double scalarLogResidual(const Problem& pb, const Grid<double>& l) {
+  const int w = pb.width(), h = pb.height();
+  auto at = [&](int x, int y) {
+    return (x < 0 || y < 0 || x >= w || y >= h) ? -std::numeric_limits<double>::infinity()
+                                                : l(x, y);
+  };
+  double worst = 0.0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (pb.nodes(x, y) != Node::Free || !std::isfinite(l(x, y))) continue;
+      const Stencil s = pb.stencil(x, y);
+      const double c = l(x, y);
+      const double sum = s.left * std::exp(at(x - 1, y) - c) +
+                         s.right * std::exp(at(x + 1, y) - c) + s.up * std::exp(at(x, y - 1) - c) +
+                         s.down * std::exp(at(x, y + 1) - c);
+      worst = std::max(worst, std::abs(sum - 1.0));
+    }
+  }
+  return worst;
+}
+
+TEST(LevelKernels, LogResidualMatchesTheScalarLoops) {
+  for (const auto& [w, h] : kSizes) {
+    for (bool per_node : {false, true}) {
+      const auto seed = static_cast<std::uint64_t>(7 * w + h);
+      Problem pb =
+          testing::problemOf(testing::randomBlockMap(w, h, 0.15, 2, seed), 1.2, {0.6, 0.8});
+      if (per_node) pb.direction_field = Grid<Vec2>(w, h, Vec2{0.0, -1.0});
+      // ln q falling away from the corner, with noise, some free cells cut off (-inf) and the
+      // cell of largest residual anywhere, borders included.
+      std::mt19937_64 rng(seed);
+      std::uniform_real_distribution<double> noise(-0.2, 0.2);
+      std::uniform_int_distribution<int> cut(0, 19);
+      Grid<double> l(w, h, -std::numeric_limits<double>::infinity());
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          if (pb.nodes(x, y) == Node::Goal) l(x, y) = 0.0;
+          if (pb.nodes(x, y) == Node::Free && cut(rng) != 0) l(x, y) = -0.5 * (x + y) + noise(rng);
+        }
+      }
+      const double want = scalarLogResidual(pb, l);
+      EXPECT_NEAR(detail::logRelativeResidual(pb, l), want, 1e-14 * std::max(1.0, want))
+          << w << " x " << h << (per_node ? ", per-cell direction" : "");
+      // A NaN read by a free cell is the result, wherever it lies; a NaN of the cell itself is
+      // skipped like an unreached cell.
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x + 1 < w; ++x) {
+          if (pb.nodes(x, y) != Node::Free || !std::isfinite(l(x, y))) continue;
+          Grid<double> bad = l;
+          bad(x + 1, y) = std::numeric_limits<double>::quiet_NaN();
+          EXPECT_TRUE(std::isnan(detail::logRelativeResidual(pb, bad))) << x << ", " << y;
+        }
+      }
     }
   }
 }

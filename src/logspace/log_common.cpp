@@ -1,5 +1,6 @@
 #include "logspace/log_common.hpp"
 #include "solve/level_memory.hpp"
+#include "util/worst.hpp"
 
 namespace hbvp::detail {
 
@@ -46,7 +47,7 @@ double maxRelativeResidualPadded(const PaddedProblem& pp, const std::vector<doub
                       l[i]);
     }
     const double r = std::abs(sum - 1.0);
-    if (!(r <= worst)) worst = r;
+    raiseWorst(worst, r);
   }
   return worst;
 }

@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "logspace/log_common.hpp"
+#include "logspace/log_residual.hpp"
 #include "logspace/log_tree.hpp"
 #include "solve/level_memory.hpp"
 #include "solve/simd.hpp"
@@ -397,38 +398,6 @@ void logOfQ(LayerScratch& s) {
   }
 }
 
-// Eq. (2) on the stored ln q, as hbvp::maxRelativeResidual evaluates it, with one exponential
-// per pair of neighbours (serving both ends) instead of one per neighbour. Overwrites s.v.
-double relativeResidual(const PaddedTree& T, LayerScratch& s) {
-  constexpr int kOpposite[4] = {1, 0, 3, 2};
-  const std::size_t n = s.order.size();
-  LevelArray<double>& sum = s.v;  // v is no longer needed
-  sum.assign(n, 0.0);
-  for (std::uint32_t p = 0; p < n; ++p) {
-    const std::uint32_t c = s.order[p];
-    const std::array<double, 4> a = T.weights(c);
-    for (int k = 0; k < 4; ++k) {
-      const std::uint32_t t = T.next(c, k);
-      if (s.nodes[t] == Node::Goal) {
-        sum[p] += a[k] * std::exp(-s.l[p]);
-        continue;
-      }
-      const std::uint32_t slot = s.slot[t];
-      if (slot == 0 || slot - 1 < p) continue;  // obstacle, or the pair was done from t
-      const std::uint32_t q = slot - 1;
-      const double ratio = std::exp(s.l[q] - s.l[p]);  // q_t / q_c
-      sum[p] += a[k] * ratio;
-      sum[q] += T.weights(t)[kOpposite[k]] / ratio;
-    }
-  }
-  double worst = 0.0;
-  for (std::uint32_t p = 0; p < n; ++p) {
-    const double r = std::abs(sum[p] - 1.0);
-    if (!(r <= worst)) worst = r;  // NaN wins
-  }
-  return worst;
-}
-
 }  // namespace
 
 std::optional<Solution> solveLogLayers(const Problem& problem, const SolverOptions& options,
@@ -455,7 +424,7 @@ std::optional<Solution> solveLogLayers(const Problem& problem, const SolverOptio
       }
     }
   }
-  const double worst = relativeResidual(T, s);
+  const double worst = logRelativeResidual(problem, sol.field.log_q);
   std::size_t largest = 0;
   for (std::size_t g = 0; g + 1 < s.group_at.size(); ++g) {
     largest = std::max<std::size_t>(largest, s.group_at[g + 1] - s.group_at[g]);

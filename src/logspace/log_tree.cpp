@@ -8,6 +8,7 @@
 
 #include "logspace/log_common.hpp"
 #include "solve/level_memory.hpp"
+#include "util/worst.hpp"
 
 namespace hbvp::detail {
 namespace {
@@ -145,7 +146,7 @@ std::optional<Solution> solveLogTree(const Problem& problem, const SolverOptions
   double worst = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
     const double r = std::abs(sum[j] - 1.0);
-    if (!(r <= worst)) worst = r;
+    raiseWorst(worst, r);
   }
 
   const int w = problem.width(), h = problem.height();

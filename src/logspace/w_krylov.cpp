@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "util/worst.hpp"
+
 namespace hbvp::detail {
 namespace {
 
@@ -18,7 +20,7 @@ double predicted(const std::vector<double>& res, const std::vector<double>& d, s
   double worst = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
     const double v = std::abs(res[j]) / std::max(shift + d[j], floor);
-    if (!(v <= worst)) worst = v;
+    raiseWorst(worst, v);
   }
   return worst;
 }

@@ -1,4 +1,5 @@
 #include "logspace/w_system.hpp"
+#include "util/worst.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -81,7 +82,7 @@ double WSystem::setCoefficients(const std::vector<double>& l) {
     }
     rhs[j] = s - 1.0;
     const double r = std::abs(s - 1.0);
-    if (!(r <= worst)) worst = r;
+    raiseWorst(worst, r);
   }
   return worst;
 }

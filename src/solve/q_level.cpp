@@ -8,6 +8,7 @@
 
 #include "hbvp/reachability.hpp"
 #include "solve/relax.hpp"
+#include "util/worst.hpp"
 
 namespace hbvp::detail {
 
@@ -199,7 +200,7 @@ double maxRelativeResidualImpl(const QLevel& L) {
           c >= kNormalQ
               ? std::abs(wl * l + wr * r + wu * up + wd * dn - c) / c
               : std::abs(wl * (l / c) + wr * (r / c) + wu * (up / c) + wd * (dn / c) - 1.0);
-      if (!(rel <= worst)) worst = rel;  // keeps NaN
+      raiseWorst(worst, rel);
     }
   }
   return worst;

@@ -104,6 +104,36 @@ using Mask = long long __attribute__((vector_size(kLanes * sizeof(long long))));
   return k * kLn2Hi - ((hfsq - (s * (hfsq + r) + k * kLn2Lo)) - f);
 }
 
+/// e^x within 2 ulp of the exact value, subnormal results included; 0 for x = -inf, inf past
+/// ln DBL_MAX, NaN for NaN. x = n ln 2 + r with n = rint(x / ln 2), |r| <= ln 2 / 2 (ln2_hi has
+/// 32 bits, so n ln2_hi is exact); e^r by its Taylor series to r^13 (the rest is below 4e-18
+/// relative); 2^n as two normal factors, so that n from -1558 to 1024 needs no special case.
+[[gnu::always_inline]] inline Vec exp(Vec x) {
+  x = x < -1080.0 ? splat(-1080.0) : x;  // e^-1080 is 0, like e^-inf; NaN stays NaN
+  x = x > 710.0 ? splat(710.0) : x;      // e^710 overflows, like e^inf
+  constexpr double kShift = 0x1.8p52;    // adding it rounds to an integer (|x / ln 2| < 2^51)
+  const Vec n = (x * 1.4426950408889634 + kShift) - kShift;
+  constexpr double kLn2Hi = 0x1.62e42feep-1, kLn2Lo = 0x1.a39ef35793c76p-33;
+  const Vec r = (x - n * kLn2Hi) - n * kLn2Lo;
+  Vec p = r * (1.0 / 6227020800) + 1.0 / 479001600;  // 1/13!, 1/12!, Horner in r
+  p = p * r + 1.0 / 39916800;
+  p = p * r + 1.0 / 3628800;
+  p = p * r + 1.0 / 362880;
+  p = p * r + 1.0 / 40320;
+  p = p * r + 1.0 / 5040;
+  p = p * r + 1.0 / 720;
+  p = p * r + 1.0 / 120;
+  p = p * r + 1.0 / 24;
+  p = p * r + 1.0 / 6;
+  p = p * r + 0.5;
+  p = (p * r + 1.0) * r + 1.0;
+  const Mask k = __builtin_convertvector(n, Mask);
+  const Mask k1 = k >> 1, k2 = k - k1;  // each in [-779, 512]
+  const Vec s1 = reinterpret_cast<Vec>((k1 + 1023) << 52);
+  const Vec s2 = reinterpret_cast<Vec>((k2 + 1023) << 52);
+  return p * s1 * s2;
+}
+
 [[gnu::always_inline]] inline double maxLane(Vec v) {
   double m = v[0];
   for (int k = 1; k < kLanes; ++k) m = v[k] > m ? v[k] : m;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hbvp/error.hpp"
+#include "logspace/log_residual.hpp"
 #include "solve/methods.hpp"
 #include "solve/workspace.hpp"
 #include "util/format.hpp"
@@ -294,27 +295,7 @@ Solution Solver::solve(const Problem& problem, const Field& initial) {
 }
 
 double maxRelativeResidual(const Problem& problem, const Field& field) {
-  const Grid<double>& l = field.log_q;
-  const int w = problem.width(), h = problem.height();
-  const double ninf = -std::numeric_limits<double>::infinity();
-  auto at = [&](int x, int y) { return (x < 0 || y < 0 || x >= w || y >= h) ? ninf : l(x, y); };
-  double worst = 0.0;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      if (problem.nodes(x, y) != Node::Free) continue;
-      const double lc = l(x, y);
-      if (!std::isfinite(lc)) continue;
-      const Stencil s = problem.stencil(x, y);
-      // sum_nb w_nb exp(l_nb - l_c), accumulated without overflow: l_nb - l_c is bounded by
-      // the local ratio of neighbours, never by the global range of q.
-      const double sum = s.left * std::exp(at(x - 1, y) - lc) +
-                         s.right * std::exp(at(x + 1, y) - lc) +
-                         s.up * std::exp(at(x, y - 1) - lc) + s.down * std::exp(at(x, y + 1) - lc);
-      const double r = std::abs(sum - 1.0);
-      if (!(r <= worst)) worst = r;  // also propagates NaN
-    }
-  }
-  return worst;
+  return detail::logRelativeResidual(problem, field.log_q);
 }
 
 }  // namespace hbvp

@@ -1,0 +1,79 @@
+#include "logspace/log_residual.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "solve/simd.hpp"
+#include "util/worst.hpp"
+
+namespace hbvp::detail {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// One cell, bounds checked: the map's border, row tails and maps with a per-cell direction.
+double cellResidual(const Problem& pb, const Grid<double>& l, int x, int y) {
+  const int w = pb.width(), h = pb.height();
+  auto at = [&](int i, int j) { return (i < 0 || j < 0 || i >= w || j >= h) ? -kInf : l(i, j); };
+  const double lc = l(x, y);
+  const Stencil s = pb.stencil(x, y);
+  // sum_nb w_nb e^(l_nb - l_c), accumulated without overflow: l_nb - l_c is bounded by the
+  // local ratio of neighbours, never by the global range of q.
+  const double sum = s.left * std::exp(at(x - 1, y) - lc) + s.right * std::exp(at(x + 1, y) - lc) +
+                     s.up * std::exp(at(x, y - 1) - lc) + s.down * std::exp(at(x, y + 1) - lc);
+  return std::abs(sum - 1.0);
+}
+
+}  // namespace
+
+// Eight cells per vector with simd::exp, on the rows and columns that have all four neighbours
+// inside the map: four exponentials a cell made the scalar loop exp-bound (14.5 ms on
+// large_maze's 806 372 cells, and the layer solver's own pass over its breadth-first order
+// 22 ms, its neighbour lookups scattered).
+HBVP_SIMD_CLONES double logRelativeResidual(const Problem& pb, const Grid<double>& l) {
+  using simd::kLanes;
+  using simd::Mask;
+  using simd::Vec;
+  const int w = pb.width(), h = pb.height();
+  const bool vectors = pb.uniform();
+  const Stencil s = pb.stencil(0, 0);  // every cell's, when uniform
+  const Vec wl = simd::splat(s.left), wr = simd::splat(s.right), wu = simd::splat(s.up),
+            wd = simd::splat(s.down);
+  double worst = 0.0;
+  Vec worst_v = simd::splat(0.0);
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* node = reinterpret_cast<const unsigned char*>(&pb.nodes(0, y));
+    int x = 0;
+    if (vectors && y > 0 && y + 1 < h) {
+      const double* c = &l(0, y);
+      const double* up = &l(0, y - 1);
+      const double* dn = &l(0, y + 1);
+      for (x = 1; x + kLanes < w; x += kLanes) {
+        const Vec lc = simd::load(c + x);
+        // Free cells (Node::Free is 0) with a finite ln q; a NaN ln q fails both tests.
+        const Mask active = (simd::loadBytes(node + x) == 0) & (lc > -kInf) & (lc < kInf);
+        const Vec sum = wl * simd::exp(simd::load(c + x - 1) - lc) +
+                        wr * simd::exp(simd::load(c + x + 1) - lc) +
+                        wu * simd::exp(simd::load(up + x) - lc) +
+                        wd * simd::exp(simd::load(dn + x) - lc);
+        const Vec r = simd::abs(sum - 1.0);
+        worst_v = simd::select(active & ((r > worst_v) | (r != r)), r, worst_v);  // NaN stays
+      }
+      if (node[0] == 0 && std::isfinite(l(0, y))) {
+        const double r = cellResidual(pb, l, 0, y);
+        raiseWorst(worst, r);
+      }
+    }
+    for (; x < w; ++x) {
+      if (pb.nodes(x, y) != Node::Free || !std::isfinite(l(x, y))) continue;
+      const double r = cellResidual(pb, l, x, y);
+      raiseWorst(worst, r);
+    }
+  }
+  for (int k = 0; k < kLanes; ++k) {
+    raiseWorst(worst, worst_v[k]);
+  }
+  return worst;
+}
+
+}  // namespace hbvp::detail
