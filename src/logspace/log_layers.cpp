@@ -364,37 +364,64 @@ bool substitute(LayerScratch& s) {
   const std::size_t groups = s.parent.size();
   s.v.resize(s.members.size());
   s.scale.resize(groups);
+  const double one = 1.0;  // v of the goals, the parent of layer 1's groups
   for (std::size_t g = 0; g < groups; ++g) {
     const std::size_t first = s.group_at[g];
     const std::size_t m = s.group_at[g + 1] - first;
     const std::size_t pn = (s.x_at[g + 1] - s.x_at[g]) / m;
     const double* x = s.x.data() + s.x_at[g];
     const std::uint32_t p = s.parent[g];
-    const double* vp = p == kNoGroup ? nullptr : s.v.data() + s.group_at[p];
-    double largest = 0.0;
-    for (std::size_t i = 0; i < m; ++i) {
-      double sum = 0.0;
-      for (std::size_t j = 0; j < pn; ++j) sum += x[i * pn + j] * (vp ? vp[j] : 1.0);
-      s.v[first + i] = sum;
-      largest = std::max(largest, sum);
+    const double* vp = p == kNoGroup ? &one : s.v.data() + s.group_at[p];
+    double* v = s.v.data() + first;
+    // Four rows at a time: each row's sum in column order, as one row alone, but four
+    // independent chains of additions instead of one.
+    std::size_t i = 0;
+    for (; i + 4 <= m; i += 4) {
+      const double* x0 = x + i * pn;
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+      for (std::size_t j = 0; j < pn; ++j) {
+        s0 += x0[j] * vp[j];
+        s1 += x0[pn + j] * vp[j];
+        s2 += x0[2 * pn + j] * vp[j];
+        s3 += x0[3 * pn + j] * vp[j];
+      }
+      v[i] = s0;
+      v[i + 1] = s1;
+      v[i + 2] = s2;
+      v[i + 3] = s3;
     }
+    for (; i < m; ++i) {
+      double sum = 0.0;
+      for (std::size_t j = 0; j < pn; ++j) sum += x[i * pn + j] * vp[j];
+      v[i] = sum;
+    }
+    double largest = 0.0;
+    for (i = 0; i < m; ++i) largest = std::max(largest, v[i]);
     if (!(largest > 0.0)) return false;
-    for (std::size_t i = 0; i < m; ++i) {
-      s.v[first + i] /= largest;
-      if (!(s.v[first + i] >= kSmallestInGroup)) return false;
+    for (i = 0; i < m; ++i) {
+      v[i] /= largest;
+      if (!(v[i] >= kSmallestInGroup)) return false;
     }
     s.scale[g] = (p == kNoGroup ? 0.0 : s.scale[p]) + std::log(largest);
   }
   return true;
 }
 
-// ln q of every reached cell (by position) into s.l: scale + ln v.
-void logOfQ(LayerScratch& s) {
+// ln q of every reached cell (by position) into s.l: scale + ln v, ln v eight members per
+// vector (std::log per cell took 7 ms on large_maze). Overwrites s.v with ln v.
+HBVP_SIMD_CLONES void logOfQ(LayerScratch& s) {
+  using simd::kLanes;
+  const std::size_t members = s.v.size();
+  std::size_t i = 0;
+  for (; i + kLanes <= members; i += kLanes) {
+    simd::store(s.v.data() + i, simd::log(simd::load(s.v.data() + i)));  // v in (0, 1]
+  }
+  for (; i < members; ++i) s.v[i] = std::log(s.v[i]);
   const std::size_t n = s.order.size();
   s.l.resize(n);
   for (std::uint32_t p = 0; p < n; ++p) {
     const std::uint32_t g = s.link[p];
-    s.l[p] = std::min(s.scale[g] + std::log(s.v[s.group_at[g] + s.place[p]]), 0.0);  // q <= 1
+    s.l[p] = std::min(s.scale[g] + s.v[s.group_at[g] + s.place[p]], 0.0);  // q <= 1
   }
 }
 

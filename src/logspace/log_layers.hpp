@@ -45,7 +45,7 @@ struct LayerScratch {
   LevelArray<std::uint32_t> parent;    // per group: the parent group (kNoGroup: the goals)
   LevelArray<std::size_t> x_at;        // per group: offset of X in `x` (one past the end)
   UninitialisedLevelArray<double> x;   // X of every group, row-major, m x n
-  LevelArray<double> v;                // per member: q / e^scale
+  LevelArray<double> v;                // per member: q / e^scale (then its log)
   LevelArray<double> scale;            // per group: ln of its scale
   LevelArray<double> l;                // per position: ln q
 };
