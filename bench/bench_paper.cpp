@@ -3,10 +3,12 @@
 // main); scripts/bench.sh builds and runs it, then renders the plot with gnuplot.
 //
 //   bench_paper --docs DIR --work DIR [--quick] [--budget S] [--map-budget S] [--envs N]
-//               [--max-size N] [--no-maps] [--paper-limit S]
+//               [--max-size N] [--no-maps] [--paper-limit S]     (--help: CLI11's summary)
 //
 // Writes DIR/benchmarks.md, DIR/performance.md, DIR/data/benchmarks.json,
 // DIR/images/path_quality_*.png, and WORK/bench_times.dat + WORK/bench_times.gp (the plot).
+#include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -46,40 +48,45 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw InputError("bench_paper: " + k + " needs a value");
-      return argv[++i];
-    };
-    if (k == "--docs")
-      a.docs = value();
-    else if (k == "--work")
-      a.work = value();
-    else if (k == "--quick")
-      a.quick = true;
-    else if (k == "--no-maps")
-      a.maps = false;
-    else if (k == "--budget")
-      a.budget_s = std::stod(value());
-    else if (k == "--map-budget")
-      a.map_budget_s = std::stod(value());
-    else if (k == "--envs")
-      a.envs = std::stoi(value());
-    else if (k == "--max-size")
-      a.max_size = std::stoi(value());
-    else if (k == "--paper-limit")
-      a.paper_limit_s = std::stod(value());
-    else
-      throw InputError("bench_paper: unknown option '" + k + "'");
+  std::string docs = a.docs.string(), work = a.work.string();
+  bool no_maps = false;
+  CLI::App app{"Table I and the path-quality study of the HBVP paper, on this code"};
+  app.add_option("--docs", docs, "directory for benchmarks.md, performance.md, data/, images/")
+      ->capture_default_str();
+  app.add_option("--work", work, "directory for the plot's data and gnuplot script")
+      ->capture_default_str();
+  app.add_flag("--quick", a.quick, "smoke test: 3 environments, up to 257^2, short budgets");
+  app.add_flag("--no-maps", no_maps, "skip the shared maps");
+  app.add_option("--budget", a.budget_s, "seconds per GS/SOR run before '> budget'")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--map-budget", a.map_budget_s, "the same on the shared maps (default: --budget)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--envs", a.envs, "environments per size")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--max-size", a.max_size, "largest side of the paper-like environments (cells)")
+      ->check(CLI::Range(9, 65537))
+      ->capture_default_str();
+  app.add_option("--paper-limit", a.paper_limit_s,
+                 "seconds of the paper suite after which each size gets one environment (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    std::exit(app.exit(e));
+  } catch (const CLI::ParseError& e) {
+    throw InputError(e.what());  // one line, exit 2 (main)
   }
+  a.docs = docs;
+  a.work = work;
+  a.maps = !no_maps;
   if (a.quick) {
     a.envs = std::min(a.envs, 3);
     a.max_size = std::min(a.max_size, 257);
     a.budget_s = std::min(a.budget_s, 0.5);
   }
   if (a.map_budget_s < 0) a.map_budget_s = a.budget_s;
-  if (!(a.budget_s > 0) || a.envs < 1) throw InputError("bench_paper: bad --budget or --envs");
   return a;
 }
 
