@@ -1,8 +1,12 @@
 // Every shared map: time, valid fraction and max relative residual of the default solver
-// (hbvp, log space) against loggs, sor and gs. One core. Run e.g.
-//   build/bench/bench_logspace --benchmark_repetitions=3 --benchmark_report_aggregates_only
-// (median over repetitions). loggs, sor and gs run under a time limit (HBVP_BENCH_LIMIT_S,
-// default 5 s): at the limit their field is what they reached, which the counters show.
+// (hbvp) against loggs, sor and gs. One core. Run e.g.
+//   HBVP_BENCH_LIMIT_S=3 build/bench/bench/bench_logspace --benchmark_counters_tabular=true
+// hbvp at eps = 0 runs kHbvpRepetitions fresh solve() calls and reports their median (the
+// `_median` row) and, as `first_ms`, the first of them, which first-touches fresh memory; a
+// robot re-planning at a fixed rate makes the later ones. The other rows are one solve each
+// (--benchmark_repetitions=N for more). loggs, sor and gs run under a time limit
+// (HBVP_BENCH_LIMIT_S, default 5 s): at the limit their field is what they reached, which the
+// counters show.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -22,6 +26,14 @@ using namespace hbvp;
 double limitSeconds() {
   const char* v = std::getenv("HBVP_BENCH_LIMIT_S");
   return v ? std::atof(v) : 5.0;
+}
+
+constexpr int kHbvpRepetitions = 5;
+
+// The first solve of each benchmark in the process, kept across its repetitions.
+double firstSolveMs(const std::string& name, double ms) {
+  static std::map<std::string, double> first;
+  return first.emplace(name, ms).first->second;
 }
 
 const OccupancyMap& mapNamed(const testing::SharedMap& sm) {
@@ -50,6 +62,9 @@ void solveMap(benchmark::State& state, testing::SharedMap sm, Method method, dou
     return;
   }
   state.counters["solve_ms"] = sol.report.time_ms;
+  state.counters["first_ms"] =
+      firstSolveMs(sm.name + "/" + std::string(toString(method)) + "/" + std::to_string(eps),
+                   sol.report.time_ms);
   state.counters["valid"] = testutil::validFraction(pb, sol.field);
   state.counters["max_rel_res"] = maxRelativeResidual(pb, sol.field);
   state.counters["converged"] = sol.report.converged() ? 1.0 : 0.0;
@@ -60,11 +75,13 @@ void solveMap(benchmark::State& state, testing::SharedMap sm, Method method, dou
 const bool registered = [] {
   for (const testing::SharedMap& sm : testing::sharedMaps()) {
     for (const Method m : {Method::Hbvp, Method::LogGs, Method::Sor, Method::Gs}) {
-      benchmark::RegisterBenchmark((sm.name + "/" + std::string(toString(m)) + "/eps0").c_str(),
-                                   solveMap, sm, m, 0.0)
-          ->Unit(benchmark::kMillisecond)
-          ->Iterations(1)
-          ->UseRealTime();
+      auto* b =
+          benchmark::RegisterBenchmark((sm.name + "/" + std::string(toString(m)) + "/eps0").c_str(),
+                                       solveMap, sm, m, 0.0)
+              ->Unit(benchmark::kMillisecond)
+              ->Iterations(1)
+              ->UseRealTime();
+      if (m == Method::Hbvp) b->Repetitions(kHbvpRepetitions)->ReportAggregatesOnly(true);
     }
     benchmark::RegisterBenchmark((sm.name + "/hbvp/eps1").c_str(), solveMap, sm, Method::Hbvp, 1.0)
         ->Unit(benchmark::kMillisecond)
