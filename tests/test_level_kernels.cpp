@@ -332,6 +332,20 @@ TEST(LevelKernels, RelativeResidualAndChangeReportNaN) {
   L.u[free_node - 1] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(std::isnan(detail::relativeResidual(L).max));
   EXPECT_TRUE(std::isnan(detail::takeChange(L)));
+  // The scalar path of maxRelativeResidual (taken where q is below 1e-290): the NaN stays the
+  // result when nodes after it have residuals of their own.
+  L.u[free_node - 1] = L.u[free_node];
+  std::size_t early = 0;  // a free node read by its free right neighbour, early in the scan
+  for (std::size_t i = 0; i + 1 < L.padded() && early == 0; ++i) {
+    if (L.reach[i] && L.node[i] == Node::Free && L.reach[i + 1] && L.node[i + 1] == Node::Free) {
+      early = i;
+    }
+  }
+  ASSERT_NE(early, 0u);
+  ASSERT_LT(early + 2, free_node - 1);
+  L.u[early] = std::numeric_limits<double>::quiet_NaN();
+  L.u[free_node] = 1e-300;  // the last free node: a large residual of its own
+  EXPECT_TRUE(std::isnan(detail::maxRelativeResidual(L)));
 }
 
 TEST(LevelKernels, TakeChangeIsTheMaxUpdateAndCopies) {

@@ -1,8 +1,9 @@
 #include "logspace/w_system.hpp"
-#include "util/worst.hpp"
 
 #include <algorithm>
 #include <cmath>
+
+#include "util/worst.hpp"
 
 namespace hbvp::detail {
 

@@ -105,14 +105,19 @@ using Mask = long long __attribute__((vector_size(kLanes * sizeof(long long))));
 }
 
 /// e^x within 2 ulp of the exact value, subnormal results included; 0 for x = -inf, inf past
-/// ln DBL_MAX, NaN for NaN. x = n ln 2 + r with n = rint(x / ln 2), |r| <= ln 2 / 2 (ln2_hi has
-/// 32 bits, so n ln2_hi is exact); e^r by its Taylor series to r^13 (the rest is below 4e-18
-/// relative); 2^n as two normal factors, so that n from -1558 to 1024 needs no special case.
+/// ln DBL_MAX, NaN for NaN. x = n ln 2 + r with n = rint(x / ln 2), |r| <= ln 2 / 2 (n has at
+/// most 11 bits and ln2_hi 32, so n ln2_hi is exact); e^r by its Taylor series to r^13 (the rest
+/// is below 4e-18 relative); 2^n as two normal factors, so that n from -1558 to 1024 needs no
+/// special case.
 [[gnu::always_inline]] inline Vec exp(Vec x) {
   x = x < -1080.0 ? splat(-1080.0) : x;  // e^-1080 is 0, like e^-inf; NaN stays NaN
   x = x > 710.0 ? splat(710.0) : x;      // e^710 overflows, like e^inf
-  constexpr double kShift = 0x1.8p52;    // adding it rounds to an integer (|x / ln 2| < 2^51)
-  const Vec n = (x * 1.4426950408889634 + kShift) - kShift;
+  // Adding 1.5 2^52 rounds to an integer n, held in the low bits of t: n as an integer is the
+  // difference of the bits (no double-to-integer conversion, which AVX2 lacks).
+  const Vec shift = splat(0x1.8p52);
+  const Vec t = x * 1.4426950408889634 + shift;
+  const Vec n = t - shift;
+  const Mask k = reinterpret_cast<Mask>(t) - reinterpret_cast<Mask>(shift);
   constexpr double kLn2Hi = 0x1.62e42feep-1, kLn2Lo = 0x1.a39ef35793c76p-33;
   const Vec r = (x - n * kLn2Hi) - n * kLn2Lo;
   Vec p = r * (1.0 / 6227020800) + 1.0 / 479001600;  // 1/13!, 1/12!, Horner in r
@@ -127,7 +132,6 @@ using Mask = long long __attribute__((vector_size(kLanes * sizeof(long long))));
   p = p * r + 1.0 / 6;
   p = p * r + 0.5;
   p = (p * r + 1.0) * r + 1.0;
-  const Mask k = __builtin_convertvector(n, Mask);
   const Mask k1 = k >> 1, k2 = k - k1;  // each in [-779, 512]
   const Vec s1 = reinterpret_cast<Vec>((k1 + 1023) << 52);
   const Vec s2 = reinterpret_cast<Vec>((k2 + 1023) << 52);
