@@ -407,9 +407,8 @@ bool substitute(LayerScratch& s) {
   return true;
 }
 
-// ln q of every reached cell (by position) into s.l: scale + ln v, ln v eight members per
-// vector (std::log per cell took 7 ms on large_maze). Overwrites s.v with ln v.
-HBVP_SIMD_CLONES void logOfQ(LayerScratch& s) {
+// ln v in place, eight members per vector (std::log per cell took 7 ms on large_maze).
+HBVP_SIMD_CLONES void logOfV(LayerScratch& s) {
   using simd::kLanes;
   const std::size_t members = s.v.size();
   std::size_t i = 0;
@@ -417,12 +416,6 @@ HBVP_SIMD_CLONES void logOfQ(LayerScratch& s) {
     simd::store(s.v.data() + i, simd::log(simd::load(s.v.data() + i)));  // v in (0, 1]
   }
   for (; i < members; ++i) s.v[i] = std::log(s.v[i]);
-  const std::size_t n = s.order.size();
-  s.l.resize(n);
-  for (std::uint32_t p = 0; p < n; ++p) {
-    const std::uint32_t g = s.link[p];
-    s.l[p] = std::min(s.scale[g] + s.v[s.group_at[g] + s.place[p]], 0.0);  // q <= 1
-  }
 }
 
 }  // namespace
@@ -437,17 +430,20 @@ std::optional<Solution> solveLogLayers(const Problem& problem, const SolverOptio
       !eliminate(T, s, clock, 1e3 * options.time_limit_s) || !substitute(s)) {
     return std::nullopt;
   }
-  logOfQ(s);
+  logOfV(s);
+  // ln q = scale + ln v of each reached cell, straight into the field (q <= 1).
   const int w = problem.width(), h = problem.height();
   Solution sol{Field{outputGrid(w, h, kNegInf)}, {}};
   for (int y = 0; y < h; ++y) {
     const std::uint32_t row = T.at(0, y);
+    double* out = &sol.field.log_q(0, y);
     for (int x = 0; x < w; ++x) {
       const std::uint32_t slot = s.slot[row + x];
       if (s.nodes[row + x] == Node::Goal) {
-        sol.field.log_q(x, y) = 0.0;
+        out[x] = 0.0;
       } else if (slot != 0) {
-        sol.field.log_q(x, y) = s.l[slot - 1];
+        const std::uint32_t p = slot - 1, g = s.link[p];
+        out[x] = std::min(s.scale[g] + s.v[s.group_at[g] + s.place[p]], 0.0);
       }
     }
   }

@@ -47,7 +47,6 @@ struct LayerScratch {
   UninitialisedLevelArray<double> x;   // X of every group, row-major, m x n
   LevelArray<double> v;                // per member: q / e^scale (then its log)
   LevelArray<double> scale;            // per group: ln of its scale
-  LevelArray<double> l;                // per position: ln q
 };
 
 /// The field of `problem` by elimination along its breadth-first layers, with a report that
