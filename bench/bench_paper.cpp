@@ -263,6 +263,7 @@ int main(int argc, char** argv) try {
       RunConfig cfg;
       cfg.budget_s = args.map_budget_s;
       cfg.reps = repsFor(std::int64_t{pb.width()} * pb.height(), args.quick);
+      cfg.default_reps = args.quick ? 1 : kMapDefaultReps;
       CaseResult cr = runCase("map", sm.name, 0, pb, cfg, {}, sm.query);
       for (PathRow& r : pathQuality("map", sm.name, 0, pb, cr)) rep.paths.push_back(r);
       for (Measurement& m : cr.measurements) rep.measurements.push_back(std::move(m));

@@ -1,6 +1,7 @@
 #pragma once
 // The methods of Table I (and the project's own) run on one problem, each timed by wall clock
 // around the library call, repeated, median kept. GS, SOR and LogGs run under a time budget.
+#include <algorithm>
 #include <exception>
 #include <optional>
 #include <set>
@@ -31,9 +32,17 @@ inline const std::vector<MethodSpec>& methodSpecs() {
   return specs;
 }
 
+/// Repetitions of hbvp_default on each shared map (RunConfig::default_reps; --quick: 1). Its
+/// first solve in the process first-touches fresh memory, the noisiest figure on the VM
+/// (large_maze 160-460 ms within minutes).
+inline constexpr int kMapDefaultReps = 3;
+
 struct RunConfig {
   double budget_s = 2.0;  // GS, SOR, LogGs
   int reps = 3;
+  /// hbvp_default runs at least this often (the shared maps: its median is then of solve()
+  /// calls that reuse memory, as a running planner's do, and the first is reported apart).
+  int default_reps = 0;
   /// Safety cap on the non-budgeted solvers, so a broken build cannot hang the bench.
   double cap_s = 30.0;
 };
@@ -122,7 +131,7 @@ inline CaseResult runCase(const std::string& suite, const std::string& map, int 
     } else if (spec.id == "hbvp_default") {
       SolverOptions o;  // the library defaults (RelativeResidual 1e-6), plus the safety cap
       o.time_limit_s = cfg.cap_s;
-      timeSolve(m, pb, o, cfg.reps, &out.default_field);
+      timeSolve(m, pb, o, std::max(cfg.reps, cfg.default_reps), &out.default_field);
       out.default_converged = m.reason == "converged";
     } else if (spec.id == "loggs") {
       SolverOptions o;  // the robust solver's criterion, under the GS budget

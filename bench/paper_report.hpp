@@ -54,6 +54,16 @@ inline std::string cutNote(const Report& r) {
   return s.empty() ? s : " (time guard `--paper-limit`, environments run: " + s + ")";
 }
 
+/// The first repetition of hbvp_default on a shared map: the first solve in the process.
+inline std::string firstSolve(const std::vector<Measurement>& all, const std::string& map) {
+  for (const Measurement& m : all) {
+    if (m.suite == "map" && m.map == map && m.method == "hbvp_default" && !m.times_ms.empty()) {
+      return ms(m.times_ms.front());
+    }
+  }
+  return "";
+}
+
 inline void writeBenchmarksMd(const std::filesystem::path& file, const Report& r) {
   std::ofstream o(file);
   const auto& M = r.measurements;
@@ -211,9 +221,12 @@ inline void writeBenchmarksMd(const std::filesystem::path& file, const Report& r
          "row (A* runs that row); epic, the goal pixels (grey 255); ROS, the free cell nearest "
          "the world origin (0, 0), the usual start of a map_server SLAM run (unknown cells are "
          "obstacles). A* on epic and ROS maps: from the reachable cell farthest from the goal.\n\n"
-      << "| map | W x H | free | HBVP paper | HBVP paper (dilated) | hbvp default | log-space GS "
-         "| SOR | GS | A* longest | Dijkstra | default/A* |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      << "hbvp default: the median of at least " << (r.quick ? 1 : kMapDefaultReps)
+      << " solves in the process (the other methods: the repetitions above), and its first "
+         "solve, which first-touches the memory the later ones reuse.\n\n"
+      << "| map | W x H | free | HBVP paper | HBVP paper (dilated) | hbvp default | default, "
+         "first solve | log-space GS | SOR | GS | A* longest | Dijkstra | default/A* |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const MapInfo& mi : r.maps) {
       const Measurement* any = nullptr;
       for (const Measurement& m : M)
@@ -223,10 +236,11 @@ inline void writeBenchmarksMd(const std::filesystem::path& file, const Report& r
       o << "| " << mi.name << " | " << any->width << " x " << any->height << " | "
         << any->free_cells << " | " << timeCell(c("hbvp_paper"), MB, true) << " | "
         << timeCell(c("hbvp_paper_dilated"), MB, true) << " | "
-        << timeCell(c("hbvp_default"), MB, true) << " | " << timeCell(c("loggs"), MB, true) << " | "
-        << timeCell(c("sor"), MB, true) << " | " << timeCell(c("gs"), MB, true) << " | "
-        << timeCell(c("astar_longest"), MB, false) << " | " << timeCell(c("dijkstra"), MB, false)
-        << " | " << factor(c("hbvp_default"), c("astar_longest")) << " |\n";
+        << timeCell(c("hbvp_default"), MB, true) << " | " << firstSolve(M, mi.name) << " | "
+        << timeCell(c("loggs"), MB, true) << " | " << timeCell(c("sor"), MB, true) << " | "
+        << timeCell(c("gs"), MB, true) << " | " << timeCell(c("astar_longest"), MB, false) << " | "
+        << timeCell(c("dijkstra"), MB, false) << " | "
+        << factor(c("hbvp_default"), c("astar_longest")) << " |\n";
     }
     o << "\nGoal rules: ";
     for (const MapInfo& mi : r.maps) o << "`" << mi.name << "`: " << mi.goal_rule << "; ";
