@@ -12,10 +12,12 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // One cell, bounds checked: the map's border, row tails and maps with a per-cell direction.
+// 0 for a cell that has no residual (not free, or ln q not finite).
 double cellResidual(const Problem& pb, const Grid<double>& l, int x, int y) {
   const int w = pb.width(), h = pb.height();
   auto at = [&](int i, int j) { return (i < 0 || j < 0 || i >= w || j >= h) ? -kInf : l(i, j); };
   const double lc = l(x, y);
+  if (pb.nodes(x, y) != Node::Free || !std::isfinite(lc)) return 0.0;
   const Stencil s = pb.stencil(x, y);
   // sum_nb w_nb e^(l_nb - l_c), accumulated without overflow: l_nb - l_c is bounded by the
   // local ratio of neighbours, never by the global range of q.
@@ -59,20 +61,11 @@ HBVP_SIMD_CLONES double logRelativeResidual(const Problem& pb, const Grid<double
         const Vec r = simd::abs(sum - 1.0);
         worst_v = simd::select(active & ((r > worst_v) | (r != r)), r, worst_v);  // NaN stays
       }
-      if (node[0] == 0 && std::isfinite(l(0, y))) {
-        const double r = cellResidual(pb, l, 0, y);
-        raiseWorst(worst, r);
-      }
+      raiseWorst(worst, cellResidual(pb, l, 0, y));
     }
-    for (; x < w; ++x) {
-      if (pb.nodes(x, y) != Node::Free || !std::isfinite(l(x, y))) continue;
-      const double r = cellResidual(pb, l, x, y);
-      raiseWorst(worst, r);
-    }
+    for (; x < w; ++x) raiseWorst(worst, cellResidual(pb, l, x, y));
   }
-  for (int k = 0; k < kLanes; ++k) {
-    raiseWorst(worst, worst_v[k]);
-  }
+  for (int k = 0; k < kLanes; ++k) raiseWorst(worst, worst_v[k]);
   return worst;
 }
 
