@@ -11,6 +11,9 @@
 #include "hbvp/path.hpp"
 #include "hbvp/reachability.hpp"
 #include "hbvp/solver.hpp"
+#include "solve/methods.hpp"
+#include "solve/q_level.hpp"
+#include "solve_oracle.hpp"
 #include "test_field_checks.hpp"
 #include "test_logspace_util.hpp"
 
@@ -113,6 +116,86 @@ TEST(DefaultSolver, PerturbedFieldsAreCompleteOnEitherPath) {
     const Problem pb = environment(129, eps);
     expectComplete(pb, solve(pb));
   }
+}
+
+// The drift's exponential factored out (solve/q_level.hpp, Gauge): u = q / g.
+TEST(DefaultSolver, SymmetricGaugeOnlyForAUniformDriftWithinRange) {
+  Problem pb = environment(65, 0.0);
+  EXPECT_FALSE(detail::symmetricGauge(pb));  // eps = 0: already symmetric
+  pb.epsilon = 1.0;
+  pb.direction = {1.0, 0.0};
+  const std::optional<detail::Gauge> g = detail::symmetricGauge(pb);
+  ASSERT_TRUE(g);
+  EXPECT_DOUBLE_EQ(g->ax, 0.5 * std::log(1.0 / 3.0));  // w_l / w_r = (1/8) / (3/8)
+  EXPECT_EQ(g->ay, 0.0);
+  EXPECT_DOUBLE_EQ(g->logAt(g->x0, g->y0), 0.0);
+  detail::QLevel L;
+  detail::makeFineLevel(pb, L, &*g);
+  EXPECT_DOUBLE_EQ(L.s.left, std::sqrt(3.0) / 8.0);
+  EXPECT_EQ(L.s.left, L.s.right);
+  EXPECT_EQ(L.s.up, L.s.down);
+  for (const std::size_t i : L.goals) {
+    const auto px = static_cast<double>(i % static_cast<std::size_t>(L.stride));
+    const auto py = static_cast<double>(i / static_cast<std::size_t>(L.stride));
+    EXPECT_DOUBLE_EQ(L.u[i], std::exp(-g->logAt(px, py)));  // q = 1 at the goal
+  }
+  // Per-cell directions: no single exponential to factor out.
+  Problem field = pb;
+  field.direction_field = Grid<Vec2>(pb.width(), pb.height(), Vec2{0.0, 1.0});
+  EXPECT_FALSE(detail::symmetricGauge(field));
+  // g over e^600 on the map: u = q / g could overflow, or underflow where q does not.
+  Problem wide = pb;
+  wide.nodes = Grid<Node>(2000, 3, Node::Free);
+  wide.nodes[{0, 1}] = Node::Goal;
+  wide.epsilon = 1.9;
+  EXPECT_FALSE(detail::symmetricGauge(wide));
+}
+
+TEST(DefaultSolver, GaugedAttemptMatchesTheDirectSolve) {
+  // A diagonal drift (ax and ay both non-zero) and two goals whose values 1 / g differ by
+  // about e^40: every goal must keep its own through the FMG.
+  EnvironmentOptions eo;
+  eo.width = 97;
+  eo.height = 81;
+  eo.seed = 7;
+  OccupancyMap m = randomEnvironment(eo);
+  const Cell first = m.goals.at(0);
+  for (int d = 0; d < 40 && m.goals.size() < 2; ++d) {
+    const Cell c{first.x < eo.width / 2 ? eo.width - 2 - d : 1 + d,
+                 first.y < eo.height / 2 ? eo.height - 2 : 1};
+    if (m.cells[c] == Occupancy::Free) m.goals.push_back(c);
+  }
+  ASSERT_EQ(m.goals.size(), 2u);
+  ProblemOptions po;
+  po.perturbation.epsilon = 1.5;
+  po.perturbation.direction = {0.6, 0.8};
+  const Problem pb = makeProblem(m, {}, po);
+  const std::optional<detail::Gauge> g = detail::symmetricGauge(pb);
+  ASSERT_TRUE(g);
+  ASSERT_NE(g->ay, 0.0);
+  const Solution s = detail::solveLinearAttempt(pb, SolverOptions{}, nullptr, nullptr, &*g);
+  EXPECT_TRUE(s.report.converged()) << s.report.note;
+  EXPECT_LE(maxRelativeResidual(pb, s.field), SolverOptions{}.tolerance);
+  const Grid<double> q = testing::directSolveQ(pb);
+  int compared = 0;
+  for (int y = 0; y < pb.height(); ++y) {
+    for (int x = 0; x < pb.width(); ++x) {
+      if (!(q(x, y) > 1e-250)) continue;
+      EXPECT_NEAR(std::exp(s.field.log_q(x, y)) / q(x, y), 1.0, 1e-4) << x << "," << y;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, pb.width() * pb.height() / 2);
+}
+
+TEST(DefaultSolver, DriftThatDefeatsTheQSpaceAttemptIsSolvedForU) {
+  // At eps = 1 the q-space FMG gives up on this map (q spans too much range, measured
+  // 2026-12-17); the FMG on u = q / g converges, so the log-space solver is not needed.
+  const Problem pb = environment(513, 1.0);
+  const Solution s = solve(pb);
+  EXPECT_TRUE(s.report.linear_path) << s.report.note;
+  EXPECT_NE(s.report.note.find("u = q / g"), std::string::npos) << s.report.note;
+  expectComplete(pb, s);
 }
 
 TEST(DefaultSolver, WarmStartKeepsThePathOfTheColdSolve) {

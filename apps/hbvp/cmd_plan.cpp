@@ -89,7 +89,8 @@ int runPlan(const PlanArgs& a) {
   } else {
     computed = computeField(in.problem, a.solve);
   }
-  const Grid<double> clearance = clearanceMap(in.problem);
+  // Path metrics only: an exact distance transform of the map (about 20 ms on 1.7 M cells).
+  const Grid<double> clearance = starts.empty() ? Grid<double>{} : clearanceMap(in.problem);
   const std::optional<double> res =
       in.map.geometry ? std::optional<double>(in.map.geometry->resolution) : std::nullopt;
   std::vector<PlannedPath> paths;

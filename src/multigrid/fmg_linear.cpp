@@ -35,13 +35,14 @@ class LinearFmg {
   /// out of reach (multigrid/attempt_monitor.hpp).
   /// `ws` (may be null): the levels are built in its buffers (Galerkin levels updated around
   /// the cells that changed since its last problem, where few did) and handed back by the
-  /// destructor.
-  LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt, SolverWorkspace* ws)
+  /// destructor. `gauge` (Galerkin levels only, may be null): solve for u = q / g.
+  LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt, SolverWorkspace* ws,
+            const Gauge* gauge = nullptr)
       : opt_(opt), ws_(ws), attempt_(attempt), start_(Clock::now()) {
     const MultigridOptions& mg = opt.multigrid;
     if (mg.coarse_mask == MultigridOptions::CoarseMask::Galerkin) {
       levels_.emplace_back();
-      buildGalerkinLevels(pb, mg, ws, levels_[0], galerkin_);
+      buildGalerkinLevels(pb, mg, ws, levels_[0], galerkin_, gauge);
       galerkin_->setCoarseVisits(attempt ? kAttemptCoarseVisits : 1);
     } else {
       if (ws != nullptr) levels_ = std::move(ws->dilated);
@@ -97,7 +98,9 @@ class LinearFmg {
       for (int y = 0; y < F.h; ++y) {
         for (int x = 0; x < F.w; ++x) {
           const std::size_t i = F.at(x + 1, y + 1);
-          if (F.mask[i] != 0.0) F.u[i] = std::exp(std::min(initial->log_q(x, y), 0.0));
+          if (F.mask[i] != 0.0) {
+            F.u[i] = std::exp(std::min(initial->log_q(x, y), 0.0) - F.gauge.logAt(x + 1, y + 1));
+          }
         }
       }
       rep.reason = fmgLevel(0, rep, t0, false);
@@ -406,10 +409,10 @@ SolverOptions attemptOptions(const SolverOptions& options, MultigridOptions::Coa
 }  // namespace
 
 Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
-                            const Field* initial, SolverWorkspace* ws) {
+                            const Field* initial, SolverWorkspace* ws, const Gauge* gauge) {
   // Galerkin levels first: 2-5x fewer cycles than dilated masks on the shared maps.
   const SolverOptions galerkin = attemptOptions(options, MultigridOptions::CoarseMask::Galerkin);
-  LinearFmg fmg(problem, galerkin, true, ws);
+  LinearFmg fmg(problem, galerkin, true, ws, gauge);
   Solution s = fmg.run(initial);
   s.report.method = Method::Hbvp;
   // Their corrections can stall in the tail of q, where dilated-mask V-cycles, whose coarse

@@ -55,10 +55,10 @@ struct GalerkinLevel {
   LevelArray<double> b;        // FMG only: the restricted right-hand side of the full problem
   LevelArray<float> p;         // prolongation from this level to the finer one (TransferSlot)
   LevelArray<float> rt;        // restriction from the finer level to this one (TransferSlot)
-  /// The finer level's operator is symmetric (eps = 0: every weight of eq. (2) is 1/4, and
-  /// P^T A P keeps the symmetry): R = P^T, which the construction on A^T gives bit for bit,
-  /// so rt is neither computed nor stored (9 floats a coarse node, about a tenth of a first
-  /// solve's memory) and restriction() is p.
+  /// The finer level's operator is symmetric (eps = 0: every weight of eq. (2) is 1/4; or a
+  /// gauged stencil; and P^T A P keeps the symmetry): R = P^T, which the construction on A^T gives
+  /// bit for bit, so rt is neither computed nor stored (9 floats a coarse node, about a tenth of a
+  /// first solve's memory) and restriction() is p.
   bool symmetric = false;
   const LevelArray<float>& restriction() const { return symmetric ? p : rt; }
   /// Slot `slot` of the transfer weights t (p or rt): padded() floats from there.

@@ -277,7 +277,10 @@ void GalerkinHierarchy::fmgStart(QLevel& fine, int cycles, std::vector<double>& 
   using Clock = std::chrono::steady_clock;
   ms.assign(levels_.size(), 0.0);
   const std::size_t n = fine.padded();
-  for (std::size_t i = 0; i < n; ++i) fine.u[i] = fine.node[i] == Node::Goal ? 1.0 : 0.0;
+  // Goals keep their Dirichlet value (1, or 1 / g with a gauge: q_level.hpp), the rest is 0.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fine.node[i] != Node::Goal) fine.u[i] = 0.0;
+  }
   // The goal data as a right-hand side on every level: b_0 = W u_goal on free fine nodes (the
   // residual of u = Dirichlet data), b_{l+1} = R b_l.
   detail::residual(fine);

@@ -33,11 +33,11 @@ struct Fine {
   static constexpr bool kNine = kNineSlots;
   int w() const { return L.w; }
   int h() const { return L.h; }
-  /// A = A^T: eps = 0 on the problem's level (uniform weights 1/4 whatever the direction),
-  /// inherited by R A P with R = P^T.
+  /// A = A^T: eps = 0 on the problem's level (uniform weights 1/4 whatever the direction), or
+  /// its gauged stencil (q_level.hpp, Gauge), inherited by R A P with R = P^T.
   bool symmetric() const {
     if constexpr (std::is_same_v<Level, QLevel>) {
-      return L.epsilon == 0.0;
+      return L.epsilon == 0.0 || L.gauge.active();
     } else {
       return L.symmetric;
     }

@@ -140,9 +140,14 @@ HBVP_SIMD_CLONES Field toField(const QLevel& L) {
   const unsigned char* reach = L.reach.data();
   const double* u = L.u.data();
   constexpr auto kGoal = static_cast<long long>(Node::Goal);
+  // ln q = ln u + ln g, ln g linear along the row: at map column x + k, ln g(x + 1, y + 1).
+  const bool gauged = L.gauge.active();
+  Vec lane{};
+  for (int k = 0; k < kLanes; ++k) lane[k] = k;
   for (int y = 0; y < L.h; ++y) {
     const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, y + 1));
     double* out = &field.log_q(0, y);
+    const Vec row_gauge = simd::splat(L.gauge.logAt(1.0, y + 1.0));
     for (int x = 0; x < L.w; x += kLanes) {
       const std::ptrdiff_t i = b + x;
       const int n = std::min(kLanes, L.w - x);
@@ -160,7 +165,8 @@ HBVP_SIMD_CLONES Field toField(const QLevel& L) {
         }
       }
       // Goals hold q = 1 (ln q = 0); free cells not reached and cells with q <= 0 get -inf.
-      const Vec l = simd::log(q);
+      Vec l = simd::log(q);
+      if (gauged) l += row_gauge + simd::splat(L.gauge.ax) * (lane + static_cast<double>(x));
       const Vec v = simd::select(goal, Vec{}, simd::select(keep & (q > 0.0), l, simd::splat(ninf)));
       if (n == kLanes) {
         simd::store(out + x, v);

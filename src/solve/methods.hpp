@@ -10,6 +10,7 @@ namespace hbvp::detail {
 
 struct SolverWorkspace;  // solve/workspace.hpp; null: allocate afresh
 struct LogScratch;       // logspace/log_workspace.hpp; null: allocate afresh
+struct Gauge;            // solve/q_level.hpp
 
 /// Method::Gs (lexicographic) and Method::GsRedBlack; gauss_seidel.cpp.
 Solution solveGaussSeidel(const Problem& problem, const SolverOptions& options);
@@ -22,8 +23,11 @@ Solution solveMultigridLinear(const Problem& problem, const SolverOptions& optio
 /// relative-residual tolerance (dilated-mask V-cycles continue from its field if it
 /// stagnates near the tolerance), giving up early (with a note) when it cannot get there. With
 /// `initial` (replanning): V-cycles on the finest level from that field instead of the FMG.
+/// `gauge`: the Galerkin FMG solves for u = q / g (q_level.hpp; the dilated continuation, if
+/// any, in q).
 Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
-                            const Field* initial = nullptr, SolverWorkspace* ws = nullptr);
+                            const Field* initial = nullptr, SolverWorkspace* ws = nullptr,
+                            const Gauge* gauge = nullptr);
 /// Method::LogGs; logspace/.
 Solution solveLogGs(const Problem& problem, const SolverOptions& options);
 /// The robust default Method::Hbvp (paper_mode == false); logspace/.

@@ -150,7 +150,24 @@ void finishLevel(QLevel& L, double epsilon, Vec2 direction,
   markReachable(L);
 }
 
-void makeFineLevel(const Problem& pb, QLevel& L) {
+std::optional<Gauge> symmetricGauge(const Problem& pb) {
+  if (pb.epsilon == 0.0 || !pb.uniform()) return std::nullopt;
+  const Stencil s = stencilFor(pb.epsilon, pb.direction);
+  Gauge g;
+  g.ax = 0.5 * std::log(s.left / s.right);
+  g.ay = 0.5 * std::log(s.up / s.down);
+  // Interior padded columns 1..w: g = 1 at the centre, |ln g| <= (|ax| w + |ay| h) / 2.
+  g.x0 = 0.5 * (pb.width() + 1);
+  g.y0 = 0.5 * (pb.height() + 1);
+  constexpr double kMaxLogGauge = 600.0;
+  if (!g.active() ||
+      0.5 * (std::abs(g.ax) * pb.width() + std::abs(g.ay) * pb.height()) > kMaxLogGauge) {
+    return std::nullopt;
+  }
+  return g;
+}
+
+void makeFineLevel(const Problem& pb, QLevel& L, const Gauge* gauge) {
   allocateLevel(L, pb.width(), pb.height());
   std::vector<Vec2> dirs;
   if (!pb.uniform()) dirs.assign(L.padded(), pb.direction);
@@ -162,6 +179,16 @@ void makeFineLevel(const Problem& pb, QLevel& L) {
     }
   }
   finishLevel(L, pb.epsilon, pb.direction, dirs);
+  L.gauge = {};
+  if (gauge == nullptr || !gauge->active() || !L.uniform) return;
+  L.gauge = *gauge;
+  const double lr = std::sqrt(L.s.left * L.s.right), ud = std::sqrt(L.s.up * L.s.down);
+  L.s = {lr, lr, ud, ud};
+  const auto stride = static_cast<std::size_t>(L.stride);
+  for (std::size_t i : L.goals) {
+    L.u[i] =
+        std::exp(-L.gauge.logAt(static_cast<double>(i % stride), static_cast<double>(i / stride)));
+  }
 }
 
 QLevel makeFineLevel(const Problem& pb) {

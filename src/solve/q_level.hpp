@@ -8,6 +8,7 @@
 // a V-cycle u is the error e and f the restricted residual (eq. (7)).
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "hbvp/field.hpp"
@@ -23,11 +24,30 @@ struct NodeRun {
   std::uint8_t reached;  // on a root: its component touches a goal
 };
 
+/// A change of unknown q = g u with g = exp(ax (px - x0) + ay (py - y0)) (padded coordinates
+/// px, py). For a uniform eps * v, ax = ln(w_l / w_r) / 2 and ay = ln(w_u / w_d) / 2 turn eq.
+/// (2) into u_c = sum c_nb u_nb with the symmetric weights c = sqrt(w_l w_r) (left, right) and
+/// sqrt(w_u w_d) (up, down), which sum to less than 1. q's exponential fall against the drift
+/// moves into g, which the field ln q = ln g + ln u takes exactly: at eps = 1 the q-space FMG
+/// gave up on Berlin_0_512 (relative residual 0.36 after 41 cycles) and random512-10-0 (q
+/// underflows), and converges on u (docs/numerics.md, "The drift's exponential").
+struct Gauge {
+  double ax = 0.0, ay = 0.0;  // per cell
+  double x0 = 0.0, y0 = 0.0;  // padded coordinates where g = 1: the map's centre
+  bool active() const { return ax != 0.0 || ay != 0.0; }
+  double logAt(double px, double py) const { return ax * (px - x0) + ay * (py - y0); }
+};
+/// The gauge that makes the fine operator of `problem` symmetric, or none: eps = 0 (already
+/// symmetric), a per-cell direction field, or a map so wide that g would leave e^+-600
+/// (u = q / g must stay far from overflow, and from underflow where q is not tiny).
+std::optional<Gauge> symmetricGauge(const Problem& problem);
+
 struct QLevel {
   int w = 0;                            // interior cells per row
   int h = 0;                            // interior rows
   std::ptrdiff_t stride = 0;            // w + 2
   double epsilon = 0.0;                 // eps used for this level's stencil
+  Gauge gauge;                          // u = q / g (inactive: u = q); the finest level only
   bool uniform = true;                  // one stencil for every cell (else the w* arrays hold it)
   Stencil s;                            // the uniform stencil
   LevelArray<double> u;                 // unknown (q or e), padded, ghost border = 0
@@ -60,15 +80,18 @@ QLevel allocateLevel(int w, int h);
 /// (padded, may be empty). Sets u to the Dirichlet data (1 on goals, 0 elsewhere).
 void finishLevel(QLevel& level, double epsilon, Vec2 direction,
                  const std::vector<Vec2>& direction_field);
-/// The finest level of `problem`, built in `level`'s buffers.
-void makeFineLevel(const Problem& problem, QLevel& level);
+/// The finest level of `problem`, built in `level`'s buffers. With `gauge`: for u = q / g,
+/// its symmetric stencil and goal values 1 / g.
+void makeFineLevel(const Problem& problem, QLevel& level, const Gauge* gauge = nullptr);
 QLevel makeFineLevel(const Problem& problem);
-/// The field ln q of the interior of `level.u`; free cells not 4-connected to a goal get -inf.
+/// The field ln q of the interior of `level.u` (ln u + ln g with a gauge); free cells not
+/// 4-connected to a goal get -inf.
 Field toField(const QLevel& level);
 /// hbvp::maxRelativeResidual(problem, toField(level)) without the field: the same sums in q
 /// (free reachable cells with q > 0; neighbours with q <= 0 count as 0, as their ln q = -inf
 /// does), equal to it up to the rounding of ln and exp (relative 1e-13). No exp per
-/// neighbour: those were about a tenth of a kept 513^2 paper solve.
+/// neighbour: those were about a tenth of a kept 513^2 paper solve. With a gauge the sums are
+/// in u, whose relative residual is q's: c_nb u_nb / u_c = w_nb q_nb / q_c.
 double maxRelativeResidual(const QLevel& level);
 
 /// The paper's SOR factor, eq. (3): omega = 4 / (2 + sqrt(4 - c^2)), c = cos(pi/m) + cos(pi/n).

@@ -173,11 +173,34 @@ Solution solveDefault(const Problem& problem, const SolverOptions& options,
     return fast;
   }
   if (fast.report.reason == StopReason::TimeLimit) return fast;  // no time left for log space
-  Solution slow = detail::solveLogMultigrid(problem, withTimeSpent(options, fast.report.time_ms),
-                                            logScratch(ws));
-  slow.report.note = whyNotKept(fast.report) + ": solved in log space" +
-                     (slow.report.note.empty() ? "" : "; " + slow.report.note);
-  slow.report.time_ms += fast.report.time_ms;
+  std::string why = whyNotKept(fast.report);
+  double spent_ms = fast.report.time_ms;
+  // With a drift (eps > 0), q falls exponentially against it, which the q-space cycles can
+  // neither represent (underflow) nor converge on in relative terms. The same FMG on u = q / g
+  // (q_level.hpp, Gauge) solves the same problem with a symmetric operator, an absorption in
+  // place of the drift. It is the second try, so every map that converged in q keeps that
+  // field (8room_000 at eps = 1 underflows in u instead).
+  if (const std::optional<detail::Gauge> gauge = detail::symmetricGauge(problem)) {
+    Solution gauged =
+        detail::solveLinearAttempt(problem, withTimeSpent(options, spent_ms), nullptr, ws, &*gauge);
+    gauged.report.time_ms += spent_ms;
+    const bool kept = meetsTolerance(gauged, options);
+    if (kept || gauged.report.reason == StopReason::TimeLimit) {
+      gauged.report.linear_path = kept;
+      gauged.report.note = why +
+                           (kept ? ": solved for u = q / g, the drift's exponential g factored out"
+                                 : "; the attempt for u = q / g hit the time limit") +
+                           (gauged.report.note.empty() ? "" : "; " + gauged.report.note);
+      return gauged;
+    }
+    why += "; for u = q / g, " + whyNotKept(gauged.report);
+    spent_ms = gauged.report.time_ms;
+  }
+  Solution slow =
+      detail::solveLogMultigrid(problem, withTimeSpent(options, spent_ms), logScratch(ws));
+  slow.report.note =
+      why + ": solved in log space" + (slow.report.note.empty() ? "" : "; " + slow.report.note);
+  slow.report.time_ms += spent_ms;
   return slow;
 }
 

@@ -12,10 +12,14 @@ namespace {
 // neighbours), empty when none does. Nothing when the coarse levels must be rebuilt: another
 // size or stencil, a per-cell direction field, or a box over a quarter of the map (a local
 // update then costs about as much as a rebuild).
-std::optional<CoarseBox> changedRows(const QLevel& old, const Problem& pb) {
+std::optional<CoarseBox> changedRows(const QLevel& old, const Problem& pb, const Gauge* gauge) {
   // A uniform fine operator is its stencil and its mask: the mask is what is compared below.
+  // (A gauge changes the stencil, so a level built with one is compared with one alike.)
+  const bool gauged = gauge != nullptr && gauge->active();
   if (old.w != pb.width() || old.h != pb.height() || !old.uniform || !pb.uniform() ||
-      old.s != stencilFor(pb.epsilon, pb.direction)) {
+      old.epsilon != pb.epsilon || old.gauge.active() != gauged ||
+      (gauged ? old.gauge.ax != gauge->ax || old.gauge.ay != gauge->ay
+              : old.s != stencilFor(pb.epsilon, pb.direction))) {
     return std::nullopt;
   }
   CoarseBox b{old.w + 1, old.h + 1, 0, 0};
@@ -38,17 +42,18 @@ std::optional<CoarseBox> changedRows(const QLevel& old, const Problem& pb) {
 }  // namespace
 
 void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, SolverWorkspace* ws,
-                         QLevel& fine, std::optional<GalerkinHierarchy>& galerkin) {
+                         QLevel& fine, std::optional<GalerkinHierarchy>& galerkin,
+                         const Gauge* gauge) {
   std::optional<CoarseBox> changed;
   if (ws != nullptr) {
     if (ws->galerkin && ws->galerkin->coarsestCells() == mg.coarsest_cells) {
-      changed = changedRows(ws->fine, pb);
+      changed = changedRows(ws->fine, pb, gauge);
     }
     fine = std::move(ws->fine);
     galerkin = std::move(ws->galerkin);
     ws->galerkin.reset();
   }
-  makeFineLevel(pb, fine);
+  makeFineLevel(pb, fine, gauge);
   if (changed) {
     galerkin->update(fine, *changed, mg.pre_smooth, mg.post_smooth);
   } else if (galerkin) {

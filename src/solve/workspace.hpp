@@ -29,8 +29,10 @@ struct SolverWorkspace {
 /// `ws`, in its buffers (which it gives up until returnGalerkinLevels); and when `pb` differs
 /// from the problem of ws's levels in a box of at most a quarter of the map (same size and
 /// uniform stencil), the coarse levels are updated around that box instead of rebuilt.
+/// `gauge`: the solution level solves for u = q / g (makeFineLevel).
 void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, SolverWorkspace* ws,
-                         QLevel& fine, std::optional<GalerkinHierarchy>& galerkin);
+                         QLevel& fine, std::optional<GalerkinHierarchy>& galerkin,
+                         const Gauge* gauge = nullptr);
 /// Gives the levels back to `ws` for the next solve.
 void returnGalerkinLevels(SolverWorkspace& ws, QLevel& fine,
                           std::optional<GalerkinHierarchy>& galerkin);
