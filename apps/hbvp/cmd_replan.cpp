@@ -130,7 +130,8 @@ int runReplan(const ReplanArgs& a) {
 void addReplanCommand(CLI::App& parent, Action& run) {
   auto args = std::make_shared<ReplanArgs>();
   CLI::App* cmd = parent.add_subcommand(
-      "replan", "Apply edit steps to the map, re-solving warm after each (see docs/replanning.md)");
+      "replan",
+      "Apply edit steps to the map, re-solving warm after each (see docs/online-planning.md)");
   args->map.add(*cmd);
   args->solve.add(*cmd);
   cmd->add_option("--changes", args->changes, "Change file: one edit step per line")->required();
