@@ -167,6 +167,13 @@ std::optional<Gauge> symmetricGauge(const Problem& pb) {
   return g;
 }
 
+Stencil fineStencil(const Problem& pb, const Gauge* gauge) {
+  const Stencil s = stencilFor(pb.epsilon, pb.direction);
+  if (gauge == nullptr || !gauge->active()) return s;
+  const double lr = std::sqrt(s.left * s.right), ud = std::sqrt(s.up * s.down);
+  return {lr, lr, ud, ud};
+}
+
 void makeFineLevel(const Problem& pb, QLevel& L, const Gauge* gauge) {
   allocateLevel(L, pb.width(), pb.height());
   std::vector<Vec2> dirs;
@@ -182,8 +189,7 @@ void makeFineLevel(const Problem& pb, QLevel& L, const Gauge* gauge) {
   L.gauge = {};
   if (gauge == nullptr || !gauge->active() || !L.uniform) return;
   L.gauge = *gauge;
-  const double lr = std::sqrt(L.s.left * L.s.right), ud = std::sqrt(L.s.up * L.s.down);
-  L.s = {lr, lr, ud, ud};
+  L.s = fineStencil(pb, gauge);
   const auto stride = static_cast<std::size_t>(L.stride);
   for (std::size_t i : L.goals) {
     L.u[i] =

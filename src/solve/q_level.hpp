@@ -80,6 +80,8 @@ QLevel allocateLevel(int w, int h);
 /// (padded, may be empty). Sets u to the Dirichlet data (1 on goals, 0 elsewhere).
 void finishLevel(QLevel& level, double epsilon, Vec2 direction,
                  const std::vector<Vec2>& direction_field);
+/// The uniform stencil of the finest level of `problem` (the weights for u with `gauge`).
+Stencil fineStencil(const Problem& problem, const Gauge* gauge);
 /// The finest level of `problem`, built in `level`'s buffers. With `gauge`: for u = q / g,
 /// its symmetric stencil and goal values 1 / g.
 void makeFineLevel(const Problem& problem, QLevel& level, const Gauge* gauge = nullptr);

@@ -13,13 +13,10 @@ namespace {
 // size or stencil, a per-cell direction field, or a box over a quarter of the map (a local
 // update then costs about as much as a rebuild).
 std::optional<CoarseBox> changedRows(const QLevel& old, const Problem& pb, const Gauge* gauge) {
-  // A uniform fine operator is its stencil and its mask: the mask is what is compared below.
-  // (A gauge changes the stencil, so a level built with one is compared with one alike.)
-  const bool gauged = gauge != nullptr && gauge->active();
+  // A uniform fine operator is its stencil (gauged or not) and its mask: the mask is what is
+  // compared below.
   if (old.w != pb.width() || old.h != pb.height() || !old.uniform || !pb.uniform() ||
-      old.epsilon != pb.epsilon || old.gauge.active() != gauged ||
-      (gauged ? old.gauge.ax != gauge->ax || old.gauge.ay != gauge->ay
-              : old.s != stencilFor(pb.epsilon, pb.direction))) {
+      old.s != fineStencil(pb, gauge)) {
     return std::nullopt;
   }
   CoarseBox b{old.w + 1, old.h + 1, 0, 0};
