@@ -3,10 +3,12 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "hbvp/error.hpp"
 #include "hbvp/path.hpp"
 #include "hbvp/search.hpp"
+#include "hbvp/solver.hpp"
 #include "test_path_support.hpp"
 
 namespace hbvp {
@@ -143,6 +145,56 @@ TEST(Streamline, HarmonicFieldFromEveryFreeCell) {
     }
     EXPECT_EQ(reached, total);
   }
+}
+
+/// Turns between consecutive segments of more than 120 degrees (a step back).
+int sharpTurns(const std::vector<GridPoint>& pts) {
+  int n = 0;
+  for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+    const double ax = pts[i].x - pts[i - 1].x, ay = pts[i].y - pts[i - 1].y;
+    const double bx = pts[i + 1].x - pts[i].x, by = pts[i + 1].y - pts[i].y;
+    const double na = std::hypot(ax, ay), nb = std::hypot(bx, by);
+    if (na > 0.0 && nb > 0.0 && (ax * bx + ay * by) < -0.5 * na * nb) ++n;
+  }
+  return n;
+}
+
+// Rooms of 15 x 15 cells behind 1-cell doors, the solved field (eps = 0). A streamline that
+// meets a door's jamb at an angle takes the discrete move into the door straight from where it
+// stands. Stepping back to its cell's centre first turned 4.4% of these paths by more than 120
+// degrees (332 of 7488); now one.
+TEST(Streamline, IntoADoorWithoutSteppingBack) {
+  int total = 0, sharp = 0;
+  for (std::uint32_t seed : {2u, 3u}) {
+    constexpr int n = 64, room = 16;
+    OccupancyMap m = randomMap(n, n, 0.0, seed);
+    std::mt19937 rng(seed);
+    for (int k = room; k < n; k += room) {
+      for (int i = 0; i < n; ++i) {
+        m.cells(k, i) = Occupancy::Obstacle;
+        m.cells(i, k) = Occupancy::Obstacle;
+      }
+    }
+    for (int a = 0; a < n; a += room) {
+      for (int k = room; k < n; k += room) {
+        m.cells(k, a + 1 + static_cast<int>(rng() % (room - 1))) = Occupancy::Free;
+        m.cells(a + 1 + static_cast<int>(rng() % (room - 1)), k) = Occupancy::Free;
+      }
+    }
+    const Problem pb = withGoal(m, {3, 3});
+    const Field f = solve(pb).field;
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) {
+        if (pb.nodes(x, y) != Node::Free) continue;
+        const StreamlineResult r = traceStreamline(pb, f, {x + 0.2, y + 0.1});
+        ASSERT_TRUE(r.reached()) << "seed " << seed << " " << x << "," << y << ": " << r.reason;
+        ASSERT_EQ(firstBadSegment(pb, r.points), -1) << "seed " << seed << " " << x << "," << y;
+        ++total;
+        sharp += sharpTurns(r.points) > 0 ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_LE(sharp, total / 200) << sharp << " of " << total << " paths step back";
 }
 
 TEST(Streamline, EdgeCases) {

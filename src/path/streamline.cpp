@@ -204,15 +204,23 @@ class Tracer {
         ok = acceptable(p, q);
       }
       if (!ok) {
-        // Fallback: to the cell centre first (a segment inside a free cell), then one discrete
-        // steepest-ascent move, which strictly increases ln q and never cuts a corner.
+        // Fallback: one discrete steepest-ascent move, which strictly increases ln q and never
+        // cuts a corner, straight from p where that segment is acceptable; else to the cell
+        // centre first (a segment inside a free cell) and the move from there. Going to the
+        // centre first put a kink in most paths through a 1-cell door: the step back to the
+        // centre turns by more than 120 degrees (8room_000: 445 such turns on 60 paths).
         const Cell c = cellOf(p);
         const GridPoint cc = centre(c);
-        discrete_next = p.x != cc.x || p.y != cc.y;
-        if (discrete_next) {
+        Cell n;
+        const bool at_centre = p.x == cc.x && p.y == cc.y;
+        if (!at_centre && steepestNeighbour(c, n) && acceptable(p, centre(n))) {
+          q = centre(n);
+          discrete_next = false;
+        } else if (!at_centre) {
           q = cc;
+          discrete_next = true;
         } else {
-          Cell n;
+          discrete_next = false;
           if (!steepestNeighbour(c, n)) {
             r.status = PathStatus::FlatField;
             r.reason = "no descent direction at " + pointText(p) + ": cell " + cellText(c) +
