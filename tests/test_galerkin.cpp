@@ -553,5 +553,43 @@ TEST(Galerkin, WCyclesReachTheVCycleField) {
   EXPECT_LE(worst, 1e-7);
 }
 
+// Cycles on a band of rows (the rows whose nodes still move, fmg_linear.cpp): rooms behind
+// doors settle room by room, so the last cycles need only the rows of the deepest rooms. They
+// reach the field of whole cycles, in about as many cycles, and leave the rows outside the
+// band alone.
+TEST(Galerkin, CyclesOnARowBandReachTheWholeCyclesField) {
+  const Problem pb = roomsProblem(8);
+  detail::QLevel whole = detail::makeFineLevel(pb);
+  detail::QLevel band = whole;
+  const int whole_cycles = testing::galerkinCyclesToRelative(whole, 2, 1e-9);
+  const testing::BandCycles b = testing::galerkinBandCyclesToRelative(band, 2, 1e-9, 4);
+  ASSERT_GT(whole_cycles, 0);
+  ASSERT_GT(b.cycles, 0);
+  EXPECT_GT(b.band_cycles, 0);  // the test exercises the band (2 of 18 cycles here)
+  EXPECT_LE(b.cycles, whole_cycles + 2);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < whole.u.size(); ++i) {
+    if (whole.mask[i] != 0.0)
+      worst = std::max(worst, std::abs(whole.u[i] - band.u[i]) / whole.u[i]);
+  }
+  EXPECT_LE(worst, 1e-7);
+  // One band cycle changes no row outside the band.
+  detail::QLevel once = band;
+  for (std::size_t i = 0; i < once.u.size(); ++i) once.u[i] *= 1.0 + 1e-3 * once.mask[i];
+  const detail::QLevel before = once;
+  const detail::RowBand rows{40, 70};
+  detail::GalerkinHierarchy H(once, 8, 3, 4);
+  H.setCoarseVisits(2);
+  detail::redBlackSweepThenResidual(once, false, 3, 0.0, rows);
+  H.correct(once, rows);
+  detail::redBlackSweepRows(once, false, 4, rows);
+  for (int py = 0; py <= once.h + 1; ++py) {
+    if (py >= rows.first && py <= rows.last) continue;
+    for (int px = 0; px <= once.w + 1; ++px) {
+      ASSERT_EQ(once.u[once.at(px, py)], before.u[once.at(px, py)]) << px << "," << py;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hbvp

@@ -185,6 +185,66 @@ TEST(LevelKernels, SweepThenResidualEqualsSweepsAndResidualInTurn) {
   }
 }
 
+// One colour of one row by the scalar kernel.
+void colourRow(QLevel& L, bool rhs, int py, int colour) {
+  using detail::kernel::sweepColourRow;
+  using detail::kernel::Weights;
+  if (L.uniform) {
+    const Weights<true> w(L);
+    rhs ? sweepColourRow<true, true, false>(L, w, py, colour)
+        : sweepColourRow<true, false, false>(L, w, py, colour);
+  } else {
+    const Weights<false> w(L);
+    rhs ? sweepColourRow<false, true, false>(L, w, py, colour)
+        : sweepColourRow<false, false, false>(L, w, py, colour);
+  }
+}
+
+// A band of rows: the sweeps relax exactly the band's rows, one full sweep after the other
+// as the scalar kernel would on those rows alone, and leave every other row as it was; the
+// pass that ends with the residual gives the same u and the band's residual rows.
+TEST(LevelKernels, SweepsOnARowBandRelaxOnlyThoseRows) {
+  for (const auto& [w, h] : kSizes) {
+    for (bool per_node : {false, true}) {
+      const QLevel start = randomLevel(w, h, per_node, static_cast<std::uint64_t>(7 * w + h));
+      const detail::RowBand band{std::max(1, h / 3), std::max(1, h - h / 4)};
+      for (bool rhs : {false, true}) {
+        for (int sweeps : {1, 2, 4}) {
+          QLevel vec = start;
+          detail::redBlackSweepRows(vec, rhs, sweeps, band);
+          QLevel ref = start;
+          for (int k = 0; k < sweeps; ++k) {
+            for (int colour : {0, 1}) {
+              for (int py = band.first; py <= band.last; ++py) colourRow(ref, rhs, py, colour);
+            }
+          }
+          EXPECT_LE(maxDifference(vec.u, ref.u), kRounding) << w << "x" << h << " " << sweeps;
+          for (int py = 0; py <= h + 1; ++py) {
+            if (py >= band.first && py <= band.last) continue;
+            for (int px = 0; px <= w + 1; ++px) {
+              const std::size_t i = vec.at(px, py);
+              ASSERT_EQ(vec.u[i], start.u[i]) << w << "x" << h << " row " << py;
+            }
+          }
+          QLevel fused = start;
+          std::fill(fused.r.begin(), fused.r.end(), -7.0);
+          detail::redBlackSweepThenResidual(fused, rhs, sweeps, 0.0, band);
+          EXPECT_EQ(fused.u, vec.u) << w << "x" << h;
+          QLevel res = vec;
+          detail::residual(res);
+          for (int py = 1; py <= h; ++py) {
+            const bool in = py >= band.first && py <= band.last;
+            for (int px = 1; px <= w; ++px) {
+              const std::size_t i = res.at(px, py);
+              ASSERT_EQ(fused.r[i], in ? res.r[i] : -7.0) << w << "x" << h << " row " << py;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(LevelKernels, ResidualIsFMinusTheOperator) {
   for (const auto& [w, h] : kSizes) {
     for (bool per_node : {false, true}) {
@@ -317,6 +377,35 @@ TEST(LevelKernels, RelativeResidualCountsAndMaximum) {
       EXPECT_EQ(got.negative, want.negative) << w << "x" << h;
       EXPECT_EQ(got.min_q, want.min_q) << w << "x" << h;
       EXPECT_NEAR(got.max, want.max, kRounding * std::max(1.0, want.max)) << w << "x" << h;
+    }
+  }
+}
+
+// The rows of the nodes still moving: every row holding a free reachable node whose relative
+// residual is at least the mark, or whose q is not positive, lies between active.first and
+// active.last, and those two rows hold one.
+TEST(LevelKernels, RelativeResidualFindsTheRowsStillMoving) {
+  for (const auto& [w, h] : kSizes) {
+    for (bool per_node : {false, true}) {
+      QLevel L = randomLevel(w, h, per_node, static_cast<std::uint64_t>(11 * w + h));
+      for (double mark : {0.0, 0.05, 0.3, 1e9}) {
+        int first = 1 << 30, last = -1;
+        for (int py = 1; py <= L.h; ++py) {
+          for (int px = 1; px <= L.w; ++px) {
+            const std::size_t i = L.at(px, py);
+            if (!L.reach[i]) continue;
+            const bool moving =
+                !(L.u[i] > 0.0) || !(std::abs(neighbourSum(L, i) - L.u[i]) / L.u[i] < mark);
+            if (moving) {
+              first = std::min(first, py);
+              last = py;
+            }
+          }
+        }
+        const detail::RelativeResidual got = detail::relativeResidual(L, mark);
+        EXPECT_EQ(got.active.first, first) << w << "x" << h << " mark " << mark;
+        EXPECT_EQ(got.active.last, last) << w << "x" << h << " mark " << mark;
+      }
     }
   }
 }

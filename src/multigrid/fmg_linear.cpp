@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -143,11 +144,28 @@ class LinearFmg {
       underflowed_ = 0;
       return update;
     }
-    const RelativeResidual rr = relativeResidual(levels_[k]);
+    const bool bands = k == 0 && bandsAllowed();
+    const RelativeResidual rr = relativeResidual(
+        levels_[k], bands ? kDropBelow * opt_.tolerance : std::numeric_limits<double>::infinity());
     underflowed_ = rr.underflowed;
     negative_ = rr.negative;
     min_q_ = rr.min_q;
+    active_ = bands ? rr.active : RowBand::all(levels_[k].h);
     return rr.max;
+  }
+
+  // The rows the next cycle of solution level k works on: those holding a node that passes a
+  // residual to the coarse levels (at or above kDropBelow x tolerance; the others have
+  // settled), with kBandMargin rows on either side, or every row.
+  RowBand nextBand(int k) const {
+    const QLevel& L = levels_[k];
+    const RowBand all = RowBand::all(L.h);
+    if (!bandsAllowed() || k != 0 || active_.first > active_.last) return all;
+    const RowBand band{active_.first - kBandMargin, active_.last + kBandMargin};
+    return band.last - band.first + 1 > kBandAtMost * L.h ? all : band;
+  }
+  bool bandsAllowed() const {
+    return dropsConverged() && galerkin_ && order_ == Order::RedBlack && local_sweeps_ == 0;
   }
   bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0 && negative_ == 0; }
 
@@ -209,15 +227,21 @@ class LinearFmg {
     // intermediate levels only prepare the finest one's start and get a few cycles.
     AttemptMonitor monitor;
     const int cycles = attempt_ && !finest ? std::min(eta, kAttemptCoarseCycles) : eta;
-    L.prev = L.u;         // same size: copies, never allocates
+    L.prev = L.u;  // same size: copies, never allocates
+    RowBand band = RowBand::all(L.h);
     while (j < cycles) {  // line 6
       ++j;
-      preSmoothThenResidual(k);                      // line 7, and r for line 8
-      coarseCorrection(k);                           // lines 8-11
-      relaxTimes<false>(L, order_, mg.post_smooth);  // line 12
+      preSmoothThenResidual(k, band);  // line 7, and r for line 8
+      coarseCorrection(k, band);       // lines 8-11
+      if (band.covers(L.h)) {
+        relaxTimes<false>(L, order_, mg.post_smooth);  // line 12
+      } else {
+        redBlackSweepRows(L, false, mg.post_smooth, band);
+      }
       const double update = takeChange(L);
       if (j == 1) first = update;
       n = norm(k, update);
+      band = nextBand(k);
       if (finest) rep.history.push_back(n);
       if (isDiverging(update, first) || !std::isfinite(n)) {
         reason = StopReason::Diverging;
@@ -267,7 +291,7 @@ class LinearFmg {
   // residual that line 8 restricts. With red-black smoothing the residual is taken in the
   // smoothing's pass over memory (the same values: redBlackSweepThenResidual), and only the
   // rows around the goal are taken again after the local relaxation changed them.
-  void preSmoothThenResidual(int k) {
+  void preSmoothThenResidual(int k, RowBand band) {
     QLevel& L = levels_[k];
     const double drop = k == 0 && dropsConverged() ? kDropBelow * opt_.tolerance : 0.0;
     if (order_ != Order::RedBlack) {
@@ -276,7 +300,7 @@ class LinearFmg {
       residualOfRows(L, 1, L.h, drop);
       return;
     }
-    redBlackSweepThenResidual(L, false, opt_.multigrid.pre_smooth, drop);
+    redBlackSweepThenResidual(L, false, opt_.multigrid.pre_smooth, drop, band);
     if (local_sweeps_ > 0 && !L.near_goal.empty()) {
       relaxNearGoal(L);
       const auto row = [&L](std::size_t i) { return static_cast<int>(i / L.stride); };
@@ -286,10 +310,10 @@ class LinearFmg {
 
   // Algorithm 1, lines 8-11, on solution level k, whose residual is in L.r: restrict it,
   // V-cycle on the coarse levels (Algorithm 2), correct.
-  void coarseCorrection(int k) {
+  void coarseCorrection(int k, RowBand band) {
     QLevel& L = levels_[k];
     if (galerkin_) {
-      galerkin_->correct(L);
+      galerkin_->correct(L, band);
       return;
     }
     QLevel& C = levels_[k + 1];
@@ -355,6 +379,15 @@ class LinearFmg {
   bool dropsConverged() const {
     return attempt_ && opt_.criterion == StopCriterion::RelativeResidual;
   }
+  // Cycles on the rows still moving. Under the relative criterion a solve settles band by band
+  // of ln q, about 10 units of ln q a cycle (docs/numerics.md), and its last cycles have a few
+  // deep rooms left: on willow_garage from cycle 11 of 16 the nodes still above kDropBelow x
+  // tolerance lie in at most half of the rows, from cycle 13 in 14%; on Milan_1_1024 from
+  // cycle 14 of 19 in 10%. Those cycles relax, restrict and correct only the rows between the
+  // first and the last such node, with a margin (GalerkinHierarchy::correct(fine, band)). The
+  // other rows keep their values, and the stopping rule still reads every node.
+  static constexpr int kBandMargin = 16;       // fine rows
+  static constexpr double kBandAtMost = 0.75;  // of the rows; wider bands take every row
   static constexpr double kCoarsestTolerance = 1e-14;
 
   const SolverOptions& opt_;
@@ -367,6 +400,7 @@ class LinearFmg {
   long long underflowed_ = 0;
   long long negative_ = 0;
   double min_q_ = 0.0;
+  RowBand active_;  // norm(): the rows of the nodes still moving
   bool attempt_ = false;
   bool gave_up_ = false;
   bool gave_up_underflow_ = false;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "solve/q_level.hpp"
+#include "solve/relax.hpp"
 
 namespace hbvp::detail {
 
@@ -122,6 +123,10 @@ class GalerkinHierarchy {
   /// Coarse-grid correction of the fine level (Algorithm 1, lines 8-11): fine.r must hold the
   /// residual; restricts it, runs a cycle on the coarse levels and adds P e to fine.u.
   void correct(QLevel& fine);
+  /// The same on the rows of `band` of the fine level only (the other rows have settled):
+  /// restricts those rows' residual, cycles on the coarse rows that cover them, and adds P e
+  /// to them.
+  void correct(QLevel& fine, RowBand band);
 
   /// Visits of each coarse level per visit of the level above it: 1 is the paper's V-cycle
   /// (Algorithm 2), 2 a W-cycle (galerkin_cycle.cpp). Kept across rebuilds and updates.
@@ -144,6 +149,7 @@ class GalerkinHierarchy {
   void solveCoarsest();
 
   std::vector<GalerkinLevel> levels_;
+  std::vector<RowBand> bands_;  // the rows each coarse level works on in this cycle
   GalerkinScratch scratch_;
   BandedLu coarsest_;
   int pre_ = 1, post_ = 1;
@@ -154,11 +160,13 @@ class GalerkinHierarchy {
 // Transfers between a finer level (the padded arrays of a QLevel or GalerkinLevel, stride
 // `fs`, fw x fh interior) and its coarse level. Exposed for the tests.
 /// out = R fine_r on live coarse nodes, 0 elsewhere.
+/// With `first`, `last`: coarse padded rows first..last only.
 void galerkinRestrict(const double* fine_r, std::ptrdiff_t fs, const GalerkinLevel& coarse,
-                      LevelArray<double>& out);
+                      LevelArray<double>& out, int first = 1, int last = 1 << 30);
 /// fine_u += P e (P is 0 on fixed fine nodes).
+/// With `first`, `last`: fine padded rows first..last only.
 void galerkinProlongAdd(const GalerkinLevel& coarse, const LevelArray<double>& e, double* fine_u,
-                        std::ptrdiff_t fs, int fw, int fh);
+                        std::ptrdiff_t fs, int fw, int fh, int first = 1, int last = 1 << 30);
 
 /// P, R and A_c = R A P of the coarse level of `fine` (the problem's level, whose operator is
 /// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers (galerkin_setup.cpp).
@@ -175,7 +183,9 @@ GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);
 /// Kernels of a Galerkin level (galerkin_smooth.cpp): `sweeps` lexicographic Gauss-Seidel
 /// sweeps of A u = f (in one pass over memory), and r = f - A u on live nodes (0 on dead
 /// nodes and ghosts).
-void galerkinSmooth(GalerkinLevel& L, int sweeps = 1, bool then_residual = false);
+/// With `first`, `last`: those padded rows only (the others hold their values).
+void galerkinSmooth(GalerkinLevel& L, int sweeps = 1, bool then_residual = false, int first = 1,
+                    int last = 1 << 30);
 void galerkinResidual(GalerkinLevel& L);
 
 void factorCoarsest(const GalerkinLevel& L, BandedLu& lu);

@@ -33,7 +33,7 @@ struct Columns {
 // out(C) = sum of the 9 fine residuals around 2C, each weighted by the restriction slot that
 // maps it to C; eight coarse nodes per vector (fine columns split into even and odd).
 HBVP_SIMD_CLONES void galerkinRestrict(const double* r, std::ptrdiff_t fs, const GalerkinLevel& G,
-                                       LevelArray<double>& out) {
+                                       LevelArray<double>& out, int first, int last) {
   const std::size_t n = G.padded();
   const float* t[kTransfer];
   for (int k = 0; k < kTransfer; ++k) t[k] = GalerkinLevel::plane(G.restriction(), n, k);
@@ -44,7 +44,7 @@ HBVP_SIMD_CLONES void galerkinRestrict(const double* r, std::ptrdiff_t fs, const
     return simd::loadFloats(t[slot] + C);
   };
   const std::ptrdiff_t cs = G.stride;
-  for (int J = 1; J <= G.h; ++J) {
+  for (int J = std::max(first, 1); J <= std::min(last, G.h); ++J) {
     int I = 1;
     // Coarse I .. I + 7 read fine columns 2I - 1 .. 2I + 15 <= 2 G.w + 1 <= fw + 1.
     for (; I + 7 <= G.w; I += 8) {
@@ -100,7 +100,8 @@ template <bool kFloor>
 template <bool kFloor>
 [[gnu::always_inline]] inline void prolongAddImpl(const GalerkinLevel& G,
                                                   const LevelArray<double>& e, double* u,
-                                                  std::ptrdiff_t fs, int fw, int fh) {
+                                                  std::ptrdiff_t fs, int fw, int fh, int first,
+                                                  int last) {
   const std::size_t n = G.padded();
   const float* p[kTransfer];
   for (int k = 0; k < kTransfer; ++k) p[k] = GalerkinLevel::plane(G.p, n, k);
@@ -113,7 +114,7 @@ template <bool kFloor>
     addTo<kFloor>(at, __builtin_shuffle(odd, even, Mask{0, 8, 1, 9, 2, 10, 3, 11}));
     addTo<kFloor>(at + 8, __builtin_shuffle(odd, even, Mask{4, 12, 5, 13, 6, 14, 7, 15}));
   };
-  for (int Y = 1; Y <= fh; ++Y) {
+  for (int Y = std::max(first, 1); Y <= std::min(last, fh); ++Y) {
     const int J = Y >> 1;
     double* row = u + Y * fs;
     const std::ptrdiff_t C0 = J * cs;
@@ -157,16 +158,28 @@ template <bool kFloor>
 }
 
 HBVP_SIMD_CLONES void prolongFloor(const GalerkinLevel& G, const LevelArray<double>& e, double* u,
-                                   std::ptrdiff_t fs, int fw, int fh) {
-  prolongAddImpl<true>(G, e, u, fs, fw, fh);
+                                   std::ptrdiff_t fs, int fw, int fh, int first, int last) {
+  prolongAddImpl<true>(G, e, u, fs, fw, fh, first, last);
 }
 
 }  // namespace
 
 HBVP_SIMD_CLONES void galerkinProlongAdd(const GalerkinLevel& G, const LevelArray<double>& e,
-                                         double* u, std::ptrdiff_t fs, int fw, int fh) {
-  prolongAddImpl<false>(G, e, u, fs, fw, fh);
+                                         double* u, std::ptrdiff_t fs, int fw, int fh, int first,
+                                         int last) {
+  prolongAddImpl<false>(G, e, u, fs, fw, fh, first, last);
 }
+
+namespace {
+
+// v = 0 on padded rows first..last of an array of row stride `stride`, clipped to rows lo..hi.
+void zeroRows(double* v, std::ptrdiff_t stride, int first, int last, int lo, int hi) {
+  first = std::max(first, lo);
+  last = std::min(last, hi);
+  if (first <= last) std::fill(v + first * stride, v + (last + 1) * stride, 0.0);
+}
+
+}  // namespace
 
 GalerkinHierarchy::GalerkinHierarchy(const QLevel& fine, int coarsest_cells, int pre_smooth,
                                      int post_smooth) {
@@ -184,6 +197,7 @@ void GalerkinHierarchy::rebuild(const QLevel& fine, int coarsest_cells, int pre_
   std::size_t n = 0;
   for (int w = fine.w, h = fine.h; !small(w, h); w /= 2, h /= 2) ++n;
   levels_.resize(n);  // the levels kept are rebuilt in their own buffers
+  bands_.resize(n);
   if (n == 0) return;
   coarsenQLevel(fine, levels_[0], scratch_, nullptr);
   for (std::size_t l = 1; l < n; ++l) {
@@ -244,38 +258,70 @@ void GalerkinHierarchy::cycle(std::size_t l, bool residual_after) {
     solveCoarsest();  // never revisited: a revisit needs a level below
     return;
   }
-  galerkinSmooth(levels_[l], pre_, true);
+  galerkinSmooth(levels_[l], pre_, true, bands_[l].first, bands_[l].last);
   coarseCorrection(l, true, residual_after);
 }
 
 void GalerkinHierarchy::coarseCorrection(std::size_t l, bool revisit, bool residual_after) {
   GalerkinLevel& L = levels_[l];
   GalerkinLevel& C = levels_[l + 1];
-  galerkinRestrict(L.r.data(), L.stride, C, C.f);  // L.r: the residual of L.u
-  std::fill(C.u.begin(), C.u.end(), 0.0);
+  const RowBand lb = bands_[l], cb = bands_[l + 1];
+  galerkinRestrict(L.r.data(), L.stride, C, C.f, cb.first, cb.last);  // L.r: L.u's residual
+  zeroRows(C.u.data(), C.stride, cb.first - 1, cb.last + 1, 0, C.h + 1);
   // The coarsest level was solved exactly: a second visit needs a level below C.
   const bool again = revisit && visits_ > 1 && l + 2 < levels_.size();
   cycle(l + 1, again);
   for (int v = 1; again && v < visits_; ++v) coarseCorrection(l + 1, false, v + 1 < visits_);
-  galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h);
-  galerkinSmooth(L, post_, residual_after);
+  galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h, lb.first, lb.last);
+  galerkinSmooth(L, post_, residual_after, lb.first, lb.last);
 }
 
 void GalerkinHierarchy::correct(QLevel& fine) {
+  correct(fine, RowBand::all(fine.h));
+}
+
+void GalerkinHierarchy::correct(QLevel& fine, RowBand band) {
+  // Band mode (fmg_linear.cpp, "Cycles on the rows still moving"): each coarse level works on
+  // the rows that cover the band of the level above (the 3 x 3 footprint of R and P), and
+  // holds a zero correction outside them. The residual rows just outside a band, which the
+  // restriction reads, are zeroed: those nodes have settled. The whole map: the same passes
+  // as always.
+  const bool whole = band.covers(fine.h);
+  RowBand above = band;
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
+    const GalerkinLevel& C = levels_[l];
+    bands_[l] =
+        whole ? RowBand::all(C.h)
+              : RowBand{std::max(1, above.first / 2 - 1), std::min(C.h, (above.last + 1) / 2 + 1)};
+    above = bands_[l];
+  }
+  if (!whole) {
+    const auto clearAround = [](double* r, std::ptrdiff_t stride, int h, RowBand b) {
+      zeroRows(r, stride, b.first - 3, b.first - 1, 1, h);
+      zeroRows(r, stride, b.last + 1, b.last + 3, 1, h);
+    };
+    clearAround(fine.r.data(), fine.stride, fine.h, band);
+    for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
+      clearAround(levels_[l].r.data(), levels_[l].stride, levels_[l].h, bands_[l]);
+    }
+    GalerkinLevel& last = levels_.back();  // solved whole: no stale rows in its f
+    std::fill(last.f.begin(), last.f.end(), 0.0);
+  }
   GalerkinLevel& C = levels_.front();
-  galerkinRestrict(fine.r.data(), fine.stride, C, C.f);
-  std::fill(C.u.begin(), C.u.end(), 0.0);
+  galerkinRestrict(fine.r.data(), fine.stride, C, C.f, bands_[0].first, bands_[0].last);
+  zeroRows(C.u.data(), C.stride, bands_[0].first - 1, bands_[0].last + 1, 0, C.h + 1);
   cycle(0, false);
   // The correction is accurate in absolute terms, but far from the goal q is smaller than its
   // error, and a plain add leaves q < 0 there. q > 0 on every reachable cell is what the
   // relative criterion (and ln q) needs, so a correction may shrink q at most tenfold; near
   // convergence corrections are small relative to q and the floor never acts.
-  prolongFloor(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h);
+  prolongFloor(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h, band.first, band.last);
 }
 
 void GalerkinHierarchy::fmgStart(QLevel& fine, int cycles, std::vector<double>& ms) {
   using Clock = std::chrono::steady_clock;
   ms.assign(levels_.size(), 0.0);
+  for (std::size_t l = 0; l < levels_.size(); ++l) bands_[l] = RowBand::all(levels_[l].h);
   const std::size_t n = fine.padded();
   // Goals keep their Dirichlet value (1, or 1 / g with a gauge: q_level.hpp), the rest is 0.
   for (std::size_t i = 0; i < n; ++i) {

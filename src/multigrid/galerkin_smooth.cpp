@@ -11,6 +11,8 @@
 // a multiply-add and a multiply per node in sequence and was about a quarter of a default
 // solve on the 1000^2-class maps. The scan only reassociates the recurrence: |B| < 1, so it
 // changes u by rounding only.
+#include <algorithm>
+
 #include "multigrid/galerkin.hpp"
 #include "solve/simd.hpp"
 
@@ -96,7 +98,8 @@ struct Planes {
 
 }  // namespace
 
-HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps, bool then_residual) {
+HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps, bool then_residual, int first,
+                                     int last) {
   double* u = L.u.data();
   const double* f = L.f.data();
   const double* d = L.dinv.data();
@@ -130,15 +133,19 @@ HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps, bool then_res
   // through the cache once per call instead of once per sweep.
   // With then_residual, row y's residual is taken as soon as rows y - 1 .. y + 1 are final
   // (the last sweep has passed row y + 1), while they are still in cache.
-  for (int t = 1; t <= L.h + sweeps - 1; ++t) {
+  // Rows first..last only (all: 1..h); the rows just outside them are held fixed.
+  first = std::max(first, 1);
+  last = std::min(last, L.h);
+  for (int t = first; t <= last + sweeps - 1; ++t) {
     for (int k = 0; k < sweeps; ++k) {
       const int y = t - k;
-      if (y < 1) break;
-      if (y <= L.h) row(y);
+      if (y < first) break;
+      if (y <= last) row(y);
     }
-    if (then_residual && t - sweeps >= 1) residualRow(L, c, t - sweeps);
+    if (then_residual && t - sweeps >= first) residualRow(L, c, t - sweeps);
   }
-  if (then_residual && L.h >= 1) residualRow(L, c, L.h);  // the loop took rows 1 .. h - 1
+  // The loop took rows first .. last - 1.
+  if (then_residual && last >= first) residualRow(L, c, last);
 }
 
 HBVP_SIMD_CLONES void galerkinResidual(GalerkinLevel& L) {

@@ -66,22 +66,25 @@ template <bool kUniform, bool kRhs, bool kNorm>
 }
 
 template <bool kUniform, bool kRhs, bool kNorm>
-[[gnu::always_inline]] inline double sweep(QLevel& L, int sweeps) {
+[[gnu::always_inline]] inline double sweep(QLevel& L, int sweeps, RowBand band) {
   const kernel::Weights<kUniform> w(L);
   const simd::Weights<kUniform> vw(L);
   return kernel::fusedRedBlack(
-      L.h, sweeps, [&](int py, int colour, bool last) __attribute__((always_inline)) {
+      band, sweeps,
+      [&](int py, int colour, bool last) __attribute__((always_inline)) {
         return last ? colourRow<kUniform, kRhs, kNorm>(L, w, vw, py, colour)
                     : colourRow<kUniform, kRhs, false>(L, w, vw, py, colour);
-      });
+      },
+      [](int) {});
 }
 
 template <bool kUniform, bool kRhs, bool kDrop>
-[[gnu::always_inline]] inline void sweepThenResidual(QLevel& L, int sweeps, double drop) {
+[[gnu::always_inline]] inline void sweepThenResidual(QLevel& L, int sweeps, double drop,
+                                                     RowBand band) {
   const kernel::Weights<kUniform> w(L);
   const simd::Weights<kUniform> vw(L);
   kernel::fusedRedBlack(
-      L.h, sweeps,
+      band, sweeps,
       [&](int py, int colour, bool) __attribute__((always_inline)) {
         return colourRow<kUniform, kRhs, false>(L, w, vw, py, colour);
       },
@@ -90,31 +93,52 @@ template <bool kUniform, bool kRhs, bool kDrop>
 }
 
 template <bool kUniform>
-[[gnu::always_inline]] inline void sweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop) {
+[[gnu::always_inline]] inline void sweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop,
+                                                     RowBand band) {
   if (drop > 0.0) {
-    rhs ? sweepThenResidual<kUniform, true, true>(L, sweeps, drop)
-        : sweepThenResidual<kUniform, false, true>(L, sweeps, drop);
+    rhs ? sweepThenResidual<kUniform, true, true>(L, sweeps, drop, band)
+        : sweepThenResidual<kUniform, false, true>(L, sweeps, drop, band);
   } else {
-    rhs ? sweepThenResidual<kUniform, true, false>(L, sweeps, drop)
-        : sweepThenResidual<kUniform, false, false>(L, sweeps, drop);
+    rhs ? sweepThenResidual<kUniform, true, false>(L, sweeps, drop, band)
+        : sweepThenResidual<kUniform, false, false>(L, sweeps, drop, band);
   }
+}
+
+RowBand clip(RowBand band, const QLevel& L) {
+  return {std::max(band.first, 1), std::min(band.last, L.h)};
 }
 
 }  // namespace
 
-HBVP_SIMD_CLONES void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop) {
-  L.uniform ? sweepThenResidual<true>(L, rhs, sweeps, drop)
-            : sweepThenResidual<false>(L, rhs, sweeps, drop);
+HBVP_SIMD_CLONES void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop,
+                                                RowBand band) {
+  band = clip(band, L);
+  L.uniform ? sweepThenResidual<true>(L, rhs, sweeps, drop, band)
+            : sweepThenResidual<false>(L, rhs, sweeps, drop, band);
+}
+
+void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop) {
+  redBlackSweepThenResidual(L, rhs, sweeps, drop, RowBand::all(L.h));
 }
 
 HBVP_SIMD_CLONES double redBlackSweep(QLevel& L, bool rhs, bool norm, int sweeps) {
   const int n = sweeps;
+  const RowBand b = RowBand::all(L.h);
   if (L.uniform) {
-    if (rhs) return norm ? sweep<true, true, true>(L, n) : sweep<true, true, false>(L, n);
-    return norm ? sweep<true, false, true>(L, n) : sweep<true, false, false>(L, n);
+    if (rhs) return norm ? sweep<true, true, true>(L, n, b) : sweep<true, true, false>(L, n, b);
+    return norm ? sweep<true, false, true>(L, n, b) : sweep<true, false, false>(L, n, b);
   }
-  if (rhs) return norm ? sweep<false, true, true>(L, n) : sweep<false, true, false>(L, n);
-  return norm ? sweep<false, false, true>(L, n) : sweep<false, false, false>(L, n);
+  if (rhs) return norm ? sweep<false, true, true>(L, n, b) : sweep<false, true, false>(L, n, b);
+  return norm ? sweep<false, false, true>(L, n, b) : sweep<false, false, false>(L, n, b);
+}
+
+HBVP_SIMD_CLONES void redBlackSweepRows(QLevel& L, bool rhs, int sweeps, RowBand band) {
+  band = clip(band, L);
+  if (L.uniform) {
+    rhs ? sweep<true, true, false>(L, sweeps, band) : sweep<true, false, false>(L, sweeps, band);
+  } else {
+    rhs ? sweep<false, true, false>(L, sweeps, band) : sweep<false, false, false>(L, sweeps, band);
+  }
 }
 
 }  // namespace hbvp::detail

@@ -16,6 +16,14 @@ namespace hbvp::detail {
 
 enum class Order { Lexicographic, RedBlack };
 
+/// Padded rows first..last (inclusive) of a level: the rows that a cycle in band mode relaxes
+/// (fmg_linear.cpp, "Cycles on the rows still moving"); the rows outside keep their values.
+struct RowBand {
+  int first = 1, last = 0;
+  static RowBand all(int h) { return {1, h}; }
+  bool covers(int h) const { return first <= 1 && last >= h; }
+};
+
 namespace kernel {
 
 // The stencil as plain locals (or per-node arrays), so the compiler never has to reload the
@@ -135,28 +143,31 @@ inline double sweepColourRow(QLevel& L, const Weights<kUniform>& w, int py, int 
 // settled(py) is called once for each row py, in order, as soon as rows py - 1, py and py + 1
 // hold their final values (a pass that reads a row and its two neighbours, such as the
 // residual, can then run on it while they are still in cache).
+// Only the rows of `band` are relaxed: the rows just outside it act as the ghost border does.
 template <class Row, class Settled>
-[[gnu::always_inline]] inline double fusedRedBlack(int h, int sweeps, Row row, Settled settled) {
+[[gnu::always_inline]] inline double fusedRedBlack(RowBand band, int sweeps, Row row,
+                                                   Settled settled) {
   double worst = 0.0;
+  const int o = band.first - 1, h = band.last - o;  // rows o + 1 .. o + h
   for (int t = 1; t <= h + 1 + 2 * (sweeps - 1); ++t) {
     for (int k = 0; k < sweeps; ++k) {
       const int py = t - 2 * k;  // sweep k's red row at step t
       if (py < 1) break;         // sweep k and the later ones have not started
       const bool last = k + 1 == sweeps;
-      if (py <= h) worst = std::max(worst, row(py, 0, last));
-      if (py >= 2 && py <= h + 1) worst = std::max(worst, row(py - 1, 1, last));
+      if (py <= h) worst = std::max(worst, row(o + py, 0, last));
+      if (py >= 2 && py <= h + 1) worst = std::max(worst, row(o + py - 1, 1, last));
     }
     // The last sweep's black row t - 2 (sweeps - 1) - 1 is done: it and every row above it
     // are final.
     const int final_row = t - 2 * (sweeps - 1) - 1;
-    if (final_row >= 2) settled(final_row - 1);
+    if (final_row >= 2) settled(o + final_row - 1);
   }
-  if (h >= 1) settled(h);  // below row h is the ghost border
+  if (h >= 1) settled(o + h);  // below the last row is the ghost border (or a fixed row)
   return worst;
 }
 template <class Row>
 [[gnu::always_inline]] inline double fusedRedBlack(int h, int sweeps, Row row) {
-  return fusedRedBlack(h, sweeps, row, [](int) {});
+  return fusedRedBlack(RowBand::all(h), sweeps, row, [](int) {});
 }
 
 // The scalar red-black sweep: the reference that redBlackSweep (8 nodes per vector) is tested
@@ -174,6 +185,8 @@ inline double sweepRedBlack(QLevel& L) {
 /// `sweeps` times kernel::sweepRedBlack, eight nodes per vector, in one pass over memory
 /// (red_black_sweep.cpp); the same result. With `norm`, max |change| of the last sweep.
 double redBlackSweep(QLevel& L, bool rhs, bool norm, int sweeps = 1);
+/// The same on the rows of `band` only.
+void redBlackSweepRows(QLevel& L, bool rhs, int sweeps, RowBand band);
 
 /// One sweep over the level. kRhs: include f (coarse levels). kNorm: return max |change|.
 template <bool kRhs, bool kNorm>
@@ -187,6 +200,8 @@ inline double relax(QLevel& L, Order order, double omega = 1.0) {
 /// > 0 residualDroppingConverged()), in the same pass over memory: each row's residual is
 /// taken as soon as its neighbour rows are final. The same result as the two calls.
 void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop);
+/// The same on the rows of `band` only (the residual of those rows).
+void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop, RowBand band);
 
 /// `count` sweeps without the norm (the smoothing steps of a V-cycle).
 template <bool kRhs>
@@ -214,13 +229,17 @@ void residualOfRows(QLevel& L, int first, int last, double drop);
 /// them yet); `negative` those where q < 0 (an overshoot of a coarse correction in the tail
 /// of q, which later cycles remove). `min_q` is the smallest q > 0 there. `max` is NaN if any
 /// node's relative residual is.
+/// `active`: the first and last rows holding a free reachable node whose relative residual is
+/// not below `mark` (or whose q is not positive); empty (first > last) if none.
 struct RelativeResidual {
   double max = 0.0;
   long long underflowed = 0;
   long long negative = 0;
   double min_q = std::numeric_limits<double>::infinity();
+  RowBand active{1 << 30, -1};
 };
-RelativeResidual relativeResidual(const QLevel& L);
+RelativeResidual relativeResidual(const QLevel& L,
+                                  double mark = std::numeric_limits<double>::infinity());
 
 /// max |u - prev| over the level (the update norm of a whole V-cycle), and prev = u for the
 /// next cycle: one pass instead of a copy plus a compare.
