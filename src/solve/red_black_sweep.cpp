@@ -104,6 +104,19 @@ template <bool kUniform>
   }
 }
 
+// The sweeps on the rows of `band` (within the level), for the stencil kind, f and norm.
+[[gnu::always_inline]] inline double sweepRows(QLevel& L, bool rhs, bool norm, int sweeps,
+                                               RowBand band) {
+  auto run = [&]<bool kUniform, bool kRhs>() __attribute__((always_inline)) {
+    return norm ? sweep<kUniform, kRhs, true>(L, sweeps, band)
+                : sweep<kUniform, kRhs, false>(L, sweeps, band);
+  };
+  if (L.uniform) {
+    return rhs ? run.template operator()<true, true>() : run.template operator()<true, false>();
+  }
+  return rhs ? run.template operator()<false, true>() : run.template operator()<false, false>();
+}
+
 RowBand clip(RowBand band, const QLevel& L) {
   return {std::max(band.first, 1), std::min(band.last, L.h)};
 }
@@ -122,23 +135,11 @@ void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop) {
 }
 
 HBVP_SIMD_CLONES double redBlackSweep(QLevel& L, bool rhs, bool norm, int sweeps) {
-  const int n = sweeps;
-  const RowBand b = RowBand::all(L.h);
-  if (L.uniform) {
-    if (rhs) return norm ? sweep<true, true, true>(L, n, b) : sweep<true, true, false>(L, n, b);
-    return norm ? sweep<true, false, true>(L, n, b) : sweep<true, false, false>(L, n, b);
-  }
-  if (rhs) return norm ? sweep<false, true, true>(L, n, b) : sweep<false, true, false>(L, n, b);
-  return norm ? sweep<false, false, true>(L, n, b) : sweep<false, false, false>(L, n, b);
+  return sweepRows(L, rhs, norm, sweeps, RowBand::all(L.h));
 }
 
 HBVP_SIMD_CLONES void redBlackSweepRows(QLevel& L, bool rhs, int sweeps, RowBand band) {
-  band = clip(band, L);
-  if (L.uniform) {
-    rhs ? sweep<true, true, false>(L, sweeps, band) : sweep<true, false, false>(L, sweeps, band);
-  } else {
-    rhs ? sweep<false, true, false>(L, sweeps, band) : sweep<false, false, false>(L, sweeps, band);
-  }
+  sweepRows(L, rhs, false, sweeps, clip(band, L));
 }
 
 }  // namespace hbvp::detail
