@@ -6,6 +6,7 @@
 
 #include "hbvp/error.hpp"
 #include "hbvp/replan.hpp"
+#include "shared_maps.hpp"
 #include "test_path_support.hpp"
 
 namespace hbvp {
@@ -111,6 +112,22 @@ TEST(Replan, BadEditsChangeNothing) {
   EXPECT_THROW(r.apply(std::span<const CellEdit>(&no_goal, 1)), InputError);
   EXPECT_EQ(r.problem().nodes, before.nodes);
   EXPECT_EQ(r.goals(), std::vector<Cell>{goal});
+}
+
+// The warm cycles after this edit spread their error over most of willow_garage, where the
+// residual is small but the field still has to move. Cycles on the rows still moving
+// (fmg_linear.cpp) then stalled at a relative residual of 7e-6 for ten cycles, and the warm
+// start gave up after 25 for dilated-mask V-cycles from its field. A band cycle that does not
+// lower the norm now ends the bands: the warm cycles converge, as with every row, in 16.
+TEST(Replan, StalledRowBandsGiveWayToWholeCycles) {
+  Replanner r(testing::loadSharedMap("willow_garage"), {});
+  const CellEdit add{EditKind::Obstacle, {981, 534}, {1021, 574}};
+  const ReplanReport rep = r.apply(std::span<const CellEdit>(&add, 1));
+  EXPECT_TRUE(rep.warm);
+  EXPECT_TRUE(rep.solve.converged());
+  EXPECT_EQ(rep.solve.note, "");
+  EXPECT_LE(rep.solve.iterations, 18);
+  EXPECT_LE(maxRelativeResidual(r.problem(), r.field()), 1e-6);
 }
 
 }  // namespace

@@ -165,7 +165,8 @@ class LinearFmg {
     return band.last - band.first + 1 > kBandAtMost * L.h ? all : band;
   }
   bool bandsAllowed() const {
-    return dropsConverged() && galerkin_ && order_ == Order::RedBlack && local_sweeps_ == 0;
+    return dropsConverged() && galerkin_ && order_ == Order::RedBlack && local_sweeps_ == 0 &&
+           !bands_off_;
   }
   bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0 && negative_ == 0; }
 
@@ -240,7 +241,11 @@ class LinearFmg {
       }
       const double update = takeChange(L);
       if (j == 1) first = update;
+      const double before = n;
       n = norm(k, update);
+      // A band cycle that did not lower the norm: the rows outside the band were not settled
+      // after all (see kBandMargin).
+      if (!band.covers(L.h) && !(n < before)) bands_off_ = true;
       band = nextBand(k);
       if (finest) rep.history.push_back(n);
       if (isDiverging(update, first) || !std::isfinite(n)) {
@@ -386,6 +391,14 @@ class LinearFmg {
   // cycle 14 of 19 in 10%. Those cycles relax, restrict and correct only the rows between the
   // first and the last such node, with a margin (GalerkinHierarchy::correct(fine, band)). The
   // other rows keep their values, and the stopping rule still reads every node.
+  // That takes a row of small relative residual for settled, which holds late in a cold FMG
+  // but need not after an edit: a warm start's error is smooth and spread over much of the
+  // map (bench_replan's `moved`), small in residual where the field still has to move. On
+  // willow_garage one warm start stalled in band cycles at 7e-6 for ten cycles (each band
+  // pushing the mismatch out by a row) and gave up after 25; with every row it converged in
+  // 16. So a band cycle that does not lower the norm ends the bands for the rest of the solve
+  // (test Replan.StalledRowBandsGiveWayToWholeCycles). Warm starts keep the bands otherwise:
+  // without them, replans on Milan_1_1024 took 20% longer in the same cycles.
   static constexpr int kBandMargin = 16;       // fine rows
   static constexpr double kBandAtMost = 0.75;  // of the rows; wider bands take every row
   static constexpr double kCoarsestTolerance = 1e-14;
@@ -403,6 +416,7 @@ class LinearFmg {
   RowBand active_;  // norm(): the rows of the nodes still moving
   bool attempt_ = false;
   bool gave_up_ = false;
+  bool bands_off_ = false;  // a band cycle did not lower the norm: every row from then on
   bool gave_up_underflow_ = false;
   Clock::time_point start_;
   double setup_ms_ = 0.0;
