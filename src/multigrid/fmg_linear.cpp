@@ -394,8 +394,8 @@ class LinearFmg {
   // That takes a row of small relative residual for settled, which holds late in a cold FMG
   // but need not after an edit: a warm start's error is smooth and spread over much of the
   // map (bench_replan's `moved`), small in residual where the field still has to move. On
-  // willow_garage one warm start stalled in band cycles at 7e-6 for ten cycles (each band
-  // pushing the mismatch out by a row) and gave up after 25; with every row it converged in
+  // willow_garage one warm start stalled in band cycles at 7e-6 for ten cycles (the band's
+  // edge moving out 17 rows a cycle) and gave up after 25; with every row it converged in
   // 16. So a band cycle that does not lower the norm ends the bands for the rest of the solve
   // (test Replan.StalledRowBandsGiveWayToWholeCycles). Warm starts keep the bands otherwise:
   // without them, replans on Milan_1_1024 took 20% longer in the same cycles.
