@@ -21,16 +21,15 @@
 
 #include "../tests/shared_maps.hpp"
 #include "hbvp/replan.hpp"
+#include "paper_common.hpp"
 
 namespace {
 
 using hbvp::Cell;
 using hbvp::CellEdit;
 using hbvp::EditKind;
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+using hbvp::bench::median;
+using hbvp::bench::msSince;
 
 /// The share of the cells reachable before or after whose ln q moved by more than `tol`
 /// (a cell reachable on one side only counts as moved).
@@ -44,11 +43,6 @@ double movedFraction(const hbvp::Field& before, const hbvp::Field& after, double
     moved += fa != fb || std::abs(a - b) > tol;
   }
   return reachable == 0 ? 0.0 : static_cast<double>(moved) / static_cast<double>(reachable);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
 constexpr double kMoved = 0.01;  // in ln q
