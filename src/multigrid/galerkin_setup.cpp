@@ -65,6 +65,25 @@ struct TransferRow {
   }
 };
 
+// Sizes v to `planes` planes of G's padded nodes and zeroes each plane's ghost ring, for an
+// array whose interior the caller writes in full: as a level rebuilt in its own buffers, where
+// a zero fill of every node (assign) would only be overwritten (a tenth of a rebuild's time
+// went to such fills).
+template <class T>
+void sizeWithZeroGhosts(LevelArray<T>& v, const GalerkinLevel& G, int planes) {
+  const std::size_t n = G.padded(), s = static_cast<std::size_t>(G.stride);
+  v.resize(static_cast<std::size_t>(planes) * n);
+  for (int k = 0; k < planes; ++k) {
+    T* p = v.data() + static_cast<std::size_t>(k) * n;
+    std::fill(p, p + s, T{});
+    std::fill(p + n - s, p + n, T{});
+    for (std::size_t row = s; row < n - s; row += s) {
+      p[row] = T{};
+      p[row + s - 1] = T{};
+    }
+  }
+}
+
 // Pass 1 of the interpolation on coarse row J: the coincident weight (fine (2I, 2J)) and the
 // edge weights, of a fine node between two coarse nodes on a coarse row (fine (2I + 1, 2J):
 // `even1`) or column (fine (2I, 2J + 1): `odd0`), its stencil collapsed onto that line.
@@ -155,12 +174,12 @@ void interpolation(const FineLevel& F, GalerkinLevel& G, const CoarseBox& box, b
   const std::size_t plane = G.padded();
   // A box update (GalerkinHierarchy::update) is for the same stencil: the same symmetry.
   const int transfers = G.symmetric ? 1 : 2;  // p, and rt unless R = P^T
-  if (whole) {
-    G.p.assign(static_cast<std::size_t>(kTransfer) * plane, 0.0f);
+  if (whole) {                                // written below on nodes 0..w, 0..h
+    sizeWithZeroGhosts(G.p, G, kTransfer);
     if (G.symmetric) {
       G.rt.clear();  // a level reused from a non-symmetric problem keeps only the capacity
     } else {
-      G.rt.assign(static_cast<std::size_t>(kTransfer) * plane, 0.0f);
+      sizeWithZeroGhosts(G.rt, G, kTransfer);
     }
   }
   if (I0 > I1 || J0 > J1) return;
@@ -340,6 +359,20 @@ HBVP_SIMD_CLONES void rapRow(const RapArgs& g, bool nine, int lo, int hi) {
   nine ? run.template operator()<true>() : run.template operator()<false>();
 }
 
+// Dead nodes keep a zero correction: on coarse row J, columns lo..hi, drop every coupling
+// into one. Plane by plane, so that it runs on vectors (as a scalar loop over nodes and
+// slots it was 8% of the first coarsening).
+HBVP_SIMD_CLONES void dropDeadCouplings(GalerkinLevel& G, int J, int lo, int hi) {
+  const std::size_t n = G.padded();
+  const std::ptrdiff_t row = J * G.stride;
+  for (int k = 0; k < 9; ++k) {
+    if (k == 4) continue;
+    float* a = G.a.data() + static_cast<std::size_t>(k) * n + row;
+    const double* d = G.dinv.data() + row + kDx(k) + kDy(k) * G.stride;
+    for (std::ptrdiff_t I = lo; I <= hi; ++I) a[I] = d[I] == 0.0 ? 0.0f : a[I];
+  }
+}
+
 // Into G's own buffers (a hierarchy rebuilt for a map of the same size reuses them). `box`:
 // only the coarse nodes in it are recomputed (GalerkinHierarchy::update); null: all of them.
 template <class FineLevel>
@@ -361,8 +394,8 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
   const int I0 = std::max(B.x0, 1), I1 = std::min(B.x1, G.w);
   const int J0 = std::max(B.y0, 1), J1 = std::min(B.y1, G.h);
   if (whole) {
-    G.a.assign(9 * n, 0.0f);
-    G.dinv.assign(n, 0.0);
+    sizeWithZeroGhosts(G.a, G, 9);  // rapRow writes every interior node
+    sizeWithZeroGhosts(G.dinv, G, 1);
     for (LevelArray<double>* v : {&G.u, &G.f, &G.r}) v->assign(n, 0.0);
   }
   if (I0 > I1 || J0 > J1) return;
@@ -410,18 +443,7 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
     }
     rapRow(g, FineLevel::kNine, I0, I1);
   }
-  // Dead nodes keep a zero correction: drop every coupling into them.
-  for (int J = J0; J <= J1; ++J) {
-    for (int I = I0; I <= I1; ++I) {
-      const std::ptrdiff_t C = J * cs + I;
-      for (int k = 0; k < 9; ++k) {
-        const std::ptrdiff_t D = C + kDx(k) + kDy(k) * cs;
-        if (k != 4 && G.dinv[static_cast<std::size_t>(D)] == 0.0) {
-          G.coef(k, static_cast<std::size_t>(C)) = 0.0f;
-        }
-      }
-    }
-  }
+  for (int J = J0; J <= J1; ++J) dropDeadCouplings(G, J, I0, I1);
 }
 
 }  // namespace

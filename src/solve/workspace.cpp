@@ -3,6 +3,7 @@
 #include "solve/workspace.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace hbvp::detail {
 namespace {
@@ -19,20 +20,27 @@ std::optional<CoarseBox> changedRows(const QLevel& old, const Problem& pb, const
       old.s != fineStencil(pb, gauge)) {
     return std::nullopt;
   }
+  // Rows that match byte for byte are skipped whole (memcmp); a differing row is scanned from
+  // both ends for its first and last change. The box only grows, so the scan stops as soon as
+  // it passes a quarter of the map: two unrelated maps cost a quarter of a comparison.
+  const double quarter = 0.25 * old.w * old.h;
   CoarseBox b{old.w + 1, old.h + 1, 0, 0};
+  const auto w = static_cast<std::size_t>(old.w);
   for (int y = 0; y < old.h; ++y) {
-    for (int x = 0; x < old.w; ++x) {
-      if (old.node[old.at(x + 1, y + 1)] == pb.nodes(x, y)) continue;
-      // Node (x, y) is padded (x + 1, y + 1); its neighbours' rows couple to it.
-      b.x0 = std::min(b.x0, x);
-      b.x1 = std::max(b.x1, x + 2);
-      b.y0 = std::min(b.y0, y);
-      b.y1 = std::max(b.y1, y + 2);
-    }
+    const Node* was = old.node.data() + old.at(1, y + 1);
+    const Node* now = pb.nodes.data() + static_cast<std::size_t>(y) * w;
+    if (std::memcmp(was, now, w * sizeof(Node)) == 0) continue;
+    int x0 = 0, x1 = old.w - 1;
+    while (was[x0] == now[x0]) ++x0;
+    while (was[x1] == now[x1]) --x1;
+    // Node (x, y) is padded (x + 1, y + 1); its neighbours' rows couple to it.
+    b.x0 = std::min(b.x0, x0);
+    b.x1 = std::max(b.x1, x1 + 2);
+    b.y0 = std::min(b.y0, y);
+    b.y1 = y + 2;
+    if (static_cast<double>(b.x1 - b.x0 + 1) * (b.y1 - b.y0 + 1) > quarter) return std::nullopt;
   }
   if (b.x1 < b.x0) return CoarseBox{};
-  const double area = static_cast<double>(b.x1 - b.x0 + 1) * (b.y1 - b.y0 + 1);
-  if (area > 0.25 * old.w * old.h) return std::nullopt;
   return b;
 }
 
