@@ -16,6 +16,7 @@
 #include "../tests/shared_maps.hpp"
 #include "../tests/solve_support.hpp"
 #include "hbvp/solver.hpp"
+#include "paper_common.hpp"
 
 namespace {
 
@@ -86,6 +87,13 @@ void VCycle(benchmark::State& state, Mask mask) {
   state.counters["ns_per_cell_vcycle"] = ns / std::max(1, runs);
 }
 
+// Google Benchmark's time column is the mean of the repetitions; the first of a fresh solve
+// may also pay for first-touched memory. So the median (median_ms) and the first (first_ms) too.
+void timeCounters(benchmark::State& state, const std::vector<double>& ms) {
+  state.counters["median_ms"] = bench::median(ms);
+  state.counters["first_ms"] = ms.empty() ? 0.0 : ms.front();
+}
+
 // Paper HBVP and GS-RB to the same update-norm tolerance (the paper's 1e-3); capped at 2 s
 // (time_limit counter = 1: report "> 2 s").
 void ToTolerance(benchmark::State& state, Method method, Mask mask) {
@@ -95,14 +103,17 @@ void ToTolerance(benchmark::State& state, Method method, Mask mask) {
   o.method = method;
   o.tolerance = 1e-3;
   o.time_limit_s = 2.0;
+  std::vector<double> ms;
   for (auto _ : state) {
     const Solution s = solve(pb, o);
     state.SetIterationTime(s.report.time_ms * 1e-3);
+    ms.push_back(s.report.time_ms);
     state.counters["iterations"] = s.report.iterations;
     state.counters["converged"] = s.report.converged();
     state.counters["time_limit"] = s.report.reason == StopReason::TimeLimit;
     state.counters["max_rel_residual"] = s.report.max_relative_residual;
   }
+  timeCounters(state, ms);
 }
 
 // The same with one hbvp::Solver kept across the repetitions: its levels are rebuilt in
@@ -115,13 +126,16 @@ void ToToleranceKept(benchmark::State& state, Mask mask) {
   o.time_limit_s = 2.0;
   Solver solver(o);
   benchmark::DoNotOptimize(solver.solve(pb));
+  std::vector<double> ms;
   for (auto _ : state) {
     const Solution s = solver.solve(pb);
     state.SetIterationTime(s.report.time_ms * 1e-3);
+    ms.push_back(s.report.time_ms);
     state.counters["iterations"] = s.report.iterations;
     state.counters["converged"] = s.report.converged();
     state.counters["setup_ms"] = s.report.setup_ms;
   }
+  timeCounters(state, ms);
 }
 
 // A kept Solver following a moving goal: each solve moves the goal one cell along a row (the
@@ -145,13 +159,16 @@ void ToToleranceKeptMovingGoal(benchmark::State& state, Mask mask) {
   Solver solver(o);
   benchmark::DoNotOptimize(solver.solve(problems.back()));
   std::size_t k = 0;
+  std::vector<double> ms;
   for (auto _ : state) {
     const Solution s = solver.solve(problems[k++ % problems.size()]);
     state.SetIterationTime(s.report.time_ms * 1e-3);
+    ms.push_back(s.report.time_ms);
     state.counters["iterations"] = s.report.iterations;
     state.counters["converged"] = s.report.converged();
     state.counters["setup_ms"] = s.report.setup_ms;
   }
+  timeCounters(state, ms);
 }
 
 // Paper-mode convergence factor per V-cycle on a shared map (goal: the scen file's longest
