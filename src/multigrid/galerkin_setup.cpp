@@ -157,64 +157,6 @@ HBVP_SIMD_CLONES void cellRow(const OpRow& odd1, const TransferRow& w, std::ptrd
   nine ? run.template operator()<true>() : run.template operator()<false>();
 }
 
-// Operator-dependent interpolation (Dendy's black-box multigrid) over the coarse rows and
-// columns of `box`: a fine node on a coarse line takes the weights of its stencil collapsed
-// onto that line, a fine node in a coarse cell the stencil-weighted mean of its already
-// interpolated neighbours. Near a wall the weights sum to less than 1, which is the
-// absorption the coarse grid could not see. P from the rows of A, R from the same
-// construction on those of A^T (the operator is non-symmetric for eps > 0). Cell weights of
-// row J read the edge weights of row J + 1, so they run one row behind.
-template <class FineLevel>
-void interpolation(const FineLevel& F, GalerkinLevel& G, const CoarseBox& box, bool whole,
-                   GalerkinScratch& scratch) {
-  const int cw = G.w, ch = G.h;
-  const std::ptrdiff_t cs = G.stride;
-  const int I0 = std::max(box.x0, 0), I1 = std::min(box.x1, cw);
-  const int J0 = std::max(box.y0, 0), J1 = std::min(box.y1, ch);
-  const std::size_t plane = G.padded();
-  // A box update (GalerkinHierarchy::update) is for the same stencil: the same symmetry.
-  const int transfers = G.symmetric ? 1 : 2;  // p, and rt unless R = P^T
-  if (whole) {                                // written below on nodes 0..w, 0..h
-    sizeWithZeroGhosts(G.p, G, kTransfer);
-    if (G.symmetric) {
-      G.rt.clear();  // a level reused from a non-symmetric problem keeps only the capacity
-    } else {
-      sizeWithZeroGhosts(G.rt, G, kTransfer);
-    }
-  }
-  if (I0 > I1 || J0 > J1) return;
-  // For rows J and J - 1, A and A^T: four parity rows each, (2J, even), (2J, odd),
-  // (2J + 1, even), (2J + 1, odd).
-  const std::size_t len = rowLength(cs);
-  scratch.ops.resize(2 * 2 * 4 * kRowPlanes * len);
-  auto row = [&](int J, int t, int r) {
-    OpRow o;
-    double* base = scratch.ops.data() +
-                   static_cast<std::size_t>((((J & 1) * 2 + t) * 4 + r) * kRowPlanes) * len;
-    for (int k = 0; k < kRowPlanes; ++k) o.k[k] = base + static_cast<std::size_t>(k) * len;
-    return o;
-  };
-  LevelArray<float>* out[2] = {&G.p, &G.rt};
-  for (int J = J0; J <= J1 + 1; ++J) {
-    if (J <= J1) {
-      for (int r = 0; r < 4; ++r) {
-        const OpRow at = row(J, 1, r);
-        F.gather(2 * J + (r >> 1), r & 1, I0, I1, row(J, 0, r), transfers == 2 ? &at : nullptr);
-      }
-      for (int t = 0; t < transfers; ++t) {
-        edgeRow(row(J, t, 0), row(J, t, 1), row(J, t, 2), TransferRow(*out[t], plane, J * cs),
-                FineLevel::kNine, I0, I1);
-      }
-    }
-    if (J > J0) {
-      for (int t = 0; t < transfers; ++t) {
-        cellRow(row(J - 1, t, 3), TransferRow(*out[t], plane, (J - 1) * cs), cs, FineLevel::kNine,
-                I0, I1);
-      }
-    }
-  }
-}
-
 // The keys of (A P)(f, .) that can be non-zero at a fine node of parity (PX, PY), as bits:
 // the others are neither stored nor read (their products with R would add +0, which leaves a
 // sum unchanged, as no sum here is -0).
@@ -373,8 +315,22 @@ HBVP_SIMD_CLONES void dropDeadCouplings(GalerkinLevel& G, int J, int lo, int hi)
   }
 }
 
-// Into G's own buffers (a hierarchy rebuilt for a map of the same size reuses them). `box`:
-// only the coarse nodes in it are recomputed (GalerkinHierarchy::update); null: all of them.
+// P, R and A_c = R A P into G's own buffers (a hierarchy rebuilt for a map of the same size
+// reuses them). `box`: only the coarse nodes in it are recomputed (GalerkinHierarchy::update);
+// null: all of them.
+//
+// The interpolation is operator-dependent (Dendy's black-box multigrid): a fine node on a
+// coarse line takes the weights of its stencil collapsed onto that line, a fine node in a
+// coarse cell the stencil-weighted mean of its already interpolated neighbours. Near a wall
+// the weights sum to less than 1, which is the absorption the coarse grid could not see. P
+// from the rows of A, R from the same construction on those of A^T (the operator is
+// non-symmetric for eps > 0).
+//
+// One pass over the fine rows, each gathered once (it was twice, for P and for A P: a fifth
+// of the first coarsening): step J gathers fine rows 2J and 2J + 1, takes the edge weights of
+// coarse row J and the cell weights of row J - 1 (they read the edge weights of row J), and
+// then A P and A_c of coarse row J - 1, whose fine rows 2J - 3 .. 2J - 1 read P up to the edge
+// weights of row J and the cell weights of row J - 1.
 template <class FineLevel>
 void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box) {
   const bool whole = box == nullptr;
@@ -386,37 +342,51 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
   }
   const std::size_t n = G.padded();
   const std::ptrdiff_t cs = G.stride;
-  const CoarseBox all{0, 0, G.w + 1, G.h + 1};
-  const CoarseBox& B = whole ? all : *box;
-  interpolation(F, G, B, whole, scratch);
-
-  // The rows of A_c recomputed: the box's interior nodes. Each is written in full below.
-  const int I0 = std::max(B.x0, 1), I1 = std::min(B.x1, G.w);
-  const int J0 = std::max(B.y0, 1), J1 = std::min(B.y1, G.h);
+  // A box update (GalerkinHierarchy::update) is for the same stencil: the same symmetry.
+  const int transfers = G.symmetric ? 1 : 2;  // p, and rt unless R = P^T
   if (whole) {
+    sizeWithZeroGhosts(G.p, G, kTransfer);  // written below on nodes 0..w, 0..h
+    if (G.symmetric) {
+      G.rt.clear();  // a level reused from a non-symmetric problem keeps only the capacity
+    } else {
+      sizeWithZeroGhosts(G.rt, G, kTransfer);
+    }
     sizeWithZeroGhosts(G.a, G, 9);  // rapRow writes every interior node
     sizeWithZeroGhosts(G.dinv, G, 1);
     for (LevelArray<double>* v : {&G.u, &G.f, &G.r}) v->assign(n, 0.0);
   }
-  if (I0 > I1 || J0 > J1) return;
-  // One fine operator row split by parity, and a ring of 3 fine rows of A P (coarse row J
-  // reads fine rows 2J - 1 .. 2J + 1), each 2 parities x 16 keys.
+  const CoarseBox all{0, 0, G.w + 1, G.h + 1};
+  const CoarseBox& B = whole ? all : *box;
+  // The transfer weights recomputed: the box's nodes from row and column 0.
+  const int PI0 = std::max(B.x0, 0), PI1 = std::min(B.x1, G.w);
+  const int PJ0 = std::max(B.y0, 0), PJ1 = std::min(B.y1, G.h);
+  // The rows of A_c recomputed: the box's interior nodes. Each is written in full below.
+  const int I0 = std::max(B.x0, 1), I1 = std::min(B.x1, G.w);
+  const int J0 = std::max(B.y0, 1), J1 = std::min(B.y1, G.h);
+  if (PI0 > PI1 || PJ0 > PJ1) return;
+  const bool rap = I0 <= I1 && J0 <= J1;
+  // Gathered: what both need (A P of coarse column I reads fine column 2I - 1, and of coarse
+  // row J0 fine row 2 J0 - 1).
+  const int lo = rap ? I0 - 1 : PI0, hi = PI1;
+  const int first = rap ? J0 - 1 : PJ0;
+  // For steps J and J - 1, A and A^T: four parity rows each, (2J, even), (2J, odd),
+  // (2J + 1, even), (2J + 1, odd). A ring of 3 fine rows of A P (coarse row J reads fine rows
+  // 2J - 1 .. 2J + 1), each 2 parities x 16 keys.
   const std::size_t len = rowLength(cs);
-  scratch.ops.resize(std::max(scratch.ops.size(), 2 * kRowPlanes * len));
+  scratch.ops.resize(2 * 2 * 4 * kRowPlanes * len);
   scratch.ap.resize(3 * 2 * 16 * len);
-  OpRow parts[2];
-  for (int par = 0; par < 2; ++par) {
-    for (int k = 0; k < kRowPlanes; ++k) {
-      parts[par].k[k] = scratch.ops.data() + static_cast<std::size_t>(par * kRowPlanes + k) * len;
-    }
-  }
+  auto row = [&](int J, int t, int r) {
+    OpRow o;
+    double* base = scratch.ops.data() +
+                   static_cast<std::size_t>((((J & 1) * 2 + t) * 4 + r) * kRowPlanes) * len;
+    for (int k = 0; k < kRowPlanes; ++k) o.k[k] = base + static_cast<std::size_t>(k) * len;
+    return o;
+  };
   auto apPlanes = [&](int y, int par, auto* out) {
     double* base = scratch.ap.data() + static_cast<std::size_t>(((y % 3) * 2 + par) * 16) * len;
     for (int key = 0; key < 16; ++key) out[key] = base + static_cast<std::size_t>(key) * len;
   };
   auto fillRow = [&](int y) {
-    F.gather(y, 0, I0, I1, parts[0], nullptr);
-    F.gather(y, 1, I0 - 1, I1, parts[1], nullptr);
     const float* p[kTransfer];
     for (int k = 0; k < kTransfer; ++k) {
       p[k] = G.p.data() + static_cast<std::size_t>(k) * n + (y >> 1) * cs;
@@ -424,25 +394,52 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
     double* out[2][16];
     apPlanes(y, 0, out[0]);
     apPlanes(y, 1, out[1]);
-    apRow(parts[0], parts[1], p, cs, out[0], out[1], y, FineLevel::kNine, I0, I1);
+    apRow(row(y >> 1, 0, (y & 1) * 2), row(y >> 1, 0, (y & 1) * 2 + 1), p, cs, out[0], out[1], y,
+          FineLevel::kNine, I0, I1);
   };
   RapArgs g;
   g.cs = cs;
-  fillRow(2 * J0 - 1);
-  for (int J = J0; J <= J1; ++J) {
-    fillRow(2 * J);
-    fillRow(2 * J + 1);
-    const std::ptrdiff_t row = J * cs;
+  auto rapAt = [&](int J) {
+    const std::ptrdiff_t at = J * cs;
     for (int k = 0; k < kTransfer; ++k) {
-      g.rt[k] = G.restriction().data() + static_cast<std::size_t>(k) * n + row;
+      g.rt[k] = G.restriction().data() + static_cast<std::size_t>(k) * n + at;
     }
-    for (int k = 0; k < 9; ++k) g.a[k] = G.a.data() + static_cast<std::size_t>(k) * n + row;
-    g.dinv = G.dinv.data() + row;
+    for (int k = 0; k < 9; ++k) g.a[k] = G.a.data() + static_cast<std::size_t>(k) * n + at;
+    g.dinv = G.dinv.data() + at;
     for (int b = 0; b < 3; ++b) {
       for (int par = 0; par < 2; ++par) apPlanes(2 * J - 1 + b, par, g.ap[b][par]);
     }
     rapRow(g, FineLevel::kNine, I0, I1);
+  };
+  LevelArray<float>* out[2] = {&G.p, &G.rt};
+  for (int J = first; J <= PJ1 + 1; ++J) {
+    if (J <= PJ1) {
+      for (int r = 0; r < 4; ++r) {
+        const OpRow at = row(J, 1, r);
+        F.gather(2 * J + (r >> 1), r & 1, lo, hi, row(J, 0, r), transfers == 2 ? &at : nullptr);
+      }
+    }
+    if (J >= PJ0 && J <= PJ1) {
+      for (int t = 0; t < transfers; ++t) {
+        edgeRow(row(J, t, 0), row(J, t, 1), row(J, t, 2), TransferRow(*out[t], n, J * cs),
+                FineLevel::kNine, PI0, PI1);
+      }
+    }
+    if (J > PJ0) {
+      for (int t = 0; t < transfers; ++t) {
+        cellRow(row(J - 1, t, 3), TransferRow(*out[t], n, (J - 1) * cs), cs, FineLevel::kNine, PI0,
+                PI1);
+      }
+    }
+    if (!rap) continue;
+    if (J == J0) fillRow(2 * J0 - 1);
+    if (J - 1 >= J0 && J - 1 <= J1) {
+      fillRow(2 * J - 2);
+      fillRow(2 * J - 1);
+      rapAt(J - 1);
+    }
   }
+  if (!rap) return;
   for (int J = J0; J <= J1; ++J) dropDeadCouplings(G, J, I0, I1);
 }
 
