@@ -627,9 +627,14 @@ TEST(LevelKernels, ToFieldIsLnQOnReachedCells) {
 TEST(LevelKernels, ReachabilityMatchesTheProblemsFloodFill) {
   // Dense blocks leave pockets cut off from the goal; two goals, one of them in a pocket of
   // its own on some seeds.
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
-    const int w = 20 + static_cast<int>(seed) * 7, h = 9 + static_cast<int>(seed) * 3;
-    Problem pb = testing::problemOf(testing::randomBlockMap(w, h, 0.45, 3, seed));
+  // Then sparse blocks on narrow maps: long free runs, read eight nodes a word, and rows
+  // narrower than a word.
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const bool dense = seed <= 12;
+    const int w = dense ? 20 + static_cast<int>(seed) * 7 : static_cast<int>(seed) - 12;
+    const int h = dense ? 9 + static_cast<int>(seed) * 3 : 11;
+    Problem pb =
+        testing::problemOf(testing::randomBlockMap(w, h, dense ? 0.45 : 0.1, dense ? 3 : 2, seed));
     pb.nodes(static_cast<int>(seed) % w, h - 1) = Node::Goal;
     const QLevel L = detail::makeFineLevel(pb);
     const Grid<std::uint8_t> want = reachableFromGoals(pb);

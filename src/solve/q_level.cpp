@@ -1,6 +1,7 @@
 #include "solve/q_level.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -47,6 +48,24 @@ std::uint32_t findRoot(std::vector<NodeRun>& runs, std::uint32_t r) {
   return r;
 }
 
+// The first padded column from px up to `end` (exclusive; returned if none) whose node is
+// Free (`free`) or is not. Eight nodes per 64-bit word where the word stays inside the row
+// (little-endian: the lowest byte is the first node):
+// node by node, finding the runs was half of finishLevel on a 513^2 random map.
+int nextNode(const Node* row, int px, int end, bool free) {
+  static_assert(sizeof(Node) == 1 && static_cast<int>(Node::Free) == 0);
+  constexpr std::uint64_t kOnes = 0x0101010101010101u, kHigh = 0x8080808080808080u;
+  for (; std::endian::native == std::endian::little && px + 8 <= end; px += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, row + px, sizeof w);
+    // free: the lowest byte that is 0 (the borrow can only mark bytes above it).
+    const std::uint64_t hit = free ? (w - kOnes) & ~w & kHigh : w;
+    if (hit != 0) return px + (std::countr_zero(hit) >> 3);
+  }
+  while (px < end && (row[px] == Node::Free) != free) ++px;
+  return px;
+}
+
 // Marks L.reach on the free nodes 4-connected to the goals in L.goals by connected-component
 // labelling of runs: the free runs of each row, joined (union-find) with the runs of the row
 // above that they overlap, then every component next to a goal marked. Linear in the nodes
@@ -62,12 +81,11 @@ void markReachable(QLevel& L) {
   for (int py = 1; py <= L.h; ++py) {
     first[static_cast<std::size_t>(py)] = static_cast<std::uint32_t>(runs.size());
     const Node* row = node + L.at(0, py);
-    for (int px = 1; px <= L.w; ++px) {
-      if (row[px] != Node::Free) continue;
-      const int lo = px;
-      while (row[px + 1] == Node::Free) ++px;  // the right ghost stops it
+    for (int px = nextNode(row, 1, L.w + 1, true); px <= L.w;) {
+      const int hi = nextNode(row, px + 1, L.w + 1, false) - 1;  // the right ghost stops it
       const auto r = static_cast<std::uint32_t>(runs.size());
-      runs.push_back({lo, px, r, 0});
+      runs.push_back({px, hi, r, 0});
+      px = nextNode(row, hi + 2, L.w + 1, true);
     }
   }
   first[static_cast<std::size_t>(L.h) + 1] = static_cast<std::uint32_t>(runs.size());
