@@ -83,10 +83,11 @@ struct CoarseBox {
 };
 
 /// Scratch of the setup (fine operator rows split by column parity, and a ring of 3 fine rows
-/// of A P), kept by the hierarchy so that a rebuild allocates nothing.
+/// of A P), kept by the hierarchy so that a rebuild allocates nothing. Level memory (0.5 MB at
+/// 513^2): from the heap, a fresh solve's second call still first-touched it.
 struct GalerkinScratch {
-  std::vector<double> ops;
-  std::vector<double> ap;
+  LevelArray<double> ops;
+  LevelArray<double> ap;
 };
 
 /// Banded LU (no pivoting: the coarse operators are diagonally dominant M-matrix-like) of the

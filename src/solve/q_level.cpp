@@ -40,7 +40,7 @@ QLevel allocateLevel(int w, int h) {
 
 namespace {
 
-std::uint32_t findRoot(std::vector<NodeRun>& runs, std::uint32_t r) {
+std::uint32_t findRoot(LevelArray<NodeRun>& runs, std::uint32_t r) {
   while (runs[r].parent != r) {
     runs[r].parent = runs[runs[r].parent].parent;  // path halving
     r = runs[r].parent;
@@ -73,7 +73,7 @@ int nextNode(const Node* row, int px, int end, bool free) {
 // tests four neighbours per node and, on random-block maps, pushes most of them: measured
 // 2.7 ns per node for a scanline fill at 513^2.
 void markReachable(QLevel& L) {
-  std::vector<NodeRun>& runs = L.runs;
+  LevelArray<NodeRun>& runs = L.runs;
   std::vector<std::uint32_t>& first = L.row_runs;  // first run of each padded row
   runs.clear();
   first.assign(static_cast<std::size_t>(L.h) + 2, 0);

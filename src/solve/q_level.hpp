@@ -59,7 +59,7 @@ struct QLevel {
   LevelArray<Node> node;                // padded; ghosts are Obstacle
   LevelArray<std::uint8_t> reach;       // padded; 1 on free nodes 4-connected to a goal
   std::vector<std::size_t> goals;       // padded indices of the goal nodes (finishLevel)
-  std::vector<NodeRun> runs;            // finishLevel's scratch, kept with the level
+  LevelArray<NodeRun> runs;             // finishLevel's scratch, kept with the level
   std::vector<std::uint32_t> row_runs;  // finishLevel's scratch: first run of each row
   std::vector<std::size_t> near_goal;   // free nodes next to a point goal (goal_relaxation.hpp)
 
