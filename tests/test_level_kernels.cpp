@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -256,6 +257,48 @@ TEST(LevelKernels, ResidualIsFMinusTheOperator) {
           const double want = L.mask[i] * (neighbourSum(L, i) + L.f[i] - L.u[i]);
           ASSERT_NEAR(L.r[i], want, kRounding) << w << "x" << h << " at " << px << "," << py;
         }
+      }
+    }
+  }
+}
+
+// The FMG start's right-hand side (galerkin_cycle.cpp, fmgStart): residualOfGoalData evaluates
+// only the rows beside a goal, and must give the bits of residual() after resetting u to the
+// goal data, with goals in one row, in rows far apart, at the map's edges and with a gauge.
+TEST(LevelKernels, ResidualOfGoalDataEqualsTheFullResidual) {
+  for (const auto& [w, h] : kSizes) {
+    for (int layout = 0; layout < 4; ++layout) {
+      OccupancyMap m = testing::randomBlockMap(w, h, 0.15, 2, static_cast<std::uint64_t>(w + h));
+      m.goals.clear();
+      const std::vector<Cell> spots[4] = {{{w / 2, h / 2}},
+                                          {{0, 0}, {w - 1, h - 1}},
+                                          {{w / 3, h / 4}, {w / 3 + 1, h / 4}, {w - 1, h / 2}},
+                                          {{w / 2, 0}}};
+      for (Cell c : spots[layout]) {
+        c = {std::min(c.x, w - 1), std::min(c.y, h - 1)};
+        m.cells[c] = Occupancy::Free;
+        m.goals.push_back(c);
+      }
+      const Problem pb = testing::problemOf(m, layout == 2 ? 1.2 : 0.0, {0.6, 0.8});
+      const std::optional<detail::Gauge> gauge = detail::symmetricGauge(pb);
+      QLevel a = detail::makeFineLevel(pb);
+      if (layout == 2 && gauge) detail::makeFineLevel(pb, a, &*gauge);
+      std::mt19937_64 rng(static_cast<std::uint64_t>(7 * w + h + layout));
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      for (std::size_t i = 0; i < a.padded(); ++i) {
+        if (a.mask[i] != 0.0) a.u[i] = unit(rng);  // a previous solve's field
+        if (a.mask[i] != 0.0) a.r[i] = unit(rng);
+      }
+      QLevel b = a;
+      detail::residualOfGoalData(a);
+      for (std::size_t i = 0; i < b.padded(); ++i) {
+        if (b.node[i] != Node::Goal) b.u[i] = 0.0;
+      }
+      detail::residual(b);
+      for (std::size_t i = 0; i < a.padded(); ++i) {
+        ASSERT_EQ(a.u[i], b.u[i]) << w << "x" << h << " layout " << layout << " at " << i;
+        ASSERT_EQ(a.r[i], b.r[i]) << w << "x" << h << " layout " << layout << " at " << i;
+        ASSERT_EQ(std::signbit(a.r[i]), std::signbit(b.r[i]));
       }
     }
   }

@@ -322,14 +322,10 @@ void GalerkinHierarchy::fmgStart(QLevel& fine, int cycles, std::vector<double>& 
   using Clock = std::chrono::steady_clock;
   ms.assign(levels_.size(), 0.0);
   for (std::size_t l = 0; l < levels_.size(); ++l) bands_[l] = RowBand::all(levels_[l].h);
-  const std::size_t n = fine.padded();
   // Goals keep their Dirichlet value (1, or 1 / g with a gauge: q_level.hpp), the rest is 0.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (fine.node[i] != Node::Goal) fine.u[i] = 0.0;
-  }
   // The goal data as a right-hand side on every level: b_0 = W u_goal on free fine nodes (the
   // residual of u = Dirichlet data), b_{l+1} = R b_l.
-  detail::residual(fine);
+  residualOfGoalData(fine);
   galerkinRestrict(fine.r.data(), fine.stride, levels_[0], levels_[0].b);
   for (std::size_t l = 1; l < levels_.size(); ++l) {
     galerkinRestrict(levels_[l - 1].b.data(), levels_[l - 1].stride, levels_[l], levels_[l].b);

@@ -107,6 +107,22 @@ void residual(QLevel& L) {
   residualOfRows(L, 1, L.h, 0.0);
 }
 
+HBVP_SIMD_CLONES void residualOfGoalData(QLevel& L) {
+  const Node* node = L.node.data();
+  double* u = L.u.data();
+  const std::size_t n = L.padded();
+  for (std::size_t i = 0; i < n; ++i) u[i] = node[i] == Node::Goal ? u[i] : 0.0;  // vectorised
+  // L.goals is in index order (finishLevel): rows g0 + 1 .. g1 - 1 hold every goal.
+  const auto s = static_cast<std::size_t>(L.stride);
+  const int g0 = L.goals.empty() ? L.h + 1 : static_cast<int>(L.goals.front() / s) - 1;
+  const int g1 = L.goals.empty() ? L.h + 1 : static_cast<int>(L.goals.back() / s) + 1;
+  double* r = L.r.data();
+  // Away from the goals every term of the residual is +0: the rows are zeroed instead.
+  std::fill(r + s, r + static_cast<std::size_t>(std::max(g0, 1)) * s, 0.0);
+  std::fill(r + static_cast<std::size_t>(std::min(g1 + 1, L.h + 1)) * s, r + n - s, 0.0);
+  residualOfRows(L, g0, g1, 0.0);
+}
+
 void residualDroppingConverged(QLevel& L, double drop) {
   residualOfRows(L, 1, L.h, drop);
 }

@@ -222,6 +222,10 @@ void residualDroppingConverged(QLevel& L, double drop);
 /// The residual (with `drop` > 0: residualDroppingConverged's) of padded rows first..last
 /// only, clipped to the interior; the other rows of r keep their values.
 void residualOfRows(QLevel& L, int first, int last, double drop);
+/// u = the Dirichlet data (goal nodes keep their value, every other node 0) and r = its
+/// residual, W u on the free neighbours of a goal and 0 elsewhere: the same bits as residual()
+/// after that u, but only the rows beside a goal are evaluated (the FMG start's b_0).
+void residualOfGoalData(QLevel& L);
 
 /// Relative residual of the solution level (f = 0): max over free reachable nodes with q > 0
 /// of |sum w q_nb - q_c| / q_c. `underflowed` counts free reachable nodes where q == 0 (or
