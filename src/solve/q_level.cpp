@@ -19,14 +19,13 @@ void allocateLevel(QLevel& L, int w, int h) {
   L.h = h;
   L.stride = w + 2;
   const std::size_t n = L.padded();
-  for (LevelArray<double>* a : {&L.u, &L.f, &L.mask}) a->assign(n, 0.0);
-  // Scratch whose interior every pass writes before it reads it (residual() writes r on
-  // every interior node, and prev is copied from u before takeChange), and whose ghosts no
-  // pass writes: a level of the same shape keeps them as they are (0.2 ms of a kept 513^2
+  L.f.assign(n, 0.0);
+  // Arrays whose interior is written before it is read (finishLevel writes u and mask on every
+  // interior node, residual() r, and prev is copied from u before takeChange), and whose ghosts
+  // no pass writes: a level of the same shape keeps them as they are (0.3 ms of a kept 513^2
   // solve).
   if (!same_shape) {
-    L.r.assign(n, 0.0);
-    L.prev.assign(n, 0.0);
+    for (LevelArray<double>* a : {&L.u, &L.mask, &L.r, &L.prev}) a->assign(n, 0.0);
   }
   L.node.assign(n, Node::Obstacle);
   L.reach.assign(n, 0);

@@ -73,6 +73,8 @@ struct QLevel {
 /// Sizes every array of `level` for w x h cells (all zero, all nodes Obstacle), in the buffers
 /// it already holds where they are large enough: a level kept across solves (SolverWorkspace)
 /// is rebuilt without touching fresh memory, whose first-touch page faults dominate the setup.
+/// A level of the same shape keeps the interior of u, mask, r and prev (their ghosts are 0):
+/// finishLevel writes u and mask, the passes r and prev.
 void allocateLevel(QLevel& level, int w, int h);
 QLevel allocateLevel(int w, int h);
 /// Fills masks, colour masks, weights and the reachability flags from `node`, with stencil
