@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "../tests/shared_maps.hpp"
 #include "../tests/solve_support.hpp"

@@ -303,7 +303,7 @@ HBVP_SIMD_CLONES void rapRow(const RapArgs& g, bool nine, int lo, int hi) {
 
 // Dead nodes keep a zero correction: on coarse row J, columns lo..hi, drop every coupling
 // into one. Plane by plane, so that it runs on vectors (as a scalar loop over nodes and
-// slots it was 8% of the first coarsening).
+// slots it was 15% of the first coarsening).
 HBVP_SIMD_CLONES void dropDeadCouplings(GalerkinLevel& G, int J, int lo, int hi) {
   const std::size_t n = G.padded();
   const std::ptrdiff_t row = J * G.stride;
@@ -326,11 +326,11 @@ HBVP_SIMD_CLONES void dropDeadCouplings(GalerkinLevel& G, int J, int lo, int hi)
 // from the rows of A, R from the same construction on those of A^T (the operator is
 // non-symmetric for eps > 0).
 //
-// One pass over the fine rows, each gathered once (it was twice, for P and for A P: a fifth
-// of the first coarsening): step J gathers fine rows 2J and 2J + 1, takes the edge weights of
-// coarse row J and the cell weights of row J - 1 (they read the edge weights of row J), and
-// then A P and A_c of coarse row J - 1, whose fine rows 2J - 3 .. 2J - 1 read P up to the edge
-// weights of row J and the cell weights of row J - 1.
+// One pass over the fine rows, each gathered once (it was twice, for P and for A P; the two
+// gathers were a quarter of the first coarsening): step J gathers fine rows 2J and 2J + 1, takes
+// the edge weights of coarse row J and the cell weights of row J - 1 (they read the edge weights of
+// row J), and then A P and A_c of coarse row J - 1, whose fine rows 2J - 3 .. 2J - 1 read P up to
+// the edge weights of row J and the cell weights of row J - 1.
 template <class FineLevel>
 void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box) {
   const bool whole = box == nullptr;

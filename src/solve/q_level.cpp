@@ -22,8 +22,8 @@ void allocateLevel(QLevel& L, int w, int h) {
   L.f.assign(n, 0.0);
   // Arrays whose interior is written before it is read (finishLevel writes u and mask on every
   // interior node, residual() r, and prev is copied from u before takeChange), and whose ghosts
-  // no pass writes: a level of the same shape keeps them as they are (0.3 ms of a kept 513^2
-  // solve).
+  // no pass writes: a level of the same shape keeps them as they are (r and prev were 0.2 ms of
+  // a kept 513^2 solve).
   if (!same_shape) {
     for (LevelArray<double>* a : {&L.u, &L.mask, &L.r, &L.prev}) a->assign(n, 0.0);
   }
@@ -49,8 +49,8 @@ std::uint32_t findRoot(LevelArray<NodeRun>& runs, std::uint32_t r) {
 
 // The first padded column from px up to `end` (exclusive; returned if none) whose node is
 // Free (`free`) or is not. Eight nodes per 64-bit word where the word stays inside the row
-// (little-endian: the lowest byte is the first node):
-// node by node, finding the runs was half of finishLevel on a 513^2 random map.
+// (little-endian: the lowest byte is the first node); node by node, finding the runs was half
+// of finishLevel on a 513^2 random map.
 int nextNode(const Node* row, int px, int end, bool free) {
   static_assert(sizeof(Node) == 1 && static_cast<int>(Node::Free) == 0);
   constexpr std::uint64_t kOnes = 0x0101010101010101u, kHigh = 0x8080808080808080u;
