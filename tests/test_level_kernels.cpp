@@ -186,49 +186,6 @@ TEST(LevelKernels, SweepThenResidualEqualsSweepsAndResidualInTurn) {
   }
 }
 
-// The end of a cycle in one pass (fmg_linear.cpp): the sweeps, the update norm and the
-// relative residual of redBlackSweepThenCycleEnd are the bits of redBlackSweep, takeChange and
-// relativeResidual in turn, with nodes at q <= 0 and marks that flag no row, some and all.
-TEST(LevelKernels, SweepThenCycleEndEqualsThePassesInTurn) {
-  for (const auto& [w, h] : kSizes) {
-    for (bool per_node : {false, true}) {
-      QLevel start = randomLevel(w, h, per_node, static_cast<std::uint64_t>(3 * w + h));
-      std::mt19937_64 rng(static_cast<std::uint64_t>(w * h + 5));
-      std::uniform_real_distribution<double> unit(0.0, 1.0);
-      for (std::size_t i = 0; i < start.padded(); ++i) {
-        if (start.mask[i] == 0.0) continue;
-        start.prev[i] = unit(rng);  // the previous cycle's field
-        const double pick = unit(rng);
-        if (pick < 0.05) start.u[i] = 0.0;
-        if (pick > 0.95) start.u[i] = -1e-3;
-      }
-      for (int sweeps : {0, 1, 3, 4}) {
-        for (double mark : {std::numeric_limits<double>::infinity(), 0.3, 1e-12}) {
-          for (bool relative : {false, true}) {
-            QLevel fused = start;
-            QLevel ref = start;
-            detail::RelativeResidual got;
-            const double change =
-                detail::redBlackSweepThenCycleEnd(fused, sweeps, mark, relative ? &got : nullptr);
-            if (sweeps > 0) detail::redBlackSweep(ref, false, false, sweeps);
-            const detail::RelativeResidual want = detail::relativeResidual(ref, mark);
-            EXPECT_EQ(change, detail::takeChange(ref)) << w << "x" << h << " sweeps " << sweeps;
-            EXPECT_EQ(fused.u, ref.u) << w << "x" << h << " sweeps " << sweeps;
-            EXPECT_EQ(fused.prev, ref.prev) << w << "x" << h << " sweeps " << sweeps;
-            if (!relative) continue;
-            EXPECT_EQ(got.max, want.max) << w << "x" << h << " sweeps " << sweeps;
-            EXPECT_EQ(got.min_q, want.min_q);
-            EXPECT_EQ(got.underflowed, want.underflowed);
-            EXPECT_EQ(got.negative, want.negative);
-            EXPECT_EQ(got.active.first, want.active.first);
-            EXPECT_EQ(got.active.last, want.active.last);
-          }
-        }
-      }
-    }
-  }
-}
-
 // One colour of one row by the scalar kernel.
 void colourRow(QLevel& L, bool rhs, int py, int colour) {
   using detail::kernel::sweepColourRow;

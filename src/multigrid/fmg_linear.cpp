@@ -138,22 +138,15 @@ class LinearFmg {
   }
 
  private:
-  // The relative residual's mark on solution level k: the rows holding a node at or above it
-  // are the ones still moving (nextBand).
-  double markFor(int k) const {
-    return k == 0 && bandsAllowed() ? kDropBelow * opt_.tolerance
-                                    : std::numeric_limits<double>::infinity();
-  }
-  // Stopping norm of the solution level k after a sweep or a cycle whose update is `update`;
-  // `taken`: its relative residual, if the cycle's last pass took it already.
-  double norm(int k, double update, const RelativeResidual* taken = nullptr) {
+  // Stopping norm of the solution level k after a sweep or a cycle whose update is `update`.
+  double norm(int k, double update) {
     if (opt_.criterion == StopCriterion::UpdateMaxNorm) {
       underflowed_ = 0;
       return update;
     }
     const bool bands = k == 0 && bandsAllowed();
-    const RelativeResidual rr =
-        taken != nullptr ? *taken : relativeResidual(levels_[k], markFor(k));
+    const RelativeResidual rr = relativeResidual(
+        levels_[k], bands ? kDropBelow * opt_.tolerance : std::numeric_limits<double>::infinity());
     underflowed_ = rr.underflowed;
     negative_ = rr.negative;
     min_q_ = rr.min_q;
@@ -241,26 +234,15 @@ class LinearFmg {
       ++j;
       preSmoothThenResidual(k, band);  // line 7, and r for line 8
       coarseCorrection(k, band);       // lines 8-11
-      // Line 12, and the cycle's update and norm: in the red-black sweeps' pass over memory
-      // where they cover every row (two passes of their own otherwise, 8% of a default solve
-      // on willow_garage).
-      double update = 0.0;
-      RelativeResidual rr;
-      const bool fused = band.covers(L.h) && order_ == Order::RedBlack;
-      const bool relative = opt_.criterion != StopCriterion::UpdateMaxNorm;
-      if (fused) {
-        update = redBlackSweepThenCycleEnd(L, mg.post_smooth, markFor(k), relative ? &rr : nullptr);
+      if (band.covers(L.h)) {
+        relaxTimes<false>(L, order_, mg.post_smooth);  // line 12
       } else {
-        if (band.covers(L.h)) {
-          relaxTimes<false>(L, order_, mg.post_smooth);
-        } else {
-          redBlackSweepRows(L, false, mg.post_smooth, band);
-        }
-        update = takeChange(L);
+        redBlackSweepRows(L, false, mg.post_smooth, band);
       }
+      const double update = takeChange(L);
       if (j == 1) first = update;
       const double before = n;
-      n = norm(k, update, fused && relative ? &rr : nullptr);
+      n = norm(k, update);
       // A band cycle that did not lower the norm: the rows outside the band were not settled
       // after all (see kBandMargin).
       if (!band.covers(L.h) && !(n < before)) bands_off_ = true;

@@ -27,11 +27,66 @@ template <bool kUniform, bool kDrop>
 
 template <bool kUniform>
 [[gnu::always_inline]] inline RelativeResidual relativeRows(const QLevel& L, double mark) {
+  const double* u = L.u.data();
+  const unsigned char* reach = L.reach.data();
   const kernel::Weights<kUniform> w(L);
   const simd::Weights<kUniform> vw(L);
-  RelativeRows<kUniform> rows(L, w, vw, mark);
-  for (int py = 1; py <= L.h; ++py) rows.row(py);
-  return rows.result();
+  const std::ptrdiff_t s = L.stride;
+  const double inf = std::numeric_limits<double>::infinity();
+  Vec worst{}, smallest = simd::splat(inf);
+  simd::Mask nan{}, underflowed{}, negative{};  // counts are negated: a true lane is -1
+  RelativeResidual out;
+  bool scalar_nan = false;
+  const Vec vmark = simd::splat(mark);
+  for (int py = 1; py <= L.h; ++py) {
+    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
+    const std::ptrdiff_t e = b + L.w;
+    std::ptrdiff_t i = b;
+    simd::Mask moving{};  // lanes of this row at or above the mark, or with q <= 0
+    bool row_moving = false;
+    for (; i + kLanes <= e; i += kLanes) {
+      const simd::Mask in = simd::loadFlags(reach + i);
+      const Vec c = simd::load(u + i);
+      const simd::Mask pos = in & (c > 0.0);
+      const simd::Mask neg = in & (c < 0.0);
+      underflowed += in & ~pos & ~neg;
+      negative += neg;
+      const Vec sum = vw.sumAt(u, i, s);
+      const Vec rel = simd::select(pos, simd::abs(sum - c) / c, Vec{});
+      nan |= rel != rel;
+      moving |= (in & ~pos) | ~(rel < vmark);
+      worst = rel > worst ? rel : worst;
+      const Vec q = simd::select(pos, c, simd::splat(inf));
+      smallest = q < smallest ? q : smallest;
+    }
+    for (; i < e; ++i) {
+      if (!reach[i]) continue;
+      if (!(u[i] > 0.0)) {
+        ++(u[i] < 0.0 ? out.negative : out.underflowed);
+        row_moving = true;
+        continue;
+      }
+      const double rel = std::abs(kernel::neighbourSum<kUniform>(u, w, i, s) - u[i]) / u[i];
+      scalar_nan |= std::isnan(rel);
+      row_moving |= !(rel < mark);
+      out.max = std::max(out.max, rel);
+      out.min_q = std::min(out.min_q, u[i]);
+    }
+    for (int k = 0; k < kLanes; ++k) row_moving |= moving[k] != 0;
+    if (row_moving) {
+      out.active.first = std::min(out.active.first, py);
+      out.active.last = py;
+    }
+  }
+  for (int k = 0; k < kLanes; ++k) {
+    out.max = std::max(out.max, worst[k]);
+    out.min_q = std::min(out.min_q, smallest[k]);
+    out.underflowed -= underflowed[k];
+    out.negative -= negative[k];
+    scalar_nan |= nan[k] != 0;
+  }
+  if (scalar_nan) out.max = std::numeric_limits<double>::quiet_NaN();
+  return out;
 }
 
 }  // namespace

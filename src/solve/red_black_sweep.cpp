@@ -117,29 +117,6 @@ template <bool kUniform>
   return rhs ? run.template operator()<false, true>() : run.template operator()<false, false>();
 }
 
-// The post-smoothing of a cycle on every row, then its update norm and (kRelative) the
-// relative residual, each row taken in the sweeps' pass as soon as it and its neighbours are
-// final.
-template <bool kUniform, bool kRelative>
-[[gnu::always_inline]] inline double sweepThenCycleEnd(QLevel& L, int sweeps, double mark,
-                                                       RelativeResidual* relative) {
-  const kernel::Weights<kUniform> w(L);
-  const simd::Weights<kUniform> vw(L);
-  ChangeRows change;
-  RelativeRows<kUniform> rows(L, w, vw, mark);
-  kernel::fusedRedBlack(
-      RowBand::all(L.h), sweeps,
-      [&](int py, int colour, bool) __attribute__((always_inline)) {
-        return colourRow<kUniform, false, false>(L, w, vw, py, colour);
-      },
-      [&](int py) __attribute__((always_inline)) {
-        change.row(L, py);
-        if constexpr (kRelative) rows.row(py);
-      });
-  if constexpr (kRelative) *relative = rows.result();
-  return change.result();
-}
-
 RowBand clip(RowBand band, const QLevel& L) {
   return {std::max(band.first, 1), std::min(band.last, L.h)};
 }
@@ -159,19 +136,6 @@ void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop) {
 
 HBVP_SIMD_CLONES double redBlackSweep(QLevel& L, bool rhs, bool norm, int sweeps) {
   return sweepRows(L, rhs, norm, sweeps, RowBand::all(L.h));
-}
-
-HBVP_SIMD_CLONES double redBlackSweepThenCycleEnd(QLevel& L, int sweeps, double mark,
-                                                  RelativeResidual* relative) {
-  if (sweeps < 1) {
-    if (relative != nullptr) *relative = relativeResidual(L, mark);
-    return takeChange(L);
-  }
-  auto run = [&]<bool kUniform>() __attribute__((always_inline)) {
-    return relative != nullptr ? sweepThenCycleEnd<kUniform, true>(L, sweeps, mark, relative)
-                               : sweepThenCycleEnd<kUniform, false>(L, sweeps, mark, relative);
-  };
-  return L.uniform ? run.template operator()<true>() : run.template operator()<false>();
 }
 
 HBVP_SIMD_CLONES void redBlackSweepRows(QLevel& L, bool rhs, int sweeps, RowBand band) {

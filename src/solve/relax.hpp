@@ -250,10 +250,4 @@ RelativeResidual relativeResidual(const QLevel& L,
 /// NaN if any node changed by NaN.
 double takeChange(QLevel& L);
 
-/// The end of a cycle on a solution level (f = 0) in one pass over memory: `sweeps` red-black
-/// sweeps of every row, then takeChange() and, unless `relative` is null,
-/// relativeResidual(L, mark) into it. Each row is taken as soon as it and the rows beside it
-/// are final, while they are in cache; the same values as the three passes in turn.
-double redBlackSweepThenCycleEnd(QLevel& L, int sweeps, double mark, RelativeResidual* relative);
-
 }  // namespace hbvp::detail
