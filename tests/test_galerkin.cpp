@@ -32,15 +32,16 @@ Problem openProblem(int w, int h, double eps, int wall = -1) {
   return makeProblem(map, {}, po);
 }
 
-float slot(const GalerkinLevel& G, const detail::LevelArray<float>& t, int I, int J, int s) {
+float slot(const GalerkinLevel& G, const detail::UninitialisedLevelArray<float>& t, int I, int J,
+           int s) {
   return GalerkinLevel::plane(t, G.padded(), s)[G.at(I, J)];
 }
 
 // Weight of transfer t (P or R of G, TransferSlot planes) between fine node (gx, gy) and
 // coarse node (X, Y), all padded: read from the slot that maps that fine node to that target,
 // 0 where none does. Written from the slot table of galerkin.hpp, not from the setup's code.
-double transferWeight(const GalerkinLevel& G, const detail::LevelArray<float>& t, int gx, int gy,
-                      int X, int Y) {
+double transferWeight(const GalerkinLevel& G, const detail::UninitialisedLevelArray<float>& t,
+                      int gx, int gy, int X, int Y) {
   const int ox = gx >> 1, oy = gy >> 1, dx = X - ox, dy = Y - oy;
   if (dx < 0 || dx > 1 || dy < 0 || dy > 1) return 0.0;
   int s = -1;
@@ -261,7 +262,8 @@ TEST(Galerkin, SmoothAndResidualMatchPlainLoops) {
         G.f[C] = live ? unit(rng) : 0.0;
       }
     }
-    auto au = [&](const detail::LevelArray<double>& u, std::size_t C, bool with_west_and_centre) {
+    auto au = [&](const detail::UninitialisedLevelArray<double>& u, std::size_t C,
+                  bool with_west_and_centre) {
       double sum = 0.0;
       for (int k = 0; k < 9; ++k) {
         if (!with_west_and_centre && (k == 3 || k == 4)) continue;
@@ -278,7 +280,7 @@ TEST(Galerkin, SmoothAndResidualMatchPlainLoops) {
         ASSERT_NEAR(G.r[C], want, 1e-13) << w << "x" << h << " at " << I << "," << J;
       }
     }
-    detail::LevelArray<double> ref = G.u;
+    detail::UninitialisedLevelArray<double> ref = G.u;
     for (int J = 1; J <= G.h; ++J) {
       for (int I = 1; I <= G.w; ++I) {
         const std::size_t C = G.at(I, J);
@@ -326,7 +328,8 @@ TEST(Galerkin, TransfersMatchPlainLoops) {
     const GalerkinLevel G = detail::coarsenQLevel(fine);
     std::mt19937_64 rng(static_cast<std::uint64_t>(h));
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    detail::LevelArray<double> r(fine.padded(), 0.0), e(G.padded(), 0.0), u(fine.padded(), 0.0);
+    detail::UninitialisedLevelArray<double> r(fine.padded(), 0.0), e(G.padded(), 0.0),
+        u(fine.padded(), 0.0);
     for (int y = 1; y <= fine.h; ++y) {
       for (int x = 1; x <= fine.w; ++x) {
         r[fine.at(x, y)] = fine.mask[fine.at(x, y)] * unit(rng);
@@ -341,7 +344,7 @@ TEST(Galerkin, TransfersMatchPlainLoops) {
     };
     auto P = [&](int I, int J, int s) { return static_cast<double>(slot(G, G.p, I, J, s)); };
     auto rf = [&](int x, int y) { return r[fine.at(x, y)]; };
-    detail::LevelArray<double> out(G.padded(), 0.0);
+    detail::UninitialisedLevelArray<double> out(G.padded(), 0.0);
     detail::galerkinRestrict(r.data(), fine.stride, G, out);
     for (int J = 1; J <= G.h; ++J) {
       for (int I = 1; I <= G.w; ++I) {
@@ -357,7 +360,7 @@ TEST(Galerkin, TransfersMatchPlainLoops) {
         ASSERT_NEAR(out[G.at(I, J)], want, 1e-13) << w << "x" << h << " at " << I << "," << J;
       }
     }
-    const detail::LevelArray<double> before = u;
+    const detail::UninitialisedLevelArray<double> before = u;
     detail::galerkinProlongAdd(G, e, u.data(), fine.stride, fine.w, fine.h);
     auto E = [&](int I, int J) { return e[G.at(I, J)]; };
     for (int Y = 1; Y <= fine.h; ++Y) {
@@ -389,7 +392,7 @@ TEST(Galerkin, BandedLuSolvesTheCoarsestLevel) {
     GalerkinLevel G = detail::coarsenQLevel(fine);
     detail::BandedLu lu;
     detail::factorCoarsest(G, lu);
-    detail::LevelArray<double> f(G.padded(), 0.0), u(G.padded(), 0.0);
+    detail::UninitialisedLevelArray<double> f(G.padded(), 0.0), u(G.padded(), 0.0);
     for (int J = 1; J <= G.h; ++J)
       for (int I = 1; I <= G.w; ++I)
         f[G.at(I, J)] = G.dinv[G.at(I, J)] != 0.0 ? std::sin(3.0 * I + 7.0 * J) : 0.0;

@@ -102,7 +102,7 @@ TEST(GoalRelaxation, SweepsSolveEquationTwoOnTheBox) {
     std::vector<std::size_t> box;
     detail::findGoalNeighbourhood(L, 5, box);
     ASSERT_GT(box.size(), 50u);
-    const detail::LevelArray<double> before = L.u;
+    const auto before = L.u;
     detail::relaxGoalNeighbourhood(L, box, 400);
     const std::ptrdiff_t s = L.stride;
     double worst = 0.0;

@@ -348,7 +348,7 @@ TEST(LevelKernels, ProlongationIsBilinear) {
     for (int J = 1; J <= coarse.h; ++J) {
       for (int I = 1; I <= coarse.w; ++I) coarse.u[coarse.at(I, J)] = unit(rng);
     }
-    const detail::LevelArray<double> before = fine.u;
+    const auto before = fine.u;
     detail::prolongAdd(coarse, fine);
     auto e = [&](int I, int J) { return coarse.u[coarse.at(I, J)]; };
     for (int Y = 1; Y <= fine.h; ++Y) {
@@ -483,7 +483,7 @@ TEST(LevelKernels, RelativeResidualAndChangeReportNaN) {
 TEST(LevelKernels, TakeChangeIsTheMaxUpdateAndCopies) {
   for (const auto& [w, h] : kSizes) {
     QLevel L = randomLevel(w, h, false, static_cast<std::uint64_t>(w * h));
-    detail::LevelArray<double> old = L.u;
+    const auto old = L.u;
     L.prev = old;
     std::mt19937_64 rng(static_cast<std::uint64_t>(w));
     std::uniform_real_distribution<double> unit(-1.0, 1.0);

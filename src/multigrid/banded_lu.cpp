@@ -51,7 +51,8 @@ void factorCoarsest(const GalerkinLevel& L, BandedLu& lu) {
   }
 }
 
-void solveBanded(BandedLu& lu, const LevelArray<double>& f, LevelArray<double>& u) {
+void solveBanded(BandedLu& lu, const UninitialisedLevelArray<double>& f,
+                 UninitialisedLevelArray<double>& u) {
   const int width = 2 * lu.band + 1;
   auto entry = [&](int i, int j) {
     return lu.lu[static_cast<std::size_t>(i) * width + (j - i + lu.band)];

@@ -48,22 +48,24 @@ enum TransferSlot : int {
 };
 
 struct GalerkinLevel {
-  int w = 0, h = 0;            // interior nodes
-  std::ptrdiff_t stride = 0;   // w + 2
-  LevelArray<float> a;         // 9 planes of padded() nodes (coef); dead rows/columns are 0
-  LevelArray<double> dinv;     // 1 / a_centre on live nodes, 0 on dead nodes and ghosts
-  LevelArray<double> u, f, r;  // padded, ghosts 0
-  LevelArray<double> b;        // FMG only: the restricted right-hand side of the full problem
-  LevelArray<float> p;         // prolongation from this level to the finer one (TransferSlot)
-  LevelArray<float> rt;        // restriction from the finer level to this one (TransferSlot)
+  int w = 0, h = 0;           // interior nodes
+  std::ptrdiff_t stride = 0;  // w + 2
+  // Every array is sized with zero ghosts, its interior written before it is read
+  // (galerkin_setup.cpp), so none is zero-filled in full.
+  UninitialisedLevelArray<float> a;         // 9 planes of padded() nodes (coef); dead rows 0
+  UninitialisedLevelArray<double> dinv;     // 1 / a_centre on live nodes, 0 on dead nodes
+  UninitialisedLevelArray<double> u, f, r;  // padded
+  UninitialisedLevelArray<double> b;        // FMG only: the restricted right-hand side
+  UninitialisedLevelArray<float> p;         // prolongation from this level to the finer one (slots)
+  UninitialisedLevelArray<float> rt;        // restriction from the finer level to this one (slots)
   /// The finer level's operator is symmetric (eps = 0: every weight of eq. (2) is 1/4; or a
   /// gauged stencil; and P^T A P keeps the symmetry): R = P^T, which the construction on A^T gives
   /// bit for bit, so rt is neither computed nor stored (9 floats a coarse node, about a tenth of a
   /// first solve's memory) and restriction() is p.
   bool symmetric = false;
-  const LevelArray<float>& restriction() const { return symmetric ? p : rt; }
+  const UninitialisedLevelArray<float>& restriction() const { return symmetric ? p : rt; }
   /// Slot `slot` of the transfer weights t (p or rt): padded() floats from there.
-  static const float* plane(const LevelArray<float>& t, std::size_t padded, int slot) {
+  static const float* plane(const UninitialisedLevelArray<float>& t, std::size_t padded, int slot) {
     return t.data() + static_cast<std::size_t>(slot) * padded;
   }
   std::size_t at(int px, int py) const {
@@ -163,11 +165,12 @@ class GalerkinHierarchy {
 /// out = R fine_r on live coarse nodes, 0 elsewhere.
 /// With `first`, `last`: coarse padded rows first..last only.
 void galerkinRestrict(const double* fine_r, std::ptrdiff_t fs, const GalerkinLevel& coarse,
-                      LevelArray<double>& out, int first = 1, int last = 1 << 30);
+                      UninitialisedLevelArray<double>& out, int first = 1, int last = 1 << 30);
 /// fine_u += P e (P is 0 on fixed fine nodes).
 /// With `first`, `last`: fine padded rows first..last only.
-void galerkinProlongAdd(const GalerkinLevel& coarse, const LevelArray<double>& e, double* fine_u,
-                        std::ptrdiff_t fs, int fw, int fh, int first = 1, int last = 1 << 30);
+void galerkinProlongAdd(const GalerkinLevel& coarse, const UninitialisedLevelArray<double>& e,
+                        double* fine_u, std::ptrdiff_t fs, int fw, int fh, int first = 1,
+                        int last = 1 << 30);
 
 /// P, R and A_c = R A P of the coarse level of `fine` (the problem's level, whose operator is
 /// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers (galerkin_setup.cpp).
@@ -190,6 +193,7 @@ void galerkinSmooth(GalerkinLevel& L, int sweeps = 1, bool then_residual = false
 void galerkinResidual(GalerkinLevel& L);
 
 void factorCoarsest(const GalerkinLevel& L, BandedLu& lu);
-void solveBanded(BandedLu& lu, const LevelArray<double>& f, LevelArray<double>& u);
+void solveBanded(BandedLu& lu, const UninitialisedLevelArray<double>& f,
+                 UninitialisedLevelArray<double>& u);
 
 }  // namespace hbvp::detail

@@ -33,7 +33,7 @@ struct Columns {
 // out(C) = sum of the 9 fine residuals around 2C, each weighted by the restriction slot that
 // maps it to C; eight coarse nodes per vector (fine columns split into even and odd).
 HBVP_SIMD_CLONES void galerkinRestrict(const double* r, std::ptrdiff_t fs, const GalerkinLevel& G,
-                                       LevelArray<double>& out, int first, int last) {
+                                       UninitialisedLevelArray<double>& out, int first, int last) {
   const std::size_t n = G.padded();
   const float* t[kTransfer];
   for (int k = 0; k < kTransfer; ++k) t[k] = GalerkinLevel::plane(G.restriction(), n, k);
@@ -99,9 +99,9 @@ template <bool kFloor>
 // X from coarse c .. c + 7, the even X from c + 1 .. c + 8, interleaved by shuffles.
 template <bool kFloor>
 [[gnu::always_inline]] inline void prolongAddImpl(const GalerkinLevel& G,
-                                                  const LevelArray<double>& e, double* u,
-                                                  std::ptrdiff_t fs, int fw, int fh, int first,
-                                                  int last) {
+                                                  const UninitialisedLevelArray<double>& e,
+                                                  double* u, std::ptrdiff_t fs, int fw, int fh,
+                                                  int first, int last) {
   const std::size_t n = G.padded();
   const float* p[kTransfer];
   for (int k = 0; k < kTransfer; ++k) p[k] = GalerkinLevel::plane(G.p, n, k);
@@ -157,16 +157,17 @@ template <bool kFloor>
   }
 }
 
-HBVP_SIMD_CLONES void prolongFloor(const GalerkinLevel& G, const LevelArray<double>& e, double* u,
-                                   std::ptrdiff_t fs, int fw, int fh, int first, int last) {
+HBVP_SIMD_CLONES void prolongFloor(const GalerkinLevel& G, const UninitialisedLevelArray<double>& e,
+                                   double* u, std::ptrdiff_t fs, int fw, int fh, int first,
+                                   int last) {
   prolongAddImpl<true>(G, e, u, fs, fw, fh, first, last);
 }
 
 }  // namespace
 
-HBVP_SIMD_CLONES void galerkinProlongAdd(const GalerkinLevel& G, const LevelArray<double>& e,
-                                         double* u, std::ptrdiff_t fs, int fw, int fh, int first,
-                                         int last) {
+HBVP_SIMD_CLONES void galerkinProlongAdd(const GalerkinLevel& G,
+                                         const UninitialisedLevelArray<double>& e, double* u,
+                                         std::ptrdiff_t fs, int fw, int fh, int first, int last) {
   prolongAddImpl<false>(G, e, u, fs, fw, fh, first, last);
 }
 
@@ -203,7 +204,9 @@ void GalerkinHierarchy::rebuild(const QLevel& fine, int coarsest_cells, int pre_
   for (std::size_t l = 1; l < n; ++l) {
     coarsenGalerkin(levels_[l - 1], levels_[l], scratch_, nullptr);
   }
-  for (std::size_t l = 0; l < n; ++l) levels_[l].b.assign(levels_[l].padded(), 0.0);
+  for (GalerkinLevel& L : levels_) {
+    sizeWithZeroGhosts(L.b, static_cast<std::size_t>(L.stride), static_cast<std::size_t>(L.h) + 2);
+  }
   factorCoarsest(levels_[n - 1], coarsest_);
 }
 

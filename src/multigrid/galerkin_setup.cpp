@@ -60,28 +60,17 @@ std::size_t rowLength(std::ptrdiff_t cs) {
 // The transfer planes of a coarse level (p or rt), offset to coarse row J.
 struct TransferRow {
   float* t[kTransfer];
-  TransferRow(LevelArray<float>& v, std::size_t plane, std::ptrdiff_t row) {
+  TransferRow(UninitialisedLevelArray<float>& v, std::size_t plane, std::ptrdiff_t row) {
     for (int k = 0; k < kTransfer; ++k) t[k] = v.data() + static_cast<std::size_t>(k) * plane + row;
   }
 };
 
-// Sizes v to `planes` planes of G's padded nodes and zeroes each plane's ghost ring, for an
-// array whose interior the caller writes in full: as a level rebuilt in its own buffers, where
-// a zero fill of every node (assign) would only be overwritten (a tenth of a rebuild's time
-// went to such fills).
+// Sizes v to `planes` planes of G's padded nodes, ghosts zeroed (level_memory.hpp): the
+// interior of each is written in full below.
 template <class T>
-void sizeWithZeroGhosts(LevelArray<T>& v, const GalerkinLevel& G, int planes) {
-  const std::size_t n = G.padded(), s = static_cast<std::size_t>(G.stride);
-  v.resize(static_cast<std::size_t>(planes) * n);
-  for (int k = 0; k < planes; ++k) {
-    T* p = v.data() + static_cast<std::size_t>(k) * n;
-    std::fill(p, p + s, T{});
-    std::fill(p + n - s, p + n, T{});
-    for (std::size_t row = s; row < n - s; row += s) {
-      p[row] = T{};
-      p[row + s - 1] = T{};
-    }
-  }
+void sizeWithZeroGhosts(UninitialisedLevelArray<T>& v, const GalerkinLevel& G, int planes) {
+  sizeWithZeroGhosts(v, static_cast<std::size_t>(G.stride), static_cast<std::size_t>(G.h) + 2,
+                     planes);
 }
 
 // Pass 1 of the interpolation on coarse row J: the coincident weight (fine (2I, 2J)) and the
@@ -353,7 +342,7 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
     }
     sizeWithZeroGhosts(G.a, G, 9);  // rapRow writes every interior node
     sizeWithZeroGhosts(G.dinv, G, 1);
-    for (LevelArray<double>* v : {&G.u, &G.f, &G.r}) v->assign(n, 0.0);
+    for (UninitialisedLevelArray<double>* v : {&G.u, &G.f, &G.r}) sizeWithZeroGhosts(*v, G, 1);
   }
   const CoarseBox all{0, 0, G.w + 1, G.h + 1};
   const CoarseBox& B = whole ? all : *box;
@@ -411,7 +400,7 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
     }
     rapRow(g, FineLevel::kNine, I0, I1);
   };
-  LevelArray<float>* out[2] = {&G.p, &G.rt};
+  UninitialisedLevelArray<float>* out[2] = {&G.p, &G.rt};
   for (int J = first; J <= PJ1 + 1; ++J) {
     if (J <= PJ1) {
       for (int r = 0; r < 4; ++r) {

@@ -107,7 +107,7 @@ HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps, bool then_res
   const std::ptrdiff_t s = L.stride;
   auto row = [&](int y) __attribute__((always_inline)) {
     const std::ptrdiff_t b = y * s + 1, e = b + L.w;
-    double west = u[b - 1];
+    Vec west = simd::splat(u[b - 1]);  // in every lane
     std::ptrdiff_t i = b;
     for (; i + kLanes <= e; i += kLanes) {
       const Vec sum = c.apply<false>(u, i, s);
@@ -117,14 +117,16 @@ HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps, bool then_res
       compose<1>(A, B);
       compose<2>(A, B);
       compose<4>(A, B);
-      const Vec x = A + B * simd::splat(west);
+      const Vec x = A + B * west;
       simd::store(u + i, x);
-      west = x[kLanes - 1];
+      // The last lane to every lane in one permute: the carried recurrence is the row's
+      // critical path, and a lane extract then a broadcast is one step longer (2% of the sweep).
+      west = __builtin_shuffle(x, Mask{7, 7, 7, 7, 7, 7, 7, 7});
     }
-    for (; i < e; ++i) {
+    for (double w = west[0]; i < e; ++i) {
       const double rest = f[i] - c.apply1<false>(u, i, s);
-      west = (rest - c.k[3][i] * west) * d[i];
-      u[i] = west;
+      w = (rest - c.k[3][i] * w) * d[i];
+      u[i] = w;
     }
   };
   // Sweep k + 1 relaxes row y - 1 right after sweep k relaxed row y: rows y - 2 .. y then

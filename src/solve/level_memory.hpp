@@ -18,8 +18,11 @@
 //   rounded size: a fresh solve of a map solved before finds them faulted in.
 // Where the kernel has no transparent huge pages (or another OS), the advice is ignored and
 // the arrays are ordinary memory. Under AddressSanitizer every array is its own allocation.
+#include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <new>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -55,7 +58,9 @@ using LevelArray = std::vector<T, LevelAllocator<T>>;
 
 /// The same memory, but resize() leaves new elements of a trivial type uninitialised: for a
 /// large array that is written in full before it is read (the layer solver's factor pool,
-/// 110 MB on epic/large_maze, whose zero-fill alone was 5% of the solve).
+/// 110 MB on epic/large_maze, whose zero-fill alone was 5% of the solve; the Galerkin levels'
+/// coefficients and transfers; u, r, prev and mask of a level). In the sanitizer build
+/// (HBVP_SANITIZE) new floating-point elements are NaN instead.
 template <class T>
 struct UninitialisedLevelAllocator : LevelAllocator<T> {
   template <class U>
@@ -67,6 +72,14 @@ struct UninitialisedLevelAllocator : LevelAllocator<T> {
   UninitialisedLevelAllocator(const UninitialisedLevelAllocator<U>&) noexcept {}  // NOLINT
   template <class U>
   void construct(U* p) noexcept {
+#ifdef HBVP_POISON_UNINITIALISED
+    // The sanitizer build: a NaN, so that a read before the write the caller promises spreads
+    // into the results and the tests fail (fresh memory is zero, which would hide it).
+    if constexpr (std::is_floating_point_v<U>) {
+      ::new (static_cast<void*>(p)) U(std::numeric_limits<U>::quiet_NaN());
+      return;
+    }
+#endif
     ::new (static_cast<void*>(p)) U;  // default-initialised: no zeroing for trivial types
   }
   template <class U, class... Args>
@@ -76,5 +89,26 @@ struct UninitialisedLevelAllocator : LevelAllocator<T> {
 };
 template <class T>
 using UninitialisedLevelArray = std::vector<T, UninitialisedLevelAllocator<T>>;
+
+/// Sizes v to `planes` planes of a padded grid (`stride` x `rows` nodes each) and zeroes each
+/// plane's ghost ring (first and last row and column), for an array whose interior the caller
+/// writes in full before it reads it: nodes beyond the old size stay uninitialised, those
+/// within keep their values. A zero fill of every node only to overwrite it was 5-7% of a
+/// fresh 513^2 solve.
+template <class T>
+void sizeWithZeroGhosts(UninitialisedLevelArray<T>& v, std::size_t stride, std::size_t rows,
+                        int planes = 1) {
+  const std::size_t n = stride * rows;
+  v.resize(static_cast<std::size_t>(planes) * n);
+  for (int k = 0; k < planes; ++k) {
+    T* p = v.data() + static_cast<std::size_t>(k) * n;
+    std::fill(p, p + stride, T{});
+    std::fill(p + n - stride, p + n, T{});
+    for (std::size_t row = stride; row < n - stride; row += stride) {
+      p[row] = T{};
+      p[row + stride - 1] = T{};
+    }
+  }
+}
 
 }  // namespace hbvp::detail

@@ -23,9 +23,11 @@ void allocateLevel(QLevel& L, int w, int h) {
   // Arrays whose interior is written before it is read (finishLevel writes u and mask on every
   // interior node, residual() r, and prev is copied from u before takeChange), and whose ghosts
   // no pass writes: a level of the same shape keeps them as they are (r and prev were 0.2 ms of
-  // a kept 513^2 solve).
+  // a kept 513^2 solve), another gets zero ghosts and an interior left as it comes.
   if (!same_shape) {
-    for (LevelArray<double>* a : {&L.u, &L.mask, &L.r, &L.prev}) a->assign(n, 0.0);
+    for (UninitialisedLevelArray<double>* a : {&L.u, &L.mask, &L.r, &L.prev}) {
+      sizeWithZeroGhosts(*a, static_cast<std::size_t>(L.stride), static_cast<std::size_t>(h) + 2);
+    }
   }
   L.node.assign(n, Node::Obstacle);
   L.reach.assign(n, 0);

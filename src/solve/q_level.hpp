@@ -43,25 +43,25 @@ struct Gauge {
 std::optional<Gauge> symmetricGauge(const Problem& problem);
 
 struct QLevel {
-  int w = 0;                            // interior cells per row
-  int h = 0;                            // interior rows
-  std::ptrdiff_t stride = 0;            // w + 2
-  double epsilon = 0.0;                 // eps used for this level's stencil
-  Gauge gauge;                          // u = q / g (inactive: u = q); the finest level only
-  bool uniform = true;                  // one stencil for every cell (else the w* arrays hold it)
-  Stencil s;                            // the uniform stencil
-  LevelArray<double> u;                 // unknown (q or e), padded, ghost border = 0
-  LevelArray<double> f;                 // right-hand side, padded (0 on the finest level)
-  LevelArray<double> r;                 // residual scratch, padded, ghost border = 0
-  LevelArray<double> prev;              // copy of u, for the update norm over a V-cycle
-  LevelArray<double> mask;              // 1.0 on free nodes, 0.0 on fixed nodes and ghosts
-  LevelArray<double> wl, wr, wu, wd;    // per-node weights when !uniform (0 on fixed nodes)
-  LevelArray<Node> node;                // padded; ghosts are Obstacle
-  LevelArray<std::uint8_t> reach;       // padded; 1 on free nodes 4-connected to a goal
-  std::vector<std::size_t> goals;       // padded indices of the goal nodes (finishLevel)
-  LevelArray<NodeRun> runs;             // finishLevel's scratch, kept with the level
-  std::vector<std::uint32_t> row_runs;  // finishLevel's scratch: first run of each row
-  std::vector<std::size_t> near_goal;   // free nodes next to a point goal (goal_relaxation.hpp)
+  int w = 0;                             // interior cells per row
+  int h = 0;                             // interior rows
+  std::ptrdiff_t stride = 0;             // w + 2
+  double epsilon = 0.0;                  // eps used for this level's stencil
+  Gauge gauge;                           // u = q / g (inactive: u = q); the finest level only
+  bool uniform = true;                   // one stencil for every cell (else the w* arrays hold it)
+  Stencil s;                             // the uniform stencil
+  UninitialisedLevelArray<double> u;     // unknown (q or e), padded, ghost border = 0
+  LevelArray<double> f;                  // right-hand side, padded (0 on the finest level)
+  UninitialisedLevelArray<double> r;     // residual scratch, padded, ghost border = 0
+  UninitialisedLevelArray<double> prev;  // copy of u, for the update norm over a V-cycle
+  UninitialisedLevelArray<double> mask;  // 1.0 on free nodes, 0.0 on fixed nodes and ghosts
+  LevelArray<double> wl, wr, wu, wd;     // per-node weights when !uniform (0 on fixed nodes)
+  LevelArray<Node> node;                 // padded; ghosts are Obstacle
+  LevelArray<std::uint8_t> reach;        // padded; 1 on free nodes 4-connected to a goal
+  std::vector<std::size_t> goals;        // padded indices of the goal nodes (finishLevel)
+  LevelArray<NodeRun> runs;              // finishLevel's scratch, kept with the level
+  std::vector<std::uint32_t> row_runs;   // finishLevel's scratch: first run of each row
+  std::vector<std::size_t> near_goal;    // free nodes next to a point goal (goal_relaxation.hpp)
 
   std::size_t at(int px, int py) const {
     return static_cast<std::size_t>(py) * static_cast<std::size_t>(stride) +
