@@ -7,6 +7,8 @@
 // (--benchmark_repetitions=N for more). loggs, sor and gs run under a time limit
 // (HBVP_BENCH_LIMIT_S, default 5 s): at the limit their field is what they reached, which the
 // counters show.
+// hbvp/eps0/tol1e-3 is the default solver stopped at a max relative residual of 1e-3, the
+// accuracy the numerical-completeness issue asks of the field (the default is 1e-6).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -43,7 +45,8 @@ const OccupancyMap& mapNamed(const testing::SharedMap& sm) {
   return *slot;
 }
 
-void solveMap(benchmark::State& state, testing::SharedMap sm, Method method, double eps) {
+void solveMap(benchmark::State& state, testing::SharedMap sm, Method method, double eps,
+              double tolerance) {
   ProblemOptions po;
   po.perturbation.epsilon = eps;
   po.perturbation.direction = {1.0, 0.0};
@@ -51,6 +54,7 @@ void solveMap(benchmark::State& state, testing::SharedMap sm, Method method, dou
   SolverOptions so;
   so.method = method;
   if (method != Method::Hbvp) so.time_limit_s = limitSeconds();
+  if (tolerance > 0.0) so.tolerance = tolerance;
   Solution sol;
   try {
     for (auto _ : state) {
@@ -63,7 +67,8 @@ void solveMap(benchmark::State& state, testing::SharedMap sm, Method method, dou
   }
   state.counters["solve_ms"] = sol.report.time_ms;
   state.counters["first_ms"] =
-      firstSolveMs(sm.name + "/" + std::string(toString(method)) + "/" + std::to_string(eps),
+      firstSolveMs(sm.name + "/" + std::string(toString(method)) + "/" + std::to_string(eps) + "/" +
+                       std::to_string(tolerance),
                    sol.report.time_ms);
   state.counters["valid"] = testutil::validFraction(pb, sol.field);
   state.counters["max_rel_res"] = maxRelativeResidual(pb, sol.field);
@@ -77,13 +82,21 @@ const bool registered = [] {
     for (const Method m : {Method::Hbvp, Method::LogGs, Method::Sor, Method::Gs}) {
       auto* b =
           benchmark::RegisterBenchmark((sm.name + "/" + std::string(toString(m)) + "/eps0").c_str(),
-                                       solveMap, sm, m, 0.0)
+                                       solveMap, sm, m, 0.0, 0.0)
               ->Unit(benchmark::kMillisecond)
               ->Iterations(1)
               ->UseRealTime();
       if (m == Method::Hbvp) b->Repetitions(kHbvpRepetitions)->ReportAggregatesOnly(true);
     }
-    benchmark::RegisterBenchmark((sm.name + "/hbvp/eps1").c_str(), solveMap, sm, Method::Hbvp, 1.0)
+    benchmark::RegisterBenchmark((sm.name + "/hbvp/eps0/tol1e-3").c_str(), solveMap, sm,
+                                 Method::Hbvp, 0.0, 1e-3)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->UseRealTime()
+        ->Repetitions(kHbvpRepetitions)
+        ->ReportAggregatesOnly(true);
+    benchmark::RegisterBenchmark((sm.name + "/hbvp/eps1").c_str(), solveMap, sm, Method::Hbvp, 1.0,
+                                 0.0)
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1)
         ->UseRealTime();
