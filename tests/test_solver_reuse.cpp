@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -150,6 +152,35 @@ TEST(LevelMemory, OutputGridIsAFilledGrid) {
   for (const auto& [w, h] : {std::pair{0, 0}, {3, 2}, {700, 500}, {1397, 1213}}) {
     const Grid<double> g = detail::outputGrid(w, h, -0.5);
     EXPECT_EQ(g, Grid<double>(w, h, -0.5)) << w << " x " << h;
+  }
+}
+
+// sizeWithZeroGhosts: every plane's ghost ring is 0 and the interior nodes already there
+// keep their values, when an array grows, shrinks, or stays; in the sanitizer build the new
+// interior nodes are NaN (the poison that makes a read before write fail the tests).
+TEST(LevelMemory, SizeWithZeroGhostsZeroesTheRingOnly) {
+  detail::UninitialisedLevelArray<double> v;
+  using Shape = std::tuple<std::size_t, std::size_t, int>;  // stride, rows, planes
+  for (const auto& [stride, rows, planes] :
+       {Shape{5, 4, 1}, {9, 7, 2}, {9, 7, 2}, {4, 3, 3}, {130, 70, 1}}) {
+    const std::size_t n = stride * rows;
+    const std::size_t kept = std::min(v.size(), n * planes);
+    std::fill(v.begin(), v.end(), 7.0);
+    detail::sizeWithZeroGhosts(v, stride, rows, planes);
+    ASSERT_EQ(v.size(), n * planes);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::size_t at = i % n, row = at / stride, col = at % stride;
+      const bool ghost = row == 0 || row + 1 == rows || col == 0 || col + 1 == stride;
+      if (ghost) {
+        ASSERT_EQ(v[i], 0.0) << stride << " x " << rows << " at " << i;
+      } else if (i < kept) {
+        ASSERT_EQ(v[i], 7.0) << stride << " x " << rows << " at " << i;
+      } else {
+#ifdef HBVP_POISON_UNINITIALISED
+        ASSERT_TRUE(std::isnan(v[i])) << stride << " x " << rows << " at " << i;
+#endif
+      }
+    }
   }
 }
 
