@@ -58,9 +58,9 @@ using LevelArray = std::vector<T, LevelAllocator<T>>;
 
 /// The same memory, but resize() leaves new elements of a trivial type uninitialised: for a
 /// large array that is written in full before it is read (the layer solver's factor pool,
-/// 110 MB on epic/large_maze, whose zero-fill alone was 5% of the solve; the Galerkin levels'
-/// coefficients and transfers; u, r, prev and mask of a level). In the sanitizer build
-/// (HBVP_SANITIZE) new floating-point elements are NaN instead.
+/// 110 MB on epic/large_maze, whose zero-fill alone was 5% of the solve; the arrays of the
+/// Galerkin levels; u, r, prev and mask of a QLevel). In the sanitizer build (HBVP_SANITIZE)
+/// new floating-point elements are NaN instead.
 template <class T>
 struct UninitialisedLevelAllocator : LevelAllocator<T> {
   template <class U>
@@ -100,6 +100,7 @@ void sizeWithZeroGhosts(UninitialisedLevelArray<T>& v, std::size_t stride, std::
                         int planes = 1) {
   const std::size_t n = stride * rows;
   v.resize(static_cast<std::size_t>(planes) * n);
+  if (n == 0) return;
   for (int k = 0; k < planes; ++k) {
     T* p = v.data() + static_cast<std::size_t>(k) * n;
     std::fill(p, p + stride, T{});
