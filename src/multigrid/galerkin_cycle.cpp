@@ -204,9 +204,7 @@ void GalerkinHierarchy::rebuild(const QLevel& fine, int coarsest_cells, int pre_
   for (std::size_t l = 1; l < n; ++l) {
     coarsenGalerkin(levels_[l - 1], levels_[l], scratch_, nullptr);
   }
-  for (GalerkinLevel& L : levels_) {
-    sizeWithZeroGhosts(L.b, static_cast<std::size_t>(L.stride), static_cast<std::size_t>(L.h) + 2);
-  }
+  for (GalerkinLevel& L : levels_) sizeWithZeroGhosts(L.b, L);
   factorCoarsest(levels_[n - 1], coarsest_);
 }
 

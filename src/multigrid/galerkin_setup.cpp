@@ -65,14 +65,6 @@ struct TransferRow {
   }
 };
 
-// Sizes v to `planes` planes of G's padded nodes, ghosts zeroed (level_memory.hpp): the
-// interior of each is written in full below.
-template <class T>
-void sizeWithZeroGhosts(UninitialisedLevelArray<T>& v, const GalerkinLevel& G, int planes) {
-  sizeWithZeroGhosts(v, static_cast<std::size_t>(G.stride), static_cast<std::size_t>(G.h) + 2,
-                     planes);
-}
-
 // Pass 1 of the interpolation on coarse row J: the coincident weight (fine (2I, 2J)) and the
 // edge weights, of a fine node between two coarse nodes on a coarse row (fine (2I + 1, 2J):
 // `even1`) or column (fine (2I, 2J + 1): `odd0`), its stencil collapsed onto that line.
@@ -341,8 +333,8 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
       sizeWithZeroGhosts(G.rt, G, kTransfer);
     }
     sizeWithZeroGhosts(G.a, G, 9);  // rapRow writes every interior node
-    sizeWithZeroGhosts(G.dinv, G, 1);
-    for (UninitialisedLevelArray<double>* v : {&G.u, &G.f, &G.r}) sizeWithZeroGhosts(*v, G, 1);
+    sizeWithZeroGhosts(G.dinv, G);
+    for (UninitialisedLevelArray<double>* v : {&G.u, &G.f, &G.r}) sizeWithZeroGhosts(*v, G);
   }
   const CoarseBox all{0, 0, G.w + 1, G.h + 1};
   const CoarseBox& B = whole ? all : *box;

@@ -111,5 +111,11 @@ void sizeWithZeroGhosts(UninitialisedLevelArray<T>& v, std::size_t stride, std::
     }
   }
 }
+/// The same for the padded grid of a level (QLevel, GalerkinLevel: `stride` x `h + 2`).
+template <class T, class Level>
+void sizeWithZeroGhosts(UninitialisedLevelArray<T>& v, const Level& L, int planes = 1) {
+  sizeWithZeroGhosts(v, static_cast<std::size_t>(L.stride), static_cast<std::size_t>(L.h) + 2,
+                     planes);
+}
 
 }  // namespace hbvp::detail

@@ -26,7 +26,7 @@ void allocateLevel(QLevel& L, int w, int h) {
   // a kept 513^2 solve), another gets zero ghosts and an interior left as it comes.
   if (!same_shape) {
     for (UninitialisedLevelArray<double>* a : {&L.u, &L.mask, &L.r, &L.prev}) {
-      sizeWithZeroGhosts(*a, static_cast<std::size_t>(L.stride), static_cast<std::size_t>(h) + 2);
+      sizeWithZeroGhosts(*a, L);  // L.w, L.h and L.stride are the new shape's
     }
   }
   L.node.assign(n, Node::Obstacle);
