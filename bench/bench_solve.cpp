@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -172,6 +173,38 @@ void ToToleranceKeptMovingGoal(benchmark::State& state, Mask mask) {
   timeCounters(state, ms);
 }
 
+// A kept Solver given a different map at every solve: eight 513^2-class random maps (seeds 1-8,
+// the problems built outside the timed solve), so each solve changes cells all over the map
+// and rebuilds every level, in the memory of the last one. The use this stands for: a robot
+// re-planning on a map that its mapper keeps updating, at the same size.
+void ToToleranceKeptNewMap(benchmark::State& state, Mask mask) {
+  const int n = static_cast<int>(state.range(0));
+  std::vector<Problem> problems;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    problems.push_back(testing::problemOf(testing::randomBlockMap(n, n, 0.10, 4, seed)));
+  }
+  SolverOptions o = paperOptions(mask);
+  o.tolerance = 1e-3;
+  o.time_limit_s = 2.0;
+  Solver solver(o);
+  benchmark::DoNotOptimize(solver.solve(problems.back()));
+  std::size_t k = 0;
+  std::vector<double> ms;
+  int cycles = 0, converged = 0;
+  for (auto _ : state) {
+    const Solution s = solver.solve(problems[k++ % problems.size()]);
+    state.SetIterationTime(s.report.time_ms * 1e-3);
+    ms.push_back(s.report.time_ms);
+    cycles += s.report.iterations;
+    converged += s.report.converged() ? 1 : 0;
+    state.counters["setup_ms"] = s.report.setup_ms;
+  }
+  // Over the maps: the maps differ in how many cycles the criterion takes.
+  state.counters["cycles_mean"] = static_cast<double>(cycles) / static_cast<double>(ms.size());
+  state.counters["converged"] = converged == static_cast<int>(ms.size());
+  timeCounters(state, ms);
+}
+
 // Paper-mode convergence factor per V-cycle on a shared map (goal: the scen file's longest
 // row). Reports the factor of the last cycle and the worst factor after the first cycle.
 void SharedMap(benchmark::State& state, const char* name, Mask mask) {
@@ -213,6 +246,9 @@ BENCHMARK_CAPTURE(ToTolerance, hbvp_galerkin, Method::Hbvp, Mask::Galerkin)->App
 BENCHMARK_CAPTURE(ToToleranceKept, hbvp_galerkin_kept_solver, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToToleranceKept, hbvp_paper_dilated_kept_solver, Mask::Dilated)->Apply(sizes);
 BENCHMARK_CAPTURE(ToToleranceKeptMovingGoal, hbvp_galerkin_moving_goal, Mask::Galerkin)
+    ->Apply(sizes)
+    ->Iterations(8);
+BENCHMARK_CAPTURE(ToToleranceKeptNewMap, hbvp_galerkin_new_map, Mask::Galerkin)
     ->Apply(sizes)
     ->Iterations(8);
 BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::Hbvp, Mask::Injection)->Apply(sizes);

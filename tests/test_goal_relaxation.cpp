@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <vector>
 
@@ -131,6 +132,22 @@ SolverOptions paperTo(Mask mask, double tol, int goal_sweeps) {
   o.multigrid.coarsest_cells = 16;
   o.multigrid.goal_sweeps = goal_sweeps;
   return o;
+}
+
+// The default sweeps on eight random-block maps of each size (seeds 1-8, bench_solve's
+// ToToleranceKeptNewMap): the paper's criterion is met in two Galerkin cycles on every one.
+// With 8 sweeps (the earlier default) five of the sixteen took a third cycle, their second
+// update 1.04e-3 to 1.5e-3, largest next to the goal.
+TEST(GoalRelaxation, DefaultSweepsMeetThePaperCriterionInTwoCycles) {
+  const int sweeps = MultigridOptions{}.goal_sweeps;
+  for (const int n : {257, 513}) {
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      const Problem pb = testing::problemOf(testing::randomBlockMap(n, n, 0.10, 4, seed));
+      const Solution s = solve(pb, paperTo(Mask::Galerkin, 1e-3, sweeps));
+      ASSERT_TRUE(s.report.converged()) << n << "^2, seed " << seed;
+      EXPECT_EQ(s.report.iterations, 2) << n << "^2, seed " << seed;
+    }
+  }
 }
 
 // The bench's random-block maps (bench_solve): the paper's criterion, ||update|| <= 1e-3, is

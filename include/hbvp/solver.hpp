@@ -68,8 +68,9 @@ struct MultigridOptions {
   /// correction leave their largest error next to it. `goal_sweeps` Gauss-Seidel sweeps over
   /// the free cells within `goal_radius` cells of the goal follow each FMG interpolation and
   /// precede each coarse-grid correction of the solution levels. 0: none. Goal regions whose
-  /// boundary has more than 64 cells get none.
-  int goal_sweeps = 8;
+  /// boundary has more than 64 cells get none. 32 sweeps: with 8, half of the random 513^2
+  /// maps took a third cycle to the paper's criterion (docs/solvers.md).
+  int goal_sweeps = 32;
   int goal_radius = 8;    // cells (Chebyshev distance)
   void validate() const;  // throws InputError naming field, value and rule
 };
