@@ -10,8 +10,11 @@ namespace hbvp::testing {
 
 /// Cycles from fine.u with `visits` visits per coarse level (1: V-cycle, 2: W-cycle) until
 /// the relative residual is at most `tolerance` at every reachable cell; returns the count
-/// (0: not within 300) and leaves the field in `fine`.
-inline int galerkinCyclesToRelative(detail::QLevel& fine, int visits, double tolerance) {
+/// (0: not within 300) and leaves the field in `fine`. With `fit_below` > 0, the coarse levels
+/// are fitted to the field (GalerkinHierarchy::fitTo) after the first cycle whose relative
+/// residual is below it, as the solver does (fmg_linear.cpp, kFitBelow).
+inline int galerkinCyclesToRelative(detail::QLevel& fine, int visits, double tolerance,
+                                    double fit_below = 0.0) {
   detail::GalerkinHierarchy H(fine, 8, 3, 4);
   H.setCoarseVisits(visits);
   for (int j = 1; j <= 300; ++j) {
@@ -21,6 +24,7 @@ inline int galerkinCyclesToRelative(detail::QLevel& fine, int visits, double tol
     detail::relaxTimes<false>(fine, detail::Order::RedBlack, 4);
     const detail::RelativeResidual rr = detail::relativeResidual(fine);
     if (rr.max <= tolerance && rr.underflowed == 0 && rr.negative == 0) return j;
+    if (rr.max < fit_below && !H.fitted()) H.fitTo(fine);
   }
   return 0;
 }

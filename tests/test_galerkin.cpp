@@ -594,5 +594,73 @@ TEST(Galerkin, CyclesOnARowBandReachTheWholeCyclesField) {
   }
 }
 
+// P fitted to a field (GalerkinHierarchy::fitTo, galerkin_fit.cpp) reproduces it at every fine
+// node where the plain P's shortfall is within the clamp [1/2, 2], and scales the plain P by
+// the clamp elsewhere; R stays P^T.
+TEST(Galerkin, FittedInterpolationReproducesTheField) {
+  const Problem pb = roomsProblem(3);
+  const detail::QLevel fine = detail::makeFineLevel(pb);
+  // A field that falls by e^-0.3 a cell along x and rises along y, on every node.
+  std::vector<double> t(fine.padded());
+  for (int py = 0; py <= fine.h + 1; ++py) {
+    for (int px = 0; px <= fine.w + 1; ++px) t[fine.at(px, py)] = std::exp(-0.3 * px + 0.1 * py);
+  }
+  const detail::FitField fit{t.data(), fine.stride, fine.w, fine.h};
+  detail::GalerkinScratch scratch;
+  detail::GalerkinLevel plain, fitted;
+  detail::coarsenQLevel(fine, plain, scratch, nullptr);
+  detail::coarsenQLevel(fine, fitted, scratch, nullptr, &fit);
+  ASSERT_TRUE(fitted.symmetric);
+  // P t_c on the fine nodes, t_c the field at the coarse nodes (injection).
+  auto prolong = [&](const GalerkinLevel& G) {
+    detail::UninitialisedLevelArray<double> tc(G.padded(), 0.0);
+    for (int J = 1; J <= G.h; ++J) {
+      for (int I = 1; I <= G.w; ++I) tc[G.at(I, J)] = t[fine.at(2 * I, 2 * J)];
+    }
+    std::vector<double> out(fine.padded(), 0.0);
+    detail::galerkinProlongAdd(G, tc, out.data(), fine.stride, fine.w, fine.h);
+    return out;
+  };
+  const std::vector<double> p0 = prolong(plain), p1 = prolong(fitted);
+  int exact = 0, clamped = 0;
+  for (int py = 1; py <= fine.h; ++py) {
+    for (int px = 1; px <= fine.w; ++px) {
+      const std::size_t i = fine.at(px, py);
+      if (fine.mask[i] == 0.0 || !(p0[i] > 0.0)) continue;
+      const double shortfall = t[i] / p0[i];
+      if (shortfall > 0.51 && shortfall < 1.96) {
+        EXPECT_NEAR(p1[i] / t[i], 1.0, 1e-6) << px << "," << py;
+        ++exact;
+      } else if (shortfall > 2.04 || shortfall < 0.49) {
+        EXPECT_NEAR(p1[i] / p0[i], shortfall > 1.0 ? 2.0 : 0.5, 1e-6) << px << "," << py;
+        ++clamped;
+      }
+    }
+  }
+  EXPECT_GT(exact, fine.w * fine.h / 2);
+  EXPECT_GT(clamped, 0);  // next to walls the plain P absorbs more than a factor of 2
+  EXPECT_EQ(&fitted.restriction(), &fitted.p);
+}
+
+// Fitted to a field of relative residual 0.1, the coarse levels settle the rooms behind the
+// doors (q down to 4e-43 here; 18 cycles -> 12) in fewer cycles, and reach the same field.
+TEST(Galerkin, FittedInterpolationSettlesDeepRoomsInFewerCycles) {
+  const Problem pb = roomsProblem(8);
+  detail::QLevel plain = detail::makeFineLevel(pb);
+  detail::QLevel fitted = plain;
+  const int plain_cycles = testing::galerkinCyclesToRelative(plain, 2, 1e-9);
+  const int fitted_cycles = testing::galerkinCyclesToRelative(fitted, 2, 1e-9, 0.1);
+  ASSERT_GT(plain_cycles, 0);
+  ASSERT_GT(fitted_cycles, 0);
+  EXPECT_LT(fitted_cycles, plain_cycles);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < plain.u.size(); ++i) {
+    if (plain.mask[i] != 0.0) {
+      worst = std::max(worst, std::abs(plain.u[i] - fitted.u[i]) / plain.u[i]);
+    }
+  }
+  EXPECT_LE(worst, 1e-7);
+}
+
 }  // namespace
 }  // namespace hbvp

@@ -169,6 +169,12 @@ class LinearFmg {
            !bands_off_;
   }
   bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0 && negative_ == 0; }
+  // Interpolation fitted to the field, once per solve, in the attempts at eps = 0 (see
+  // kFitBelow).
+  bool fitAllowed() const {
+    return attempt_ && galerkin_ && !fit_done_ && dropsConverged() && levels_[0].epsilon == 0.0 &&
+           !levels_[0].gauge.active();
+  }
 
   // Algorithm 1, line 2: "solve exactly the coarsest grid" with SOR (the paper: GS or SOR),
   // with omega for the level's own (perturbed) stencil: see stencilSorOmega.
@@ -260,6 +266,10 @@ class LinearFmg {
         gave_up_ = true;
         gave_up_underflow_ = underflowed_ > 0;
         break;
+      }
+      if (finest && fitAllowed() && n < kFitBelow && min_q_ < kFitDeeperThan) {
+        fit_done_ = true;
+        galerkin_->fitTo(L);
       }
       if (opt_.time_limit_s > 0.0 &&
           std::chrono::duration<double>(Clock::now() - t0).count() >= opt_.time_limit_s) {
@@ -399,6 +409,22 @@ class LinearFmg {
   // 16. So a band cycle that does not lower the norm ends the bands for the rest of the solve
   // (test Replan.StalledRowBandsGiveWayToWholeCycles). Warm starts keep the bands otherwise:
   // without them, replans on Milan_1_1024 took 20% longer in the same cycles.
+  // The coarse levels are rebuilt once with P fitted to the field (GalerkinHierarchy::fitTo,
+  // galerkin_fit.cpp) after the first fine cycle whose relative residual is below kFitBelow:
+  // a field of that accuracy has the shape of q's fall into the deep rooms, which the fitted
+  // coarse levels then see. Measured on 13 shared maps (fresh solves, eps = 0): 220 -> 186
+  // cycles, none more (willow_garage 16 -> 6, large_mine 22 -> 16, random512-10-0 33 -> 26);
+  // fitted after the first cycle below 1 instead, AR0500SR took 39 cycles instead of 22
+  // (numerics.md). Not at eps > 0: large_mine's gauged attempt at eps = 1 then gave up (log
+  // space, 5.2 -> 7.2 s). Warm starts fit too: a fitted hierarchy is rebuilt in full by the
+  // next solve (buildGalerkinLevels), not updated around the edit, and fitting again paid for
+  // that (ReplanScattered: willow_garage 283 -> 201 ms a step, 10.9 -> 6.4 cycles; Milan_1_1024
+  // 131 -> 123 ms).
+  static constexpr double kFitBelow = 0.1;
+  // Only fields with deep rooms: the rebuild costs about a setup, which shallow maps do not win
+  // back (turtlebot3_world, min q 1.7e-6: the same 6 cycles, 8.2 -> 11.8 ms; umass, 2.8e-13:
+  // 6 -> 5 cycles, 14.1 -> 15.7 ms; willow_garage's field reaches 4e-63 by its first cycle).
+  static constexpr double kFitDeeperThan = 1e-20;
   static constexpr int kBandMargin = 16;       // fine rows
   static constexpr double kBandAtMost = 0.75;  // of the rows; wider bands take every row
   static constexpr double kCoarsestTolerance = 1e-14;
@@ -417,6 +443,7 @@ class LinearFmg {
   bool attempt_ = false;
   bool gave_up_ = false;
   bool bands_off_ = false;  // a band cycle did not lower the norm: every row from then on
+  bool fit_done_ = false;   // the coarse levels were fitted to the field (kFitBelow)
   bool gave_up_underflow_ = false;
   Clock::time_point start_;
   double setup_ms_ = 0.0;

@@ -84,6 +84,19 @@ struct CoarseBox {
   int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
 };
 
+/// A field on a finer level's padded grid (stride, w x h interior) that the interpolation is
+/// fitted to (GalerkinHierarchy::fitTo, galerkin_fit.cpp); 0 outside the padded grid.
+struct FitField {
+  const double* u = nullptr;
+  std::ptrdiff_t stride = 0;
+  int w = 0, h = 0;
+  double at(int px, int py) const {
+    if (px < 0 || py < 0 || px > w + 1 || py > h + 1) return 0.0;
+    const double v = u[static_cast<std::ptrdiff_t>(py) * stride + px];
+    return v > 0.0 ? v : 0.0;
+  }
+};
+
 /// Scratch of the setup (fine operator rows split by column parity, and a ring of 3 fine rows
 /// of A P), kept by the hierarchy so that a rebuild allocates nothing. Level memory (0.5 MB at
 /// 513^2): from the heap, a fresh solve's second call still first-touched it.
@@ -117,6 +130,13 @@ class GalerkinHierarchy {
   /// depend on those rows, then the coarsest level is refactored. Replanning after a local
   /// edit pays for the edit's neighbourhood, not for the map.
   void update(const QLevel& fine, CoarseBox changed, int pre_smooth, int post_smooth);
+  /// Rebuilds every level with the interpolation fitted to the field in fine.u (each fine
+  /// node's row of P scaled so that P reproduces the field there, within [1/2, 2]; the field
+  /// injected onto each coarser level in turn; galerkin_fit.cpp), then R = P^T and A_c. Only
+  /// for symmetric operators (R = P^T); returns false, changing nothing, otherwise. Until the
+  /// next rebuild the hierarchy is fitted(), and update() may not be used on it.
+  bool fitTo(const QLevel& fine);
+  bool fitted() const { return fitted_; }
   /// The `coarsest_cells` the hierarchy was built with.
   int coarsestCells() const { return coarsest_cells_; }
 
@@ -155,6 +175,8 @@ class GalerkinHierarchy {
   std::vector<RowBand> bands_;  // the rows each coarse level works on in this cycle
   GalerkinScratch scratch_;
   BandedLu coarsest_;
+  std::vector<double> fit_[2];  // fitTo's field injected onto a coarse level, two in turn
+  bool fitted_ = false;
   int pre_ = 1, post_ = 1;
   int visits_ = 1;
   int coarsest_cells_ = 0;
@@ -176,10 +198,19 @@ void galerkinProlongAdd(const GalerkinLevel& coarse, const UninitialisedLevelArr
 /// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers (galerkin_setup.cpp).
 /// With `box`, only the coarse nodes in it are recomputed and `coarse` must already be the
 /// coarse level of a fine level of the same size (GalerkinHierarchy::update).
+/// With `fit` (symmetric operators, whole levels only): P fitted to that field on `fine`'s
+/// grid (GalerkinHierarchy::fitTo).
 void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
-                   const CoarseBox* box);
+                   const CoarseBox* box, const FitField* fit = nullptr);
 void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
-                     const CoarseBox* box);
+                     const CoarseBox* box, const FitField* fit = nullptr);
+/// The fit of the transfer weights of coarse row J (galerkin_fit.cpp), columns lo..hi: the
+/// edge nodes' weights (fine (2I + 1, 2J) and (2I, 2J + 1)), or the cell nodes' (fine
+/// (2I + 1, 2J + 1)), which are built from the edge nodes' and so come after them.
+void fitEdgeWeights(UninitialisedLevelArray<float>& p, const GalerkinLevel& coarse,
+                    const FitField& fit, int J, int lo, int hi);
+void fitCellWeights(UninitialisedLevelArray<float>& p, const GalerkinLevel& coarse,
+                    const FitField& fit, int J, int lo, int hi);
 /// The same into a new level (the tests).
 GalerkinLevel coarsenQLevel(const QLevel& fine);
 GalerkinLevel coarsenGalerkin(const GalerkinLevel& fine);

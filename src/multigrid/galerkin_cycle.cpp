@@ -192,6 +192,7 @@ void GalerkinHierarchy::rebuild(const QLevel& fine, int coarsest_cells, int pre_
   pre_ = pre_smooth;
   post_ = post_smooth;
   coarsest_cells_ = coarsest_cells;
+  fitted_ = false;
   auto small = [coarsest_cells](int w, int h) {
     return std::max(w, h) <= coarsest_cells || w < 2 || h < 2;
   };

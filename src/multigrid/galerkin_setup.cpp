@@ -312,8 +312,13 @@ HBVP_SIMD_CLONES void dropDeadCouplings(GalerkinLevel& G, int J, int lo, int hi)
 // the edge weights of coarse row J and the cell weights of row J - 1 (they read the edge weights of
 // row J), and then A P and A_c of coarse row J - 1, whose fine rows 2J - 3 .. 2J - 1 read P up to
 // the edge weights of row J and the cell weights of row J - 1.
+//
+// With `fit` (a whole symmetric level), each row of P is fitted to that field as soon as it is
+// built (galerkin_fit.cpp): the edge weights of row J before the cell weights of row J - 1,
+// which are built from them, and both before A P reads them.
 template <class FineLevel>
-void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box) {
+void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, const CoarseBox* box,
+             const FitField* fit) {
   const bool whole = box == nullptr;
   if (whole) {
     G.w = F.w() / 2;
@@ -346,6 +351,7 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
   const int J0 = std::max(B.y0, 1), J1 = std::min(B.y1, G.h);
   if (PI0 > PI1 || PJ0 > PJ1) return;
   const bool rap = I0 <= I1 && J0 <= J1;
+  if (!whole || !G.symmetric) fit = nullptr;
   // Gathered: what both need (A P of coarse column I reads fine column 2I - 1, and of coarse
   // row J0 fine row 2 J0 - 1).
   const int lo = rap ? I0 - 1 : PI0, hi = PI1;
@@ -405,12 +411,14 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
         edgeRow(row(J, t, 0), row(J, t, 1), row(J, t, 2), TransferRow(*out[t], n, J * cs),
                 FineLevel::kNine, PI0, PI1);
       }
+      if (fit != nullptr) fitEdgeWeights(G.p, G, *fit, J, PI0, PI1);
     }
     if (J > PJ0) {
       for (int t = 0; t < transfers; ++t) {
         cellRow(row(J - 1, t, 3), TransferRow(*out[t], n, (J - 1) * cs), cs, FineLevel::kNine, PI0,
                 PI1);
       }
+      if (fit != nullptr) fitCellWeights(G.p, G, *fit, J - 1, PI0, PI1);
     }
     if (!rap) continue;
     if (J == J0) fillRow(2 * J0 - 1);
@@ -427,13 +435,13 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
 }  // namespace
 
 void coarsenQLevel(const QLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
-                   const CoarseBox* box) {
-  coarsen(Fine<QLevel, false>{fine}, coarse, scratch, box);
+                   const CoarseBox* box, const FitField* fit) {
+  coarsen(Fine<QLevel, false>{fine}, coarse, scratch, box, fit);
 }
 
 void coarsenGalerkin(const GalerkinLevel& fine, GalerkinLevel& coarse, GalerkinScratch& scratch,
-                     const CoarseBox* box) {
-  coarsen(Fine<GalerkinLevel, true>{fine}, coarse, scratch, box);
+                     const CoarseBox* box, const FitField* fit) {
+  coarsen(Fine<GalerkinLevel, true>{fine}, coarse, scratch, box, fit);
 }
 
 GalerkinLevel coarsenQLevel(const QLevel& fine) {

@@ -51,7 +51,9 @@ void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, SolverWo
                          const Gauge* gauge) {
   std::optional<CoarseBox> changed;
   if (ws != nullptr) {
-    if (ws->galerkin && ws->galerkin->coarsestCells() == mg.coarsest_cells) {
+    // A hierarchy fitted to the last field (GalerkinHierarchy::fitTo) is rebuilt in full.
+    if (ws->galerkin && !ws->galerkin->fitted() &&
+        ws->galerkin->coarsestCells() == mg.coarsest_cells) {
       changed = changedRows(ws->fine, pb, gauge);
     }
     fine = std::move(ws->fine);
