@@ -140,49 +140,10 @@ void ToToleranceKept(benchmark::State& state, Mask mask) {
   timeCounters(state, ms);
 }
 
-// A kept Solver following a moving goal: each solve moves the goal one cell along a row (the
-// problem is built outside the timed solve), so the Solver updates its coarse levels around
-// the two cells that changed. The use the kept-Solver figures stand for: a robot replanning
-// to a moving target on its map.
-void ToToleranceKeptMovingGoal(benchmark::State& state, Mask mask) {
-  const int n = static_cast<int>(state.range(0));
-  OccupancyMap map = testing::randomBlockMap(n, n, 0.10, 4, 1);
-  std::vector<Problem> problems;
-  const Cell start = map.goals.at(0);
-  for (int dx = 0; static_cast<int>(problems.size()) < 8 && start.x + dx < n; ++dx) {
-    const Cell g{start.x + dx, start.y};
-    if (map.cells[g] == Occupancy::Obstacle) continue;
-    map.goals = {g};
-    problems.push_back(testing::problemOf(map));
-  }
-  SolverOptions o = paperOptions(mask);
-  o.tolerance = 1e-3;
-  o.time_limit_s = 2.0;
-  Solver solver(o);
-  benchmark::DoNotOptimize(solver.solve(problems.back()));
-  std::size_t k = 0;
-  std::vector<double> ms;
-  for (auto _ : state) {
-    const Solution s = solver.solve(problems[k++ % problems.size()]);
-    state.SetIterationTime(s.report.time_ms * 1e-3);
-    ms.push_back(s.report.time_ms);
-    state.counters["iterations"] = s.report.iterations;
-    state.counters["converged"] = s.report.converged();
-    state.counters["setup_ms"] = s.report.setup_ms;
-  }
-  timeCounters(state, ms);
-}
-
-// A kept Solver given a different map at every solve: eight 513^2-class random maps (seeds 1-8,
-// the problems built outside the timed solve), so each solve changes cells all over the map
-// and rebuilds every level, in the memory of the last one. The use this stands for: a robot
-// re-planning on a map that its mapper keeps updating, at the same size.
-void ToToleranceKeptNewMap(benchmark::State& state, Mask mask) {
-  const int n = static_cast<int>(state.range(0));
-  std::vector<Problem> problems;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    problems.push_back(testing::problemOf(testing::randomBlockMap(n, n, 0.10, 4, seed)));
-  }
+// A kept Solver solving `problems` in turn, each built outside the timed solve (the first timed
+// solve follows an untimed one of the last problem). The problems may differ in how many
+// cycles the criterion takes: `cycles_mean` is the mean over the solves.
+void keptSolverRotation(benchmark::State& state, Mask mask, const std::vector<Problem>& problems) {
   SolverOptions o = paperOptions(mask);
   o.tolerance = 1e-3;
   o.time_limit_s = 2.0;
@@ -199,10 +160,38 @@ void ToToleranceKeptNewMap(benchmark::State& state, Mask mask) {
     converged += s.report.converged() ? 1 : 0;
     state.counters["setup_ms"] = s.report.setup_ms;
   }
-  // Over the maps: the maps differ in how many cycles the criterion takes.
   state.counters["cycles_mean"] = static_cast<double>(cycles) / static_cast<double>(ms.size());
   state.counters["converged"] = converged == static_cast<int>(ms.size());
   timeCounters(state, ms);
+}
+
+// A kept Solver following a moving goal: each solve moves the goal one cell along a row, so
+// the Solver updates its coarse levels around the two cells that changed. The use the
+// kept-Solver figures stand for: a robot replanning to a moving target on its map.
+void ToToleranceKeptMovingGoal(benchmark::State& state, Mask mask) {
+  const int n = static_cast<int>(state.range(0));
+  OccupancyMap map = testing::randomBlockMap(n, n, 0.10, 4, 1);
+  std::vector<Problem> problems;
+  const Cell start = map.goals.at(0);
+  for (int dx = 0; static_cast<int>(problems.size()) < 8 && start.x + dx < n; ++dx) {
+    const Cell g{start.x + dx, start.y};
+    if (map.cells[g] == Occupancy::Obstacle) continue;
+    map.goals = {g};
+    problems.push_back(testing::problemOf(map));
+  }
+  keptSolverRotation(state, mask, problems);
+}
+
+// A kept Solver given a different map at every solve: the random maps of seeds 1-8, so each
+// solve changes cells all over the map and rebuilds every level, in the memory of the last
+// one. The use this stands for: a robot re-planning on a map that its mapper keeps updating.
+void ToToleranceKeptNewMap(benchmark::State& state, Mask mask) {
+  const int n = static_cast<int>(state.range(0));
+  std::vector<Problem> problems;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    problems.push_back(testing::problemOf(testing::randomBlockMap(n, n, 0.10, 4, seed)));
+  }
+  keptSolverRotation(state, mask, problems);
 }
 
 // Paper-mode convergence factor per V-cycle on a shared map (goal: the scen file's longest
