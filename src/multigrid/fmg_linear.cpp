@@ -169,11 +169,11 @@ class LinearFmg {
            !bands_off_;
   }
   bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0 && negative_ == 0; }
-  // Interpolation fitted to the field, once per solve, in the attempts at eps = 0 (see
-  // kFitBelow).
-  bool fitAllowed() const {
+  // Interpolation fitted to the field, once per solve, in the attempts at eps = 0, after the
+  // finest level's cycle of norm n (see kFitBelow).
+  bool fitNow(double n) const {
     return attempt_ && galerkin_ && !fit_done_ && dropsConverged() && levels_[0].epsilon == 0.0 &&
-           !levels_[0].gauge.active();
+           !levels_[0].gauge.active() && n < kFitBelow && min_q_ < kFitDeeperThan;
   }
 
   // Algorithm 1, line 2: "solve exactly the coarsest grid" with SOR (the paper: GS or SOR),
@@ -267,7 +267,7 @@ class LinearFmg {
         gave_up_underflow_ = underflowed_ > 0;
         break;
       }
-      if (finest && fitAllowed() && n < kFitBelow && min_q_ < kFitDeeperThan) {
+      if (finest && fitNow(n)) {
         fit_done_ = true;
         galerkin_->fitTo(L);
       }

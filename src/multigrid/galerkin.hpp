@@ -170,6 +170,9 @@ class GalerkinHierarchy {
   // its own cycle(l + 2) has them).
   void coarseCorrection(std::size_t l, bool revisit, bool residual_after);
   void solveCoarsest();
+  // Every level from the finest coarse one down, in the buffers held, then the coarsest
+  // level's factors; with `fit`, P fitted to it (galerkin_fit.cpp).
+  void coarsenAll(const QLevel& fine, const FitField* fit);
 
   std::vector<GalerkinLevel> levels_;
   std::vector<RowBand> bands_;  // the rows each coarse level works on in this cycle

@@ -201,12 +201,27 @@ void GalerkinHierarchy::rebuild(const QLevel& fine, int coarsest_cells, int pre_
   levels_.resize(n);  // the levels kept are rebuilt in their own buffers
   bands_.resize(n);
   if (n == 0) return;
-  coarsenQLevel(fine, levels_[0], scratch_, nullptr);
-  for (std::size_t l = 1; l < n; ++l) {
-    coarsenGalerkin(levels_[l - 1], levels_[l], scratch_, nullptr);
+  coarsenAll(fine, nullptr);
+}
+
+void GalerkinHierarchy::coarsenAll(const QLevel& fine, const FitField* fit) {
+  FitField t = fit != nullptr ? *fit : FitField{};
+  coarsenQLevel(fine, levels_[0], scratch_, nullptr, fit);
+  for (std::size_t l = 1; l < levels_.size(); ++l) {
+    const GalerkinLevel& C = levels_[l - 1];
+    if (fit != nullptr) {
+      // The field on level l - 1: injection (coarse node I sits on fine node 2I).
+      std::vector<double>& next = fit_[l & 1];
+      next.resize(C.padded());  // kept across solves: allocates once per map size
+      for (int J = 0; J <= C.h + 1; ++J) {
+        for (int I = 0; I <= C.w + 1; ++I) next[C.at(I, J)] = t.at(2 * I, 2 * J);
+      }
+      t = FitField{next.data(), C.stride, C.w, C.h};
+    }
+    coarsenGalerkin(C, levels_[l], scratch_, nullptr, fit != nullptr ? &t : nullptr);
   }
   for (GalerkinLevel& L : levels_) sizeWithZeroGhosts(L.b, L);
-  factorCoarsest(levels_[n - 1], coarsest_);
+  factorCoarsest(levels_.back(), coarsest_);
 }
 
 namespace {

@@ -61,20 +61,8 @@ void fitCellWeights(UninitialisedLevelArray<float>& p, const GalerkinLevel& G, c
 
 bool GalerkinHierarchy::fitTo(const QLevel& fine) {
   if (levels_.empty() || !levels_[0].symmetric) return false;
-  FitField t{fine.u.data(), fine.stride, fine.w, fine.h};
-  coarsenQLevel(fine, levels_[0], scratch_, nullptr, &t);
-  for (std::size_t l = 1; l < levels_.size(); ++l) {
-    // The field on level l - 1: injection (coarse node I sits on fine node 2I).
-    const GalerkinLevel& C = levels_[l - 1];
-    std::vector<double>& next = fit_[l & 1];
-    next.resize(C.padded());  // kept across solves: allocates once per map size
-    for (int J = 0; J <= C.h + 1; ++J) {
-      for (int I = 0; I <= C.w + 1; ++I) next[C.at(I, J)] = t.at(2 * I, 2 * J);
-    }
-    t = FitField{next.data(), C.stride, C.w, C.h};
-    coarsenGalerkin(C, levels_[l], scratch_, nullptr, &t);
-  }
-  factorCoarsest(levels_.back(), coarsest_);
+  const FitField t{fine.u.data(), fine.stride, fine.w, fine.h};
+  coarsenAll(fine, &t);
   fitted_ = true;
   return true;
 }
