@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "galerkin_driver.hpp"
@@ -461,6 +462,53 @@ TEST(Galerkin, RelativeResidualAndAgreementWithSparseLu) {
             << "eps " << eps << " at " << x << "," << y;
       }
     }
+  }
+}
+
+// MultigridOptions::coarse_sweeps: the coarse levels' own sweep count, the level being solved
+// keeps alpha_1 and alpha_2. With alpha_1 = alpha_2 = k, coarse_sweeps = k is the solve of
+// coarse_sweeps = 0 (Algorithm 2 as written) bit for bit; with the paper's 3 and 4 it is a
+// different solve that reaches the same field. The default solver's q-space attempt relaxes
+// its coarse levels alpha_1 and alpha_2 times whatever coarse_sweeps says.
+TEST(Galerkin, CoarseSweepsSetTheCoarseLevelsOnly) {
+  const Problem pb = testing::problemOf(testing::randomBlockMap(129, 97, 0.2, 4, 5));
+  auto run = [&](int pre, int post, int coarse) {
+    SolverOptions o = galerkin(StopCriterion::UpdateMaxNorm, 1e-10);
+    o.multigrid.pre_smooth = pre;
+    o.multigrid.post_smooth = post;
+    o.multigrid.coarse_sweeps = coarse;
+    const Solution s = solve(pb, o);
+    EXPECT_TRUE(s.report.converged()) << pre << "/" << post << ", coarse " << coarse;
+    return s;
+  };
+  const Solution as_written = run(2, 2, 0), own = run(2, 2, 2);
+  EXPECT_EQ(as_written.report.history, own.report.history);
+  EXPECT_EQ(as_written.field.log_q.values(), own.field.log_q.values());
+
+  const Solution paper = run(3, 4, 0), fewer = run(3, 4, 1);
+  EXPECT_NE(paper.report.history, fewer.report.history);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < paper.field.log_q.size(); ++i) {
+    const double a = paper.field.log_q.values()[i], b = fewer.field.log_q.values()[i];
+    if (std::isfinite(a)) worst = std::max(worst, std::abs(std::exp(a) - std::exp(b)));
+  }
+  EXPECT_LE(worst, 1e-8);
+
+  SolverOptions d;
+  const Solution plain = solve(pb, d);
+  d.multigrid.coarse_sweeps = 7;
+  const Solution seven = solve(pb, d);
+  ASSERT_TRUE(plain.report.linear_path);
+  EXPECT_EQ(plain.field.log_q.values(), seven.field.log_q.values());
+
+  d.multigrid.coarse_sweeps = -1;
+  EXPECT_THROW(d.validate(), InputError);
+  d.multigrid.coarse_sweeps = 101;
+  try {
+    d.validate();
+    FAIL() << "coarse_sweeps = 101 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("multigrid.coarse_sweeps = 101"), std::string::npos);
   }
 }
 

@@ -475,6 +475,9 @@ SolverOptions attemptOptions(const SolverOptions& options, MultigridOptions::Coa
   // 16 shared maps, local relaxation at the goal saved no cycle (and its changed rounding
   // cost Milan_1_1024 7 of its chaotic early cycles).
   o.multigrid.goal_sweeps = 0;
+  // Coarse levels relax alpha_1 and alpha_2 times: with 2 and 2 (coarse_sweeps), 6 of 7 shared
+  // maps took more cycles, none was more than 10% faster, and Milan_1_1024 took 1.9x as long.
+  o.multigrid.coarse_sweeps = 0;
   o.criterion = StopCriterion::RelativeResidual;
   // Half the tolerance: the field's residual is re-evaluated from ln q, which may round up.
   o.tolerance = 0.5 * options.tolerance;

@@ -81,6 +81,7 @@ void MultigridOptions::validate() const {
   }
   requireRange("goal_sweeps", goal_sweeps, 0, 100);
   requireRange("goal_radius", goal_radius, 1, 64, " cells");
+  requireRange("coarse_sweeps", coarse_sweeps, 0, 100);
   if (coarsest_cells < 2) {
     throw InputError("multigrid.coarsest_cells = " + std::to_string(coarsest_cells) +
                      ": must be >= 2");

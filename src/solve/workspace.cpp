@@ -61,12 +61,16 @@ void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, SolverWo
     ws->galerkin.reset();
   }
   makeFineLevel(pb, fine, gauge);
+  // The coarse levels' own sweeps (MultigridOptions::coarse_sweeps), or alpha_1 and alpha_2.
+  const bool own = mg.paper_mode && mg.coarse_sweeps > 0;
+  const int pre = own ? mg.coarse_sweeps : mg.pre_smooth;
+  const int post = own ? mg.coarse_sweeps : mg.post_smooth;
   if (changed) {
-    galerkin->update(fine, *changed, mg.pre_smooth, mg.post_smooth);
+    galerkin->update(fine, *changed, pre, post);
   } else if (galerkin) {
-    galerkin->rebuild(fine, mg.coarsest_cells, mg.pre_smooth, mg.post_smooth);
+    galerkin->rebuild(fine, mg.coarsest_cells, pre, post);
   } else {
-    galerkin.emplace(fine, mg.coarsest_cells, mg.pre_smooth, mg.post_smooth);
+    galerkin.emplace(fine, mg.coarsest_cells, pre, post);
   }
 }
 
