@@ -389,7 +389,7 @@ class LinearFmg {
   // is evaluated on the true residual). Cycles to 1e-6 on the shared maps: Milan_1_1024 23 ->
   // 20, large_mine 34 -> 27, 8room_000 52 -> 44, nav2_warehouse stalled at 3e-4 (a noise floor
   // of exactly such residuals) -> converged in 21. 0.06 and 0.6 measured within one cycle.
-  // (The attempt's tolerance is half the requested one: attemptOptions.)
+  // (The attempt's tolerance is 0.99 of the requested one: attemptOptions.)
   static constexpr double kDropBelow = 0.1;
   bool dropsConverged() const {
     return attempt_ && opt_.criterion == StopCriterion::RelativeResidual;
@@ -479,8 +479,12 @@ SolverOptions attemptOptions(const SolverOptions& options, MultigridOptions::Coa
   // maps took more cycles, none was more than 10% faster, and Milan_1_1024 took 1.9x as long.
   o.multigrid.coarse_sweeps = 0;
   o.criterion = StopCriterion::RelativeResidual;
-  // Half the tolerance: the field's residual is re-evaluated from ln q, which may round up.
-  o.tolerance = 0.5 * options.tolerance;
+  // A 1% margin: the field is kept on the residual of q itself (SolveReport::
+  // max_relative_residual), and the same residual evaluated from the exported ln q
+  // (hbvp::maxRelativeResidual) differed from it by at most 1.6e-7 of its value on the 16
+  // shared maps (eps 0 and 1, tolerances 1e-6 and 1e-3). Half the tolerance, as before, cost
+  // willow_garage and turtlebot3_world a sixth cycle.
+  o.tolerance = 0.99 * options.tolerance;
   return o;
 }
 
