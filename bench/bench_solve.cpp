@@ -67,7 +67,8 @@ void Sweep(benchmark::State& state, Method method) {
 }
 
 // One V-cycle of Algorithm 1 lines 7-12 on the finest level (alpha1 = 3, alpha2 = 4), with all
-// coarse levels below it: the finest level's time divided by its cycles.
+// coarse levels below it (Galerkin levels: 2 sweeps before and after, coarse_sweeps): the
+// finest level's time divided by its cycles.
 void VCycle(benchmark::State& state, Mask mask) {
   const int n = static_cast<int>(state.range(0));
   const Problem& pb = randomProblem(n);
