@@ -76,7 +76,7 @@ struct MultigridOptions {
   /// coarse-grid correction on each coarse level (alpha_1 and alpha_2 stay on the level being
   /// solved). 0: alpha_1 and alpha_2 on every level, Algorithm 2 as written. 2: on the random
   /// maps of seeds 1-8 at 257^2-1025^2 the same 2 cycles to the paper's criterion as with 3
-  /// and 4, in 9-18% less time (docs/solvers.md).
+  /// and 4, in 8-10% less time (docs/solvers.md).
   int coarse_sweeps = 2;
   void validate() const;  // throws InputError naming field, value and rule
 };
