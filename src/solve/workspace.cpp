@@ -61,8 +61,9 @@ void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, SolverWo
     ws->galerkin.reset();
   }
   makeFineLevel(pb, fine, gauge);
-  // The coarse levels' own sweeps (MultigridOptions::coarse_sweeps), or alpha_1 and alpha_2.
-  const bool own = mg.paper_mode && mg.coarse_sweeps > 0;
+  // The coarse levels' own sweeps (MultigridOptions::coarse_sweeps; the default solver's
+  // attempt sets 0), or alpha_1 and alpha_2. Only paper-mode FMGs build these levels.
+  const bool own = mg.coarse_sweeps > 0;
   const int pre = own ? mg.coarse_sweeps : mg.pre_smooth;
   const int post = own ? mg.coarse_sweeps : mg.post_smooth;
   if (changed) {
