@@ -8,3 +8,5 @@ foreach(src ${HBVP_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE HBVP_SHARED_DIR="${HBVP_SHARED_DIR}")
 endforeach()
 target_link_libraries(bench_paper PRIVATE CLI11::CLI11)  # its own main, with options
+# bench_simd switches the vector kernels' width, an internal setting (src/solve/simd.hpp).
+target_include_directories(bench_simd PRIVATE ${PROJECT_SOURCE_DIR}/src)

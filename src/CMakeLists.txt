@@ -12,11 +12,11 @@ add_library(hbvp::core ALIAS hbvp_core)
 target_include_directories(hbvp_core PUBLIC ${PROJECT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hbvp_core PUBLIC hbvp::build_settings)
-# The vector kernels are compiled for AVX2/AVX-512 too (src/solve/simd.hpp); without
-# contraction into FMA every clone rounds as the baseline build does, so a solve gives the same
-# field and the same cycle count on every x86-64 machine.
-# -Wno-psabi: the vector helpers are always inlined, so the ABI for passing 64-byte vectors
-# that GCC notes for the baseline clone never applies (a pragma does not silence the note).
+# The vector kernels are compiled for AVX-512 and AVX2 too (src/solve/simd.hpp); without
+# contraction into FMA every width rounds as the baseline's does, so a solve gives the same
+# field and the same cycle count on every x86-64 machine (test_simd_widths).
+# -Wno-psabi: the vector helpers are always inlined, so the ABI for passing 32- and 64-byte
+# vectors that GCC notes for baseline code never applies (a pragma does not silence the note).
 target_compile_options(hbvp_core PRIVATE -ffp-contract=off -Wno-psabi)
 set_target_properties(hbvp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -19,6 +19,6 @@ foreach(src ${HBVP_TEST_SOURCES})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900)
 endforeach()
-# test_level_kernels calls the 8-lane vector helpers (src/solve/simd.hpp) directly; as in
-# hbvp_core, GCC's note on the ABI of passing 64-byte vectors does not apply to inlined code.
+# test_level_kernels calls the vector helpers of every width (src/solve/simd.hpp) directly; as
+# in hbvp_core, GCC's note on the ABI of passing wide vectors does not apply to inlined code.
 target_compile_options(test_level_kernels PRIVATE -Wno-psabi)

@@ -65,8 +65,8 @@ double transferWeight(const GalerkinLevel& G, const detail::UninitialisedLevelAr
 
 // A_c = R A P, entry by entry: for each live coarse row, the triple sum over the fine nodes
 // around it, with A the fine operator I - W on free nodes (rows and columns of fixed nodes
-// removed), P and R as stored. The setup computes the same sums from split rows, eight nodes
-// per vector; this is the plain definition. Odd and even sides, eps 0 and 1.3, a uniform and
+// removed), P and R as stored. The setup computes the same sums from split rows, a vector of
+// nodes at a time; this is the plain definition. Odd and even sides, eps 0 and 1.3, a uniform and
 // a per-cell direction.
 TEST(Galerkin, CoarseOperatorIsTheTripleProduct) {
   for (const double eps : {0.0, 1.3}) {

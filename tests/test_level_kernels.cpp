@@ -499,6 +499,16 @@ TEST(LevelKernels, TakeChangeIsTheMaxUpdateAndCopies) {
   }
 }
 
+// f.template operator()<V>() for the vector type of every width that the kernels are built
+// for (simd.hpp). Built here for the baseline, where GCC lowers the wider ones generically:
+// the same results, as every lane does the same operations.
+template <class F>
+void forEachWidth(F&& f) {
+  f.template operator()<detail::simd::Vec<2>>();
+  f.template operator()<detail::simd::Vec<4>>();
+  f.template operator()<detail::simd::Vec<8>>();
+}
+
 // Units in the last place of |x|: the spacing of doubles there.
 double ulp(double x) {
   const double a = std::abs(x);
@@ -526,15 +536,18 @@ TEST(LevelKernels, VectorLogIsWithinTwoUlpOfStdLog) {
   std::uniform_real_distribution<double> near_one(-1e-6, 1e-6);
   for (int k = 0; k < 40000; ++k) xs.push_back(std::exp(exponent(rng)));
   for (int k = 0; k < 4000; ++k) xs.push_back(1.0 + near_one(rng));
-  while (xs.size() % detail::simd::kLanes != 0) xs.push_back(1.0);
-  for (std::size_t i = 0; i < xs.size(); i += detail::simd::kLanes) {
-    const detail::simd::Vec got = detail::simd::log(detail::simd::load(xs.data() + i));
-    for (int k = 0; k < detail::simd::kLanes; ++k) {
-      const double x = xs[i + static_cast<std::size_t>(k)], want = std::log(x);
-      // std::log is within an ulp of the exact value; simd::log claims 2.
-      ASSERT_LE(std::abs(got[k] - want), 3.0 * ulp(want)) << "x = " << x;
+  while (xs.size() % detail::simd::kMaxLanes != 0) xs.push_back(1.0);
+  forEachWidth([&]<class V>() {
+    constexpr int kLanes = detail::simd::kLanesIn<V>;
+    for (std::size_t i = 0; i < xs.size(); i += kLanes) {
+      const V got = detail::simd::log(detail::simd::load<V>(xs.data() + i));
+      for (int k = 0; k < kLanes; ++k) {
+        const double x = xs[i + static_cast<std::size_t>(k)], want = std::log(x);
+        // std::log is within an ulp of the exact value; simd::log claims 2.
+        ASSERT_LE(std::abs(got[k] - want), 3.0 * ulp(want)) << "x = " << x << ", " << kLanes;
+      }
     }
-  }
+  });
 }
 
 TEST(LevelKernels, VectorExpIsWithinTwoUlpOfStdExp) {
@@ -559,22 +572,68 @@ TEST(LevelKernels, VectorExpIsWithinTwoUlpOfStdExp) {
   std::uniform_real_distribution<double> near_zero(-1e-3, 1e-3);
   for (int k = 0; k < 40000; ++k) xs.push_back(wide(rng));
   for (int k = 0; k < 4000; ++k) xs.push_back(near_zero(rng));
-  while (xs.size() % detail::simd::kLanes != 0) xs.push_back(0.0);
-  for (std::size_t i = 0; i < xs.size(); i += detail::simd::kLanes) {
-    const detail::simd::Vec got = detail::simd::exp(detail::simd::load(xs.data() + i));
-    for (int k = 0; k < detail::simd::kLanes; ++k) {
-      const double x = xs[i + static_cast<std::size_t>(k)], want = std::exp(x);
-      // std::exp is within an ulp of the exact value; simd::exp claims 2.
-      ASSERT_LE(std::abs(got[k] - want), 3.0 * ulp(want)) << "x = " << x;
-    }
-  }
+  while (xs.size() % detail::simd::kMaxLanes != 0) xs.push_back(0.0);
   const std::vector<double> edges = {
       -kInf, -1e4, -1080.0, 710.0, 1e4, kInf, std::numeric_limits<double>::quiet_NaN(), 0.0};
-  const detail::simd::Vec got = detail::simd::exp(detail::simd::load(edges.data()));
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(got[k], 0.0) << "x = " << edges[k];
-  for (int k = 3; k < 6; ++k) EXPECT_EQ(got[k], kInf) << "x = " << edges[k];
-  EXPECT_TRUE(std::isnan(got[6]));
-  EXPECT_EQ(got[7], 1.0);
+  forEachWidth([&]<class V>() {
+    constexpr int kLanes = detail::simd::kLanesIn<V>;
+    for (std::size_t i = 0; i < xs.size(); i += kLanes) {
+      const V got = detail::simd::exp(detail::simd::load<V>(xs.data() + i));
+      for (int k = 0; k < kLanes; ++k) {
+        const double x = xs[i + static_cast<std::size_t>(k)], want = std::exp(x);
+        // std::exp is within an ulp of the exact value; simd::exp claims 2.
+        ASSERT_LE(std::abs(got[k] - want), 3.0 * ulp(want)) << "x = " << x << ", " << kLanes;
+      }
+    }
+    std::vector<double> got(edges.size());
+    for (std::size_t i = 0; i < edges.size(); i += kLanes) {
+      detail::simd::store(got.data() + i, detail::simd::exp(detail::simd::load<V>(&edges[i])));
+    }
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(got[k], 0.0) << "x = " << edges[k];
+    for (int k = 3; k < 6; ++k) EXPECT_EQ(got[k], kInf) << "x = " << edges[k];
+    EXPECT_TRUE(std::isnan(got[6]));
+    EXPECT_EQ(got[7], 1.0);
+  });
+}
+
+// The lane helpers against their definitions, lane by lane, at every width.
+TEST(LevelKernels, LaneHelpersAtEveryWidth) {
+  namespace simd = detail::simd;
+  forEachWidth([]<class V>() {
+    constexpr int n = simd::kLanesIn<V>;
+    std::vector<double> a(2 * n), b(n);
+    for (int k = 0; k < 2 * n; ++k) a[k] = 10.0 + k;
+    for (int k = 0; k < n; ++k) b[k] = 100.0 + k;
+    const V lo = simd::load<V>(a.data()), hi = simd::load<V>(a.data() + n);
+    const V nb = simd::load<V>(b.data());
+    const V evens = simd::shuffle<simd::Evens>(lo, hi), odds = simd::shuffle<simd::Odds>(lo, hi);
+    const V left = simd::shuffle<simd::ShiftIn<1>>(nb, lo);
+    const V right = simd::shuffle<simd::ShiftOut>(lo, nb);
+    const V low = simd::shuffle<simd::Interleave<false>>(lo, nb);
+    const V high = simd::shuffle<simd::Interleave<true>>(lo, nb);
+    const V last = simd::shuffle<simd::Last>(lo, lo);
+    const V even = simd::evenLanes<V>(), iota = simd::iota<V>();
+    std::vector<unsigned char> bytes(n);
+    for (int k = 0; k < n; ++k) bytes[k] = static_cast<unsigned char>(k % 3 == 0 ? 0 : 7 * k + 1);
+    const auto flags = simd::loadFlags<V>(bytes.data());
+    const auto values = simd::loadBytes<V>(bytes.data());
+    for (int k = 0; k < n; ++k) {
+      SCOPED_TRACE(::testing::Message() << n << " lanes, lane " << k);
+      EXPECT_EQ(evens[k], a[2 * k]);
+      EXPECT_EQ(odds[k], a[2 * k + 1]);
+      EXPECT_EQ(left[k], k == 0 ? b[n - 1] : a[k - 1]);
+      EXPECT_EQ(right[k], k == n - 1 ? b[0] : a[k + 1]);
+      EXPECT_EQ(low[k], k % 2 == 0 ? a[k / 2] : b[k / 2]);
+      EXPECT_EQ(high[k], k % 2 == 0 ? a[n / 2 + k / 2] : b[n / 2 + k / 2]);
+      EXPECT_EQ(last[k], a[n - 1]);
+      EXPECT_EQ(even[k], k % 2 == 0 ? 1.0 : 0.0);
+      EXPECT_EQ(iota[k], k);
+      EXPECT_EQ(flags[k], bytes[k] != 0 ? -1 : 0);
+      EXPECT_EQ(values[k], bytes[k]);
+    }
+    EXPECT_FALSE(simd::anyLane(flags == 5));
+    EXPECT_TRUE(simd::anyLane(flags == 0));
+  });
 }
 
 // hbvp::maxRelativeResidual as plain scalar loops: every free cell with a finite ln q.

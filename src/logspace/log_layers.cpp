@@ -199,12 +199,14 @@ bool collectGroups(LayerScratch& s) {
 // m rows of M (sm doubles apart), applied to B (sb apart) alongside. A row update starts at
 // the vector holding column k + 1: the few columns left of it are below the diagonal, and
 // nothing reads them again. False at a pivot that is not positive.
+template <class V>
 [[gnu::always_inline]] inline bool factorRows(double* M, double* B, std::size_t m, std::size_t sm,
                                               std::size_t sb) {
-  using simd::kLanes;
-  auto axpy = [](double* y, double f, const double* x, std::size_t from, std::size_t to) {
+  constexpr std::size_t kLanes = simd::kLanesIn<V>;
+  auto axpy = [](double* y, double f, const double* x, std::size_t from, std::size_t to)
+      __attribute__((always_inline)) {
     for (std::size_t j = from; j < to; j += kLanes) {
-      simd::store(y + j, simd::load(y + j) - simd::splat(f) * simd::load(x + j));
+      simd::store(y + j, simd::load<V>(y + j) - simd::splat<V>(f) * simd::load<V>(x + j));
     }
   };
   for (std::size_t k = 0; k < m; ++k) {
@@ -227,30 +229,29 @@ bool collectGroups(LayerScratch& s) {
 // bits. Measured on epic/large_maze (groups of 14 cells in corridors, 15-54 at junctions,
 // which take two thirds of the work), whole-vector child rows and these together: the
 // elimination 88 -> 76 ms (medians of 12 solves in kept scratch, 2026-12-17).
-template <int kM, int kB>
+template <class V, int kM, int kB>
 [[gnu::always_inline]] inline bool factorRows(double* M, double* B, std::size_t m) {
-  using simd::kLanes;
-  using simd::Vec;
+  constexpr std::size_t kLanes = simd::kLanesIn<V>;
   constexpr std::size_t sm = kM * kLanes, sb = kB * kLanes;
   for (std::size_t k = 0; k < m; ++k) {
     const double pivot = M[k * sm + k];
     if (!(pivot > 0.0)) return false;
     const double inverse = 1.0 / pivot;
     const int from = static_cast<int>((k + 1) / kLanes);
-    Vec mk[kM], bk[kB];
-    for (int v = 0; v < kM; ++v) mk[v] = simd::load(M + k * sm + v * kLanes);
-    for (int v = 0; v < kB; ++v) bk[v] = simd::load(B + k * sb + v * kLanes);
+    V mk[kM], bk[kB];
+    for (int v = 0; v < kM; ++v) mk[v] = simd::load<V>(M + k * sm + v * kLanes);
+    for (int v = 0; v < kB; ++v) bk[v] = simd::load<V>(B + k * sb + v * kLanes);
     for (std::size_t i = k + 1; i < m; ++i) {
       const double f = M[i * sm + k] * inverse;
       if (f == 0.0) continue;
-      const Vec fv = simd::splat(f);
+      const V fv = simd::splat<V>(f);
       for (int v = from; v < kM; ++v) {
         double* y = M + i * sm + v * kLanes;
-        simd::store(y, simd::load(y) - fv * mk[v]);
+        simd::store(y, simd::load<V>(y) - fv * mk[v]);
       }
       for (int v = 0; v < kB; ++v) {
         double* y = B + i * sb + v * kLanes;
-        simd::store(y, simd::load(y) - fv * bk[v]);
+        simd::store(y, simd::load<V>(y) - fv * bk[v]);
       }
     }
   }
@@ -260,26 +261,27 @@ template <int kM, int kB>
 // factorRows<kM, kB> for rows of up to kMaxRowVectors vectors (groups of up to 40 cells and
 // parents of as many), the generic loop beyond.
 inline constexpr int kMaxRowVectors = 5;
-template <int kM, int kB>
+template <class V, int kM, int kB>
 [[gnu::always_inline]] inline bool factorAny(double* M, double* B, std::size_t m, std::size_t sm,
                                              std::size_t sb) {
+  constexpr std::size_t kLanes = simd::kLanesIn<V>;
   if constexpr (kM > kMaxRowVectors) {
-    return factorRows(M, B, m, sm, sb);
+    return factorRows<V>(M, B, m, sm, sb);
   } else if constexpr (kB > kMaxRowVectors) {
-    return factorAny<kM + 1, 1>(M, B, m, sm, sb);
+    return factorAny<V, kM + 1, 1>(M, B, m, sm, sb);
   } else {
-    if (sm == kM * simd::kLanes && sb == kB * simd::kLanes) return factorRows<kM, kB>(M, B, m);
-    return factorAny<kM, kB + 1>(M, B, m, sm, sb);
+    if (sm == kM * kLanes && sb == kB * kLanes) return factorRows<V, kM, kB>(M, B, m);
+    return factorAny<V, kM, kB + 1>(M, B, m, sm, sb);
   }
 }
 
 // X_g = M^-1 B for every group, the outermost first: M = I - sum over the children of
 // A_(g, child) X_child, B = A_(g, parent) (the goals' weight for layer 1). False if a pivot
 // is not positive (cannot happen for eps < 2: M is an M-matrix), or past the time limit.
-HBVP_SIMD_CLONES bool eliminate(const PaddedTree& T, LayerScratch& s, const Stopwatch& clock,
-                                double time_limit_ms) {
-  using simd::kLanes;
-  using simd::Vec;
+template <class V>
+[[gnu::always_inline]] inline bool eliminateLanes(const PaddedTree& T, LayerScratch& s,
+                                                  const Stopwatch& clock, double time_limit_ms) {
+  constexpr std::size_t kLanes = simd::kLanesIn<V>;
   const std::size_t groups = s.parent.size();
   s.x.resize(s.x_at[groups] + kLanes);
   std::fill_n(s.x.end() - kLanes, kLanes, 0.0);  // the slack whole-vector reads reach
@@ -322,34 +324,34 @@ HBVP_SIMD_CLONES bool eliminate(const PaddedTree& T, LayerScratch& s, const Stop
           // Whole vectors: the lanes past column m read the next row of the pool (or its
           // zeroed slack) into M's padding, which nothing reads.
           const double* xr = s.x.data() + s.x_at[child] + s.place[q] * m;
-          const Vec f = simd::splat(a[k]);
+          const V f = simd::splat<V>(a[k]);
           for (std::size_t j = 0; j < sm; j += kLanes) {
-            simd::store(mi + j, simd::load(mi + j) - f * simd::load(xr + j));
+            simd::store(mi + j, simd::load<V>(mi + j) - f * simd::load<V>(xr + j));
           }
         }
       }
     }
-    if (!factorAny<1, 1>(M.data(), B.data(), m, sm, sb)) return false;
+    if (!factorAny<V, 1, 1>(M.data(), B.data(), m, sm, sb)) return false;
     // Back substitution, a row of X at a time, two vectors of it at a time in registers
     // (through memory, each update of the row waited for the last one's store).
     for (std::size_t i = m; i-- > 0;) {
       double* xi = &X[i * sb];
       const double* mi = &M[i * sm];
-      const Vec d = simd::splat(mi[i]);
+      const V d = simd::splat<V>(mi[i]);
       for (std::size_t j = 0; j < sb; j += 2 * kLanes) {
         const bool two = j + kLanes < sb;
-        Vec a0 = simd::load(&B[i * sb + j]);
-        Vec a1 = two ? simd::load(&B[i * sb + j + kLanes]) : Vec{};
+        V a0 = simd::load<V>(&B[i * sb + j]);
+        V a1 = two ? simd::load<V>(&B[i * sb + j + kLanes]) : V{};
         for (std::size_t k = i + 1; k < m; ++k) {
-          const Vec f = simd::splat(mi[k]);
-          a0 -= f * simd::load(&X[k * sb + j]);
-          if (two) a1 -= f * simd::load(&X[k * sb + j + kLanes]);
+          const V f = simd::splat<V>(mi[k]);
+          a0 -= f * simd::load<V>(&X[k * sb + j]);
+          if (two) a1 -= f * simd::load<V>(&X[k * sb + j + kLanes]);
         }
         a0 /= d;
-        simd::store(xi + j, a0 > 0.0 ? a0 : Vec{});  // probabilities, to rounding
+        simd::store(xi + j, a0 > 0.0 ? a0 : V{});  // probabilities, to rounding
         if (two) {
           a1 /= d;
-          simd::store(xi + j + kLanes, a1 > 0.0 ? a1 : Vec{});
+          simd::store(xi + j + kLanes, a1 > 0.0 ? a1 : V{});
         }
       }
       std::copy_n(xi, pn, s.x.data() + s.x_at[g] + i * pn);
@@ -407,16 +409,23 @@ bool substitute(LayerScratch& s) {
   return true;
 }
 
-// ln v in place, eight members per vector (std::log per cell took 7 ms on large_maze).
-HBVP_SIMD_CLONES void logOfV(LayerScratch& s) {
-  using simd::kLanes;
+// ln v in place, a vector of members at a time (std::log per cell took 7 ms on large_maze).
+template <class V>
+[[gnu::always_inline]] inline void logOfVLanes(LayerScratch& s) {
+  constexpr std::size_t kLanes = simd::kLanesIn<V>;
   const std::size_t members = s.v.size();
   std::size_t i = 0;
   for (; i + kLanes <= members; i += kLanes) {
-    simd::store(s.v.data() + i, simd::log(simd::load(s.v.data() + i)));  // v in (0, 1]
+    simd::store(s.v.data() + i, simd::log(simd::load<V>(s.v.data() + i)));  // v in (0, 1]
   }
   for (; i < members; ++i) s.v[i] = std::log(s.v[i]);
 }
+
+HBVP_SIMD_KERNEL(bool, eliminate,
+                 (const PaddedTree& T, LayerScratch& s, const Stopwatch& clock,
+                  double time_limit_ms),
+                 (T, s, clock, time_limit_ms))
+HBVP_SIMD_KERNEL(void, logOfV, (LayerScratch & s), (s))
 
 }  // namespace
 

@@ -26,23 +26,22 @@ double cellResidual(const Problem& pb, const Grid<double>& l, int x, int y) {
   return std::abs(sum - 1.0);
 }
 
-}  // namespace
-
-// Eight cells per vector with simd::exp, on the rows and columns that have all four neighbours
+// A vector of cells at a time with simd::exp, on the rows and columns that have all four neighbours
 // inside the map: four exponentials a cell made the scalar loop exp-bound (14.5 ms on
 // large_maze's 806 372 cells, and the layer solver's own pass over its breadth-first order
 // 22 ms, its neighbour lookups scattered).
-HBVP_SIMD_CLONES double logRelativeResidual(const Problem& pb, const Grid<double>& l) {
-  using simd::kLanes;
-  using simd::Mask;
-  using simd::Vec;
+template <class V>
+[[gnu::always_inline]] inline double logRelativeResidualLanes(const Problem& pb,
+                                                              const Grid<double>& l) {
+  constexpr int kLanes = simd::kLanesIn<V>;
+  using simd::load;
   const int w = pb.width(), h = pb.height();
   const bool vectors = pb.uniform();
   const Stencil s = pb.stencil(0, 0);  // every cell's, when uniform
-  const Vec wl = simd::splat(s.left), wr = simd::splat(s.right), wu = simd::splat(s.up),
-            wd = simd::splat(s.down);
+  const V wl = simd::splat<V>(s.left), wr = simd::splat<V>(s.right), wu = simd::splat<V>(s.up),
+          wd = simd::splat<V>(s.down);
   double worst = 0.0;
-  Vec worst_v = simd::splat(0.0);
+  V worst_v{}, nan_v{};  // nan_v: 0, or NaN in a lane that met one
   for (int y = 0; y < h; ++y) {
     const unsigned char* node = reinterpret_cast<const unsigned char*>(&pb.nodes(0, y));
     int x = 0;
@@ -51,22 +50,33 @@ HBVP_SIMD_CLONES double logRelativeResidual(const Problem& pb, const Grid<double
       const double* up = &l(0, y - 1);
       const double* dn = &l(0, y + 1);
       for (x = 1; x + kLanes < w; x += kLanes) {
-        const Vec lc = simd::load(c + x);
-        // Free cells (Node::Free is 0) with a finite ln q; a NaN ln q fails both tests.
-        const Mask active = (simd::loadBytes(node + x) == 0) & (lc > -kInf) & (lc < kInf);
-        const Vec sum = wl * simd::exp(simd::load(c + x - 1) - lc) +
-                        wr * simd::exp(simd::load(c + x + 1) - lc) +
-                        wu * simd::exp(simd::load(up + x) - lc) +
-                        wd * simd::exp(simd::load(dn + x) - lc);
-        const Vec r = simd::abs(sum - 1.0);
-        worst_v = simd::select(active & ((r > worst_v) | (r != r)), r, worst_v);  // NaN stays
+        const V lc = load<V>(c + x);
+        const V sum = wl * simd::exp(load<V>(c + x - 1) - lc) +
+                      wr * simd::exp(load<V>(c + x + 1) - lc) +
+                      wu * simd::exp(load<V>(up + x) - lc) + wd * simd::exp(load<V>(dn + x) - lc);
+        const V r = simd::abs(sum - 1.0);
+        // r on free cells (Node::Free is 0) with a finite ln q (a NaN ln q fails the test), 0
+        // elsewhere; a NaN r apart. GCC 12 expands lane by lane (even for AVX-512) comparisons
+        // stored as masks or merged into one condition, as nested ?: with a common value are:
+        // here one comparison per ?:, and the node test by integer arithmetic (byte 0: -1).
+        const simd::MaskOf<V> free = ((simd::loadBytes<V>(node + x) + 255) >> 8) - 1;
+        const V candidate = simd::select(free, simd::abs(lc) < kInf ? r : V{}, V{});
+        worst_v = candidate > worst_v ? candidate : worst_v;
+        nan_v = candidate != candidate ? candidate : nan_v;
       }
       raiseWorst(worst, cellResidual(pb, l, 0, y));
     }
     for (; x < w; ++x) raiseWorst(worst, cellResidual(pb, l, x, y));
   }
-  for (int k = 0; k < kLanes; ++k) raiseWorst(worst, worst_v[k]);
+  for (int k = 0; k < kLanes; ++k) {
+    raiseWorst(worst, worst_v[k]);
+    raiseWorst(worst, nan_v[k]);
+  }
   return worst;
 }
+
+}  // namespace
+
+HBVP_SIMD_KERNEL(double, logRelativeResidual, (const Problem& pb, const Grid<double>& l), (pb, l))
 
 }  // namespace hbvp::detail

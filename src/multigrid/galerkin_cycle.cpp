@@ -11,29 +11,31 @@ namespace hbvp::detail {
 
 namespace {
 
-using simd::Mask;
-using simd::Vec;
-
 // The fine values of row `row` at columns b + 2k (odd of the node pairs), b + 2k + 1 and
-// b + 2k + 2, k = 0..7: the 17 values from b split by shuffles.
+// b + 2k + 2, k = 0..N-1: the 2N + 1 values from b split by shuffles.
+template <class V>
 struct Columns {
-  Vec left, centre, right;
+  V left, centre, right;
 };
-[[gnu::always_inline]] inline Columns columns(const double* row, std::ptrdiff_t b) {
-  const Vec A = simd::load(row + b), B = simd::load(row + b + 8);
-  Columns c;
-  c.left = __builtin_shuffle(A, B, Mask{0, 2, 4, 6, 8, 10, 12, 14});
-  c.centre = __builtin_shuffle(A, B, Mask{1, 3, 5, 7, 9, 11, 13, 15});
-  c.right = __builtin_shuffle(c.left, simd::splat(row[b + 16]), Mask{1, 2, 3, 4, 5, 6, 7, 8});
+template <class V>
+[[gnu::always_inline]] inline Columns<V> columns(const double* row, std::ptrdiff_t b) {
+  constexpr int kLanes = simd::kLanesIn<V>;
+  const V A = simd::load<V>(row + b), B = simd::load<V>(row + b + kLanes);
+  Columns<V> c;
+  c.left = simd::shuffle<simd::Evens>(A, B);
+  c.centre = simd::shuffle<simd::Odds>(A, B);
+  c.right = simd::shuffle<simd::ShiftOut>(c.left, simd::splat<V>(row[b + 2 * kLanes]));
   return c;
 }
 
-}  // namespace
-
 // out(C) = sum of the 9 fine residuals around 2C, each weighted by the restriction slot that
-// maps it to C; eight coarse nodes per vector (fine columns split into even and odd).
-HBVP_SIMD_CLONES void galerkinRestrict(const double* r, std::ptrdiff_t fs, const GalerkinLevel& G,
-                                       UninitialisedLevelArray<double>& out, int first, int last) {
+// maps it to C; a vector of coarse nodes at a time (fine columns split into even and odd).
+template <class V>
+[[gnu::always_inline]] inline void galerkinRestrictLanes(const double* r, std::ptrdiff_t fs,
+                                                         const GalerkinLevel& G,
+                                                         UninitialisedLevelArray<double>& out,
+                                                         int first, int last) {
+  constexpr int kLanes = simd::kLanesIn<V>;
   const std::size_t n = G.padded();
   const float* t[kTransfer];
   for (int k = 0; k < kTransfer; ++k) t[k] = GalerkinLevel::plane(G.restriction(), n, k);
@@ -41,22 +43,23 @@ HBVP_SIMD_CLONES void galerkinRestrict(const double* r, std::ptrdiff_t fs, const
     return static_cast<double>(t[slot][C]);
   };
   auto vw = [&](std::ptrdiff_t C, int slot) __attribute__((always_inline)) {
-    return simd::loadFloats(t[slot] + C);
+    return simd::loadFloats<V>(t[slot] + C);
   };
   const std::ptrdiff_t cs = G.stride;
   for (int J = std::max(first, 1); J <= std::min(last, G.h); ++J) {
     int I = 1;
-    // Coarse I .. I + 7 read fine columns 2I - 1 .. 2I + 15 <= 2 G.w + 1 <= fw + 1.
-    for (; I + 7 <= G.w; I += 8) {
+    // Coarse I .. I + N - 1 read fine columns 2I - 1 .. 2I + 2N - 1 <= 2 G.w + 1 <= fw + 1.
+    for (; I + kLanes - 1 <= G.w; I += kLanes) {
       const std::ptrdiff_t C = J * cs + I;
       const std::ptrdiff_t b = 2 * J * fs + 2 * I - 1;
-      const Columns mid = columns(r, b), dn = columns(r, b + fs), up = columns(r, b - fs);
+      const Columns<V> mid = columns<V>(r, b), dn = columns<V>(r, b + fs),
+                       up = columns<V>(r, b - fs);
       // The scalar loop's order below.
-      const Vec v =
-          vw(C, kCoincident) * mid.centre + vw(C, kH0) * mid.right + vw(C - 1, kH1) * mid.left +
-          vw(C, kV0) * dn.centre + vw(C - cs, kV1) * up.centre + vw(C, kD00) * dn.right +
-          vw(C - 1, kD10) * dn.left + vw(C - cs, kD01) * up.right + vw(C - cs - 1, kD11) * up.left;
-      simd::store(out.data() + C, simd::load(G.dinv.data() + C) != 0.0 ? v : Vec{});
+      const V v = vw(C, kCoincident) * mid.centre + vw(C, kH0) * mid.right +
+                  vw(C - 1, kH1) * mid.left + vw(C, kV0) * dn.centre + vw(C - cs, kV1) * up.centre +
+                  vw(C, kD00) * dn.right + vw(C - 1, kD10) * dn.left + vw(C - cs, kD01) * up.right +
+                  vw(C - cs - 1, kD11) * up.left;
+      simd::store(out.data() + C, simd::load<V>(G.dinv.data() + C) != 0.0 ? v : V{});
     }
     for (; I <= G.w; ++I) {
       const std::ptrdiff_t C = J * cs + I;
@@ -71,8 +74,6 @@ HBVP_SIMD_CLONES void galerkinRestrict(const double* r, std::ptrdiff_t fs, const
   }
 }
 
-namespace {
-
 // u += v, or with kFloor (the solution level) u = max(u + v, u / 10): see correct().
 template <bool kFloor>
 [[gnu::always_inline]] inline void addTo(double& u, double v) {
@@ -82,11 +83,11 @@ template <bool kFloor>
     u += v;
   }
 }
-template <bool kFloor>
-[[gnu::always_inline]] inline void addTo(double* u, Vec v) {
-  Vec x = simd::load(u);
+template <bool kFloor, class V>
+[[gnu::always_inline]] inline void addTo(double* u, V v) {
+  V x = simd::load<V>(u);
   if constexpr (kFloor) {
-    const Vec added = x + v, floor = 0.1 * x;
+    const V added = x + v, floor = 0.1 * x;
     x = added < floor ? floor : added;
   } else {
     x += v;
@@ -95,36 +96,37 @@ template <bool kFloor>
 }
 
 // Fine row Y gets P e: the coincident and edge slots on a coarse row (even Y), the edge and
-// centre slots between two (odd Y). Sixteen fine nodes X = 2c + 1 .. 2c + 16 per step: the odd
-// X from coarse c .. c + 7, the even X from c + 1 .. c + 8, interleaved by shuffles.
-template <bool kFloor>
+// centre slots between two (odd Y). 2N fine nodes X = 2c + 1 .. 2c + 2N per step: the odd X
+// from coarse c .. c + N - 1, the even X from c + 1 .. c + N, interleaved by shuffles.
+template <bool kFloor, class V>
 [[gnu::always_inline]] inline void prolongAddImpl(const GalerkinLevel& G,
                                                   const UninitialisedLevelArray<double>& e,
                                                   double* u, std::ptrdiff_t fs, int fw, int fh,
                                                   int first, int last) {
+  constexpr int kLanes = simd::kLanesIn<V>;
   const std::size_t n = G.padded();
   const float* p[kTransfer];
   for (int k = 0; k < kTransfer; ++k) p[k] = GalerkinLevel::plane(G.p, n, k);
   const double* E = e.data();
   const std::ptrdiff_t cs = G.stride;
   auto vp = [&](std::ptrdiff_t C, int slot) __attribute__((always_inline)) {
-    return simd::loadFloats(p[slot] + C);
+    return simd::loadFloats<V>(p[slot] + C);
   };
-  auto store16 = [&](double* at, Vec odd, Vec even) __attribute__((always_inline)) {
-    addTo<kFloor>(at, __builtin_shuffle(odd, even, Mask{0, 8, 1, 9, 2, 10, 3, 11}));
-    addTo<kFloor>(at + 8, __builtin_shuffle(odd, even, Mask{4, 12, 5, 13, 6, 14, 7, 15}));
+  auto store2 = [&](double* at, V odd, V even) __attribute__((always_inline)) {
+    addTo<kFloor>(at, simd::shuffle<simd::Interleave<false>>(odd, even));
+    addTo<kFloor>(at + kLanes, simd::shuffle<simd::Interleave<true>>(odd, even));
   };
   for (int Y = std::max(first, 1); Y <= std::min(last, fh); ++Y) {
     const int J = Y >> 1;
     double* row = u + Y * fs;
     const std::ptrdiff_t C0 = J * cs;
-    int X = 1;  // the vector part; coarse indices up to (X + 15) / 2 <= the right ghost
+    int X = 1;  // the vector part; coarse indices up to (X + 2N - 1) / 2 <= the right ghost
     if ((Y & 1) == 0) {
       // Fine row on coarse row J: coincident nodes (even X) and horizontal edges (odd X).
-      for (; X + 15 <= fw; X += 16) {
+      for (; X + 2 * kLanes - 1 <= fw; X += 2 * kLanes) {
         const std::ptrdiff_t C = C0 + ((X - 1) >> 1);
-        const Vec ec = simd::load(E + C), ee = simd::load(E + C + 1);
-        store16(row + X, vp(C, kH0) * ec + vp(C, kH1) * ee, vp(C + 1, kCoincident) * ee);
+        const V ec = simd::load<V>(E + C), ee = simd::load<V>(E + C + 1);
+        store2(row + X, vp(C, kH0) * ec + vp(C, kH1) * ee, vp(C + 1, kCoincident) * ee);
       }
       for (int I = (X + 1) >> 1; 2 * I <= fw; ++I) {
         const std::ptrdiff_t C = C0 + I;
@@ -136,13 +138,13 @@ template <bool kFloor>
       }
     } else {
       // Fine row between coarse rows J and J + 1: vertical edges and cell centres.
-      for (; X + 15 <= fw; X += 16) {
+      for (; X + 2 * kLanes - 1 <= fw; X += 2 * kLanes) {
+        using simd::load;
         const std::ptrdiff_t C = C0 + ((X - 1) >> 1);
-        const Vec ec = simd::load(E + C), ee = simd::load(E + C + 1);
-        const Vec en = simd::load(E + C + cs), ene = simd::load(E + C + cs + 1);
-        const Vec centre =
-            vp(C, kD00) * ec + vp(C, kD10) * ee + vp(C, kD01) * en + vp(C, kD11) * ene;
-        store16(row + X, centre, vp(C + 1, kV0) * ee + vp(C + 1, kV1) * ene);
+        const V ec = load<V>(E + C), ee = load<V>(E + C + 1);
+        const V en = load<V>(E + C + cs), ene = load<V>(E + C + cs + 1);
+        const V centre = vp(C, kD00) * ec + vp(C, kD10) * ee + vp(C, kD01) * en + vp(C, kD11) * ene;
+        store2(row + X, centre, vp(C + 1, kV0) * ee + vp(C + 1, kV1) * ene);
       }
       for (int I = (X + 1) >> 1; 2 * I <= fw; ++I) {
         const std::ptrdiff_t C = C0 + I;
@@ -157,19 +159,37 @@ template <bool kFloor>
   }
 }
 
-HBVP_SIMD_CLONES void prolongFloor(const GalerkinLevel& G, const UninitialisedLevelArray<double>& e,
-                                   double* u, std::ptrdiff_t fs, int fw, int fh, int first,
-                                   int last) {
-  prolongAddImpl<true>(G, e, u, fs, fw, fh, first, last);
+template <class V>
+[[gnu::always_inline]] inline void prolongFloorLanes(const GalerkinLevel& G,
+                                                     const UninitialisedLevelArray<double>& e,
+                                                     double* u, std::ptrdiff_t fs, int fw, int fh,
+                                                     int first, int last) {
+  prolongAddImpl<true, V>(G, e, u, fs, fw, fh, first, last);
 }
+
+template <class V>
+[[gnu::always_inline]] inline void galerkinProlongAddLanes(const GalerkinLevel& G,
+                                                           const UninitialisedLevelArray<double>& e,
+                                                           double* u, std::ptrdiff_t fs, int fw,
+                                                           int fh, int first, int last) {
+  prolongAddImpl<false, V>(G, e, u, fs, fw, fh, first, last);
+}
+
+HBVP_SIMD_KERNEL(void, prolongFloor,
+                 (const GalerkinLevel& G, const UninitialisedLevelArray<double>& e, double* u,
+                  std::ptrdiff_t fs, int fw, int fh, int first, int last),
+                 (G, e, u, fs, fw, fh, first, last))
 
 }  // namespace
 
-HBVP_SIMD_CLONES void galerkinProlongAdd(const GalerkinLevel& G,
-                                         const UninitialisedLevelArray<double>& e, double* u,
-                                         std::ptrdiff_t fs, int fw, int fh, int first, int last) {
-  prolongAddImpl<false>(G, e, u, fs, fw, fh, first, last);
-}
+HBVP_SIMD_KERNEL(void, galerkinRestrict,
+                 (const double* r, std::ptrdiff_t fs, const GalerkinLevel& G,
+                  UninitialisedLevelArray<double>& out, int first, int last),
+                 (r, fs, G, out, first, last))
+HBVP_SIMD_KERNEL(void, galerkinProlongAdd,
+                 (const GalerkinLevel& G, const UninitialisedLevelArray<double>& e, double* u,
+                  std::ptrdiff_t fs, int fw, int fh, int first, int last),
+                 (G, e, u, fs, fw, fh, first, last))
 
 namespace {
 

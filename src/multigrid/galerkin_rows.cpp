@@ -1,5 +1,5 @@
-// Gathering of fine operator rows for the Galerkin setup (galerkin_rows.hpp): eight fine nodes
-// of one column parity per vector, their 16 consecutive values split by shuffles.
+// Gathering of fine operator rows for the Galerkin setup (galerkin_rows.hpp): N fine nodes of
+// one column parity per vector, their 2N consecutive values split by shuffles.
 #include "multigrid/galerkin_rows.hpp"
 
 namespace hbvp::detail::galerkin_rows {
@@ -9,9 +9,10 @@ namespace {
 // flag (1.0 has bit 61 set, 0.0 none), integer operations that every x86-64 level vectorises.
 template <class V>
 [[gnu::always_inline]] inline V onlyWhere(V flag, V x) {
-  if constexpr (std::is_same_v<V, Vec>) {
-    const simd::Mask m = -((reinterpret_cast<simd::Mask>(flag) >> 61) & 1);
-    return reinterpret_cast<Vec>(reinterpret_cast<simd::Mask>(x) & m);
+  if constexpr (kVector<V>) {
+    using M = simd::MaskOf<V>;
+    const M m = -((reinterpret_cast<M>(flag) >> 61) & 1);
+    return reinterpret_cast<V>(reinterpret_cast<M>(x) & m);
   } else {
     return flag != 0.0 ? x : 0.0;
   }
@@ -84,10 +85,10 @@ template <bool kT, class V>
 }
 
 // Fine row y at column parity `parity` for I in [lo, hi] (fine nodes 2I + parity), into a
-// and, unless null, at. Lanes read 16 values from 2I + parity + offset, offset within one
+// and, unless null, at. Lanes read 2N values from 2I + parity + offset, offset within one
 // row and column: a vector runs where those stay inside the padded level, one node at a time
 // elsewhere (only nodes inside the map read anything there).
-template <class Nodes>
+template <class V, class Nodes>
 [[gnu::always_inline]] inline void gatherRow(int w, int h, std::ptrdiff_t s, std::size_t padded,
                                              int y, int parity, int lo, int hi, const OpRow& a,
                                              const OpRow* at, Nodes&& nodes) {
@@ -101,11 +102,12 @@ template <class Nodes>
     for (int I = lo; I <= hi; ++I) zero(I);
     return;
   }
+  constexpr int kLanes = simd::kLanesIn<V>;
   const auto last = static_cast<std::ptrdiff_t>(padded) - 1;
   for (int I = lo; I <= hi;) {
     const std::ptrdiff_t i = y * s + 2 * I + parity;
     if (I + kLanes - 1 <= hi && i - s - 1 >= 0 && i + s + 2 * kLanes <= last) {
-      nodes(Vec{}, i, I);
+      nodes(V{}, i, I);
       I += kLanes;
       continue;
     }
@@ -119,12 +121,11 @@ template <class Nodes>
   }
 }
 
-}  // namespace
-
-HBVP_SIMD_CLONES void gatherOpRow(const QLevel& L, int y, int parity, int lo, int hi,
-                                  const OpRow& a, const OpRow* at) {
+template <class V>
+[[gnu::always_inline]] inline void gatherOpRowLanes(const QLevel& L, int y, int parity, int lo,
+                                                    int hi, const OpRow& a, const OpRow* at) {
   auto run = [&]<bool kT, bool kUniform>() __attribute__((always_inline)) {
-    gatherRow(
+    gatherRow<V>(
         L.w, L.h, L.stride, L.padded(), y, parity, lo, hi, a,
         at, [&](auto v, std::ptrdiff_t i, std::ptrdiff_t I) __attribute__((always_inline)) {
           qNodes<kT, kUniform, decltype(v)>(L, i, I, a, at);
@@ -137,10 +138,12 @@ HBVP_SIMD_CLONES void gatherOpRow(const QLevel& L, int y, int parity, int lo, in
   }
 }
 
-HBVP_SIMD_CLONES void gatherOpRow(const GalerkinLevel& L, int y, int parity, int lo, int hi,
-                                  const OpRow& a, const OpRow* at) {
+template <class V>
+[[gnu::always_inline]] inline void gatherOpRowLanes(const GalerkinLevel& L, int y, int parity,
+                                                    int lo, int hi, const OpRow& a,
+                                                    const OpRow* at) {
   auto run = [&]<bool kT>() __attribute__((always_inline)) {
-    gatherRow(
+    gatherRow<V>(
         L.w, L.h, L.stride, L.padded(), y, parity, lo, hi, a,
         at, [&](auto v, std::ptrdiff_t i, std::ptrdiff_t I) __attribute__((always_inline)) {
           gNodes<kT, decltype(v)>(L, i, I, a, at);
@@ -148,5 +151,16 @@ HBVP_SIMD_CLONES void gatherOpRow(const GalerkinLevel& L, int y, int parity, int
   };
   at != nullptr ? run.template operator()<true>() : run.template operator()<false>();
 }
+
+}  // namespace
+
+HBVP_SIMD_KERNEL(void, gatherOpRow,
+                 (const QLevel& L, int y, int parity, int lo, int hi, const OpRow& a,
+                  const OpRow* at),
+                 (L, y, parity, lo, hi, a, at))
+HBVP_SIMD_KERNEL(void, gatherOpRow,
+                 (const GalerkinLevel& L, int y, int parity, int lo, int hi, const OpRow& a,
+                  const OpRow* at),
+                 (L, y, parity, lo, hi, a, at))
 
 }  // namespace hbvp::detail::galerkin_rows

@@ -1,7 +1,8 @@
 #pragma once
 // The pieces of the Galerkin setup (galerkin_setup.cpp) that work on fine operator rows:
-// lane helpers written once for V = simd::Vec (eight coarse nodes) and V = double (one node,
-// the row tails), so that both run the same operations in the same order, and the gathering
+// lane helpers written once for V a vector (simd.hpp: 8, 4 or 2 coarse nodes) and V = double
+// (one node, the row tails), so that both run the same operations in the same order, and the
+// gathering
 // of one fine row of A or A^T split by column parity (galerkin_rows.cpp).
 #include <cmath>
 #include <cstddef>
@@ -14,56 +15,52 @@
 
 namespace hbvp::detail::galerkin_rows {
 
-using simd::kLanes;
-using simd::Vec;
+using simd::unroll;
 
-// Calls f(std::integral_constant<int, k>) for k = 0..N-1: k is a compile-time constant in
-// the body, so stencil offsets and key indices fold away.
-template <int N, class F>
-[[gnu::always_inline]] inline void unroll(F&& f) {
-  [&]<int... K>(std::integer_sequence<int, K...>) __attribute__((always_inline)) {
-    (f(std::integral_constant<int, K>{}), ...);
-  }
-  (std::make_integer_sequence<int, N>{});
-}
-
-// Lanes: V is simd::Vec (eight nodes) or double (one node, the row tails).
+// Lanes: V is a vector of doubles or double (one node, the row tails).
+template <class V>
+constexpr bool kVector = !std::is_same_v<V, double>;
 template <class V>
 [[gnu::always_inline]] inline V ld(const double* p) {
-  if constexpr (std::is_same_v<V, Vec>) {
-    return simd::load(p);
+  if constexpr (kVector<V>) {
+    return simd::load<V>(p);
   } else {
     return *p;
   }
 }
 template <class V>
 [[gnu::always_inline]] inline V ldf(const float* p) {
-  if constexpr (std::is_same_v<V, Vec>) {
-    return simd::loadFloats(p);
+  if constexpr (kVector<V>) {
+    return simd::loadFloats<V>(p);
   } else {
     return static_cast<double>(*p);
   }
 }
-[[gnu::always_inline]] inline void st(double* p, Vec v) {
-  simd::store(p, v);
+template <class V>
+[[gnu::always_inline]] inline void st(double* p, V v) {
+  if constexpr (kVector<V>) {
+    simd::store(p, v);
+  } else {
+    *p = v;
+  }
 }
-[[gnu::always_inline]] inline void st(double* p, double v) {
-  *p = v;
-}
-using Floats = float __attribute__((vector_size(kLanes * sizeof(float))));
-[[gnu::always_inline]] inline void stf(float* p, Vec v) {
-  const Floats f = __builtin_convertvector(v, Floats);
-  std::memcpy(p, &f, sizeof f);
-}
-[[gnu::always_inline]] inline void stf(float* p, double v) {
-  *p = static_cast<float>(v);
+template <class V>
+[[gnu::always_inline]] inline void stf(float* p, V v) {
+  if constexpr (kVector<V>) {
+    const auto f = __builtin_convertvector(v, simd::FloatsOf<V>);
+    std::memcpy(p, &f, sizeof f);
+  } else {
+    *p = static_cast<float>(v);
+  }
 }
 /// v rounded to float and back.
-[[gnu::always_inline]] inline Vec roundToFloat(Vec v) {
-  return __builtin_convertvector(__builtin_convertvector(v, Floats), Vec);
-}
-[[gnu::always_inline]] inline double roundToFloat(double v) {
-  return static_cast<double>(static_cast<float>(v));
+template <class V>
+[[gnu::always_inline]] inline V roundToFloat(V v) {
+  if constexpr (kVector<V>) {
+    return __builtin_convertvector(__builtin_convertvector(v, simd::FloatsOf<V>), V);
+  } else {
+    return static_cast<double>(static_cast<float>(v));
+  }
 }
 /// x where the comparison holds, +0 elsewhere. The comparison is written inside the ?: so
 /// that GCC lowers it as a vector blend: a ?: on a stored mask, or a select on combined
@@ -81,17 +78,29 @@ template <class V>
 [[gnu::always_inline]] inline V ifGreater(V a, V b, V x) {
   return a > b ? x : V{};
 }
-[[gnu::always_inline]] inline Vec magnitude(Vec v) {
-  return reinterpret_cast<Vec>(reinterpret_cast<simd::Mask>(v) & 0x7fffffffffffffffLL);
+/// x where both a and b are positive, +0 elsewhere: a ?: on a ?:'s value, which GCC 12 keeps
+/// as two vector blends. Two comparisons in one condition (nested ?: merge into one) or a
+/// comparison stored as a mask are expanded lane by lane, even in the AVX-512 kernels: the
+/// helper's own body is lowered for the baseline before it is inlined.
+template <class V>
+[[gnu::always_inline]] inline V ifBothPositive(V a, V b, V x) {
+  return ifPositive(ifPositive(b, a), x);
 }
-[[gnu::always_inline]] inline double magnitude(double v) {
-  return std::abs(v);
+template <class V>
+[[gnu::always_inline]] inline V magnitude(V v) {
+  if constexpr (kVector<V>) {
+    using M = simd::MaskOf<V>;
+    return reinterpret_cast<V>(reinterpret_cast<M>(v) & 0x7fffffffffffffffLL);
+  } else {
+    return std::abs(v);
+  }
 }
-/// f(lanes, i) over [lo, hi]: eight at a time, then one at a time.
-template <class F>
+/// f(lanes, i) over [lo, hi]: a vector V at a time, then one at a time.
+template <class V, class F>
 [[gnu::always_inline]] inline void lanes(std::ptrdiff_t lo, std::ptrdiff_t hi, F&& f) {
+  constexpr int kLanes = simd::kLanesIn<V>;
   std::ptrdiff_t i = lo;
-  for (; i + kLanes - 1 <= hi; i += kLanes) f(Vec{}, i);
+  for (; i + kLanes - 1 <= hi; i += kLanes) f(V{}, i);
   for (; i <= hi; ++i) f(0.0, i);
 }
 
@@ -109,28 +118,20 @@ constexpr bool isCorner(int k) {
   return k == 0 || k == 2 || k == 6 || k == 8;
 }
 
-// Lanes p[0], p[2], ..., p[14] (V = Vec: reads p[0..15]) or p[0] (V = double): one column
-// parity of a fine row. Shuffled in halves of four: on AVX2 slightly faster than one 16-to-8
-// shuffle of two 8-double vectors, the same on AVX-512.
-using Vec4 = double __attribute__((vector_size(4 * sizeof(double))));
-[[gnu::always_inline]] inline Vec4 even4(const double* p) {
-  Vec4 a, b;
-  std::memcpy(&a, p, sizeof a);
-  std::memcpy(&b, p + 4, sizeof b);
-  return __builtin_shufflevector(a, b, 0, 2, 4, 6);
-}
-[[gnu::always_inline]] inline Vec4 even4(const float* p) {
-  Floats f;
-  std::memcpy(&f, p, sizeof f);
-  return __builtin_convertvector(__builtin_shufflevector(f, f, 0, 2, 4, 6), Vec4);
-}
+// Lanes p[0], p[2], ..., p[2N - 2] (V a vector of N: reads p[0 .. 2N - 1]) or p[0] (V =
+// double): one column parity of a fine row.
 template <class V, class T>
 [[gnu::always_inline]] inline V ld2(const T* p) {
-  if constexpr (std::is_same_v<V, Vec>) {
-    static_assert(kLanes == 8);
-    return __builtin_shufflevector(even4(p), even4(p + 8), 0, 1, 2, 3, 4, 5, 6, 7);
-  } else {
+  if constexpr (!kVector<V>) {
     return static_cast<double>(*p);
+  } else if constexpr (std::is_same_v<T, float>) {
+    using F = simd::FloatsOf<V>;
+    F a, b;
+    std::memcpy(&a, p, sizeof a);
+    std::memcpy(&b, p + simd::kLanesIn<V>, sizeof b);
+    return __builtin_convertvector(simd::shuffle<simd::Evens>(a, b), V);
+  } else {
+    return simd::shuffle<simd::Evens>(simd::load<V>(p), simd::load<V>(p + simd::kLanesIn<V>));
   }
 }
 

@@ -2,17 +2,17 @@
 // coarse operators R A P. Runs once per solve (the coarsest level's banded LU is in
 // banded_lu.cpp).
 //
-// Eight coarse nodes per vector. For coarse column I, the fine nodes of its footprint are
-// 2I - 1, 2I and 2I + 1, whose column parities do not depend on I: every product of R, A and P
-// has the same shape at every coarse node, and reads R and P at coarse offsets and A at fine
-// offsets that are the same for all eight lanes. So each fine row of the operator is split
-// once by column parity (galerkin_rows.cpp), and everything else runs on contiguous
-// coarse-indexed rows. The row tails take the same templates with one lane (double), the same
-// operations in the same order, so a node's values do not depend on where its row's vectors
-// start: a box update (GalerkinHierarchy::update) matches a full rebuild bit for bit. As a scalar
-// loop node by node, this setup took 64 ns per fine node on a 513^2 random map (half of a fresh
-// paper-mode solve), and it also needed a shortcut for open nodes (whose neighbourhood is all free)
-// to be affordable on large maps. See docs/numerics.md.
+// A vector of coarse nodes at a time (simd.hpp: 8, 4 or 2). For coarse column I, the fine nodes of
+// its footprint are 2I - 1, 2I and 2I + 1, whose column parities do not depend on I: every product
+// of R, A and P has the same shape at every coarse node, and reads R and P at coarse offsets and A
+// at fine offsets that are the same for all lanes. So each fine row of the operator is split once
+// by column parity (galerkin_rows.cpp), and everything else runs on contiguous coarse-indexed rows.
+// The row tails take the same templates with one lane (double), the same operations in the same
+// order, so a node's values do not depend on where its row's vectors start: a box update
+// (GalerkinHierarchy::update) matches a full rebuild bit for bit. As a scalar loop node by node,
+// this setup took 64 ns per fine node on a 513^2 random map (half of a fresh paper-mode solve), and
+// it also needed a shortcut for open nodes (whose neighbourhood is all free) to be affordable on
+// large maps. See docs/numerics.md.
 #include <algorithm>
 #include <cstdint>
 #include <type_traits>
@@ -52,6 +52,7 @@ struct Fine {
 // below stream up to 40 of them at once: at Milan_1_1024's stride (514) the first coarsening
 // took 29 ns per fine node, against 18-25 on the other large maps.
 std::size_t rowLength(std::ptrdiff_t cs) {
+  constexpr std::size_t kLanes = simd::kMaxLanes;
   std::size_t len = (static_cast<std::size_t>(cs) + kLanes - 1) / kLanes * kLanes + kLanes;
   if (len % 256 == 0) len += kLanes;
   return len;
@@ -83,8 +84,8 @@ template <bool kNine, class V>
       return op(r, s * along) + op(r, s * along + across) + op(r, s * along + 2 * across);
     };
     const V centre = side(1), live = op(r, kLive);
-    stf(w.t[s0] + I, ifPositive(centre, ifPositive(live, -side(0) / centre)));
-    stf(w.t[s1] + I, ifPositive(centre, ifPositive(live, -side(2) / centre)));
+    stf(w.t[s0] + I, ifBothPositive(centre, live, -side(0) / centre));
+    stf(w.t[s1] + I, ifBothPositive(centre, live, -side(2) / centre));
   };
   line(even1, 1, 3, kH0, kH1);
   line(odd0, 3, 1, kV0, kV1);
@@ -104,7 +105,7 @@ template <bool kNine, class V>
   };
   const V centre = a(4), live = a(kLive);
   auto weight = [&](V d) __attribute__((always_inline)) {
-    return ifPositive(centre, ifPositive(live, -d / centre));
+    return ifBothPositive(centre, live, -d / centre);
   };
   const V d00 = a(0) * t(kCoincident, 0) + a(1) * t(kH0, 0) + a(3) * t(kV0, 0);
   const V d10 = a(2) * t(kCoincident, 1) + a(1) * t(kH1, 0) + a(5) * t(kV0, 1);
@@ -116,10 +117,12 @@ template <bool kNine, class V>
   stf(w.t[kD11] + I, weight(d11));
 }
 
-HBVP_SIMD_CLONES void edgeRow(const OpRow& even0, const OpRow& even1, const OpRow& odd0,
-                              const TransferRow& w, bool nine, int lo, int hi) {
+template <class V>
+[[gnu::always_inline]] inline void edgeRowLanes(const OpRow& even0, const OpRow& even1,
+                                                const OpRow& odd0, const TransferRow& w, bool nine,
+                                                int lo, int hi) {
   auto run = [&]<bool kNine>() __attribute__((always_inline)) {
-    lanes(
+    lanes<V>(
         lo, hi, [&](auto v, std::ptrdiff_t I) __attribute__((always_inline)) {
           edgeWeights<kNine, decltype(v)>(even0, even1, odd0, w, I);
         });
@@ -127,16 +130,27 @@ HBVP_SIMD_CLONES void edgeRow(const OpRow& even0, const OpRow& even1, const OpRo
   nine ? run.template operator()<true>() : run.template operator()<false>();
 }
 
-HBVP_SIMD_CLONES void cellRow(const OpRow& odd1, const TransferRow& w, std::ptrdiff_t cs, bool nine,
-                              int lo, int hi) {
+HBVP_SIMD_KERNEL(void, edgeRow,
+                 (const OpRow& even0, const OpRow& even1, const OpRow& odd0, const TransferRow& w,
+                  bool nine, int lo, int hi),
+                 (even0, even1, odd0, w, nine, lo, hi))
+
+template <class V>
+[[gnu::always_inline]] inline void cellRowLanes(const OpRow& odd1, const TransferRow& w,
+                                                std::ptrdiff_t cs, bool nine, int lo, int hi) {
   auto run = [&]<bool kNine>() __attribute__((always_inline)) {
-    lanes(
+    lanes<V>(
         lo, hi, [&](auto v, std::ptrdiff_t I) __attribute__((always_inline)) {
           cellWeights<kNine, decltype(v)>(odd1, w, cs, I);
         });
   };
   nine ? run.template operator()<true>() : run.template operator()<false>();
 }
+
+HBVP_SIMD_KERNEL(void, cellRow,
+                 (const OpRow& odd1, const TransferRow& w, std::ptrdiff_t cs, bool nine, int lo,
+                  int hi),
+                 (odd1, w, cs, nine, lo, hi))
 
 // The keys of (A P)(f, .) that can be non-zero at a fine node of parity (PX, PY), as bits:
 // the others are neither stored nor read (their products with R would add +0, which leaves a
@@ -199,10 +213,10 @@ template <int PX, int PY, bool kNine, class V>
   });
 }
 
-template <int PX, int PY, bool kNine>
+template <int PX, int PY, bool kNine, class V>
 [[gnu::always_inline]] inline void apRowAt(const OpRow& a, const float* const* p, std::ptrdiff_t cs,
                                            double* const* out, int lo, int hi) {
-  lanes(
+  lanes<V>(
       lo, hi, [&](auto v, std::ptrdiff_t I) __attribute__((always_inline)) {
         apNodes<PX, PY, kNine, decltype(v)>(a, p, cs, out, I);
       });
@@ -210,20 +224,28 @@ template <int PX, int PY, bool kNine>
 
 // Both column parities of fine row y: odd ones over [lo - 1, hi], even ones over [lo, hi]
 // (coarse columns lo..hi read fine columns 2 lo - 1 .. 2 hi + 1).
-HBVP_SIMD_CLONES void apRow(const OpRow& even, const OpRow& odd, const float* const* p,
-                            std::ptrdiff_t cs, double* const* out_even, double* const* out_odd,
-                            int y, bool nine, int lo, int hi) {
+template <class V>
+[[gnu::always_inline]] inline void apRowLanes(const OpRow& even, const OpRow& odd,
+                                              const float* const* p, std::ptrdiff_t cs,
+                                              double* const* out_even, double* const* out_odd,
+                                              int y, bool nine, int lo, int hi) {
   auto run = [&]<bool kNine>() __attribute__((always_inline)) {
     if (y & 1) {
-      apRowAt<0, 1, kNine>(even, p, cs, out_even, lo, hi);
-      apRowAt<1, 1, kNine>(odd, p, cs, out_odd, lo - 1, hi);
+      apRowAt<0, 1, kNine, V>(even, p, cs, out_even, lo, hi);
+      apRowAt<1, 1, kNine, V>(odd, p, cs, out_odd, lo - 1, hi);
     } else {
-      apRowAt<0, 0, kNine>(even, p, cs, out_even, lo, hi);
-      apRowAt<1, 0, kNine>(odd, p, cs, out_odd, lo - 1, hi);
+      apRowAt<0, 0, kNine, V>(even, p, cs, out_even, lo, hi);
+      apRowAt<1, 0, kNine, V>(odd, p, cs, out_odd, lo - 1, hi);
     }
   };
   nine ? run.template operator()<true>() : run.template operator()<false>();
 }
+
+HBVP_SIMD_KERNEL(void, apRow,
+                 (const OpRow& even, const OpRow& odd, const float* const* p, std::ptrdiff_t cs,
+                  double* const* out_even, double* const* out_odd, int y, bool nine, int lo,
+                  int hi),
+                 (even, odd, p, cs, out_even, out_odd, y, nine, lo, hi))
 
 // A_c(C, C + e) = sum over the 9 fine nodes f = 2C + (a, b) of R(C, f) (A P)(f, C + e). f's
 // A P row: fine row 2J + b, column parity of 2I + a at index I - 1 (a = -1) or I, with key
@@ -272,9 +294,10 @@ template <bool kNine, class V>
   st(g.dinv + I, ifGreater(acc[4], bound, 1.0 / roundToFloat(acc[4])));
 }
 
-HBVP_SIMD_CLONES void rapRow(const RapArgs& g, bool nine, int lo, int hi) {
+template <class V>
+[[gnu::always_inline]] inline void rapRowLanes(const RapArgs& g, bool nine, int lo, int hi) {
   auto run = [&]<bool kNine>() __attribute__((always_inline)) {
-    lanes(
+    lanes<V>(
         lo, hi, [&](auto v, std::ptrdiff_t I) __attribute__((always_inline)) {
           rapNodes<kNine, decltype(v)>(g, I);
         });
@@ -282,10 +305,13 @@ HBVP_SIMD_CLONES void rapRow(const RapArgs& g, bool nine, int lo, int hi) {
   nine ? run.template operator()<true>() : run.template operator()<false>();
 }
 
+HBVP_SIMD_KERNEL(void, rapRow, (const RapArgs& g, bool nine, int lo, int hi), (g, nine, lo, hi))
+
 // Dead nodes keep a zero correction: on coarse row J, columns lo..hi, drop every coupling
 // into one. Plane by plane, so that it runs on vectors (as a scalar loop over nodes and
 // slots it was 15% of the first coarsening).
-HBVP_SIMD_CLONES void dropDeadCouplings(GalerkinLevel& G, int J, int lo, int hi) {
+template <class V>
+[[gnu::always_inline]] inline void dropDeadCouplingsLanes(GalerkinLevel& G, int J, int lo, int hi) {
   const std::size_t n = G.padded();
   const std::ptrdiff_t row = J * G.stride;
   for (int k = 0; k < 9; ++k) {
@@ -295,6 +321,9 @@ HBVP_SIMD_CLONES void dropDeadCouplings(GalerkinLevel& G, int J, int lo, int hi)
     for (std::ptrdiff_t I = lo; I <= hi; ++I) a[I] = d[I] == 0.0 ? 0.0f : a[I];
   }
 }
+
+HBVP_SIMD_KERNEL(void, dropDeadCouplings, (GalerkinLevel & G, int J, int lo, int hi),
+                 (G, J, lo, hi))
 
 // P, R and A_c = R A P into G's own buffers (a hierarchy rebuilt for a map of the same size
 // reuses them). `box`: only the coarse nodes in it are recomputed (GalerkinHierarchy::update);

@@ -1,5 +1,5 @@
-// Lexicographic Gauss-Seidel and the residual on a Galerkin level (9-point operator), eight
-// nodes per vector.
+// Lexicographic Gauss-Seidel and the residual on a Galerkin level (9-point operator), a vector
+// of nodes at a time (simd.hpp: 8, 4 or 2).
 //
 // Gauss-Seidel in lexicographic order is a recurrence along each row:
 //   u_x = (rest_x - a3_x u_(x-1)) d_x,   rest_x = f_x - (the 7 neighbours other than west),
@@ -7,7 +7,7 @@
 // values. rest, A_x = rest_x d_x and B_x = -a3_x d_x do not depend on the recurrence, so they
 // are computed for 8 nodes at once; u_x = A_x + B_x u_(x-1) is then solved for the 8 nodes by
 // a prefix scan (three steps that compose the affine maps 1, 2 and 4 nodes apart), and only
-// the last node of each vector is carried to the next. As a scalar loop the recurrence costs
+// the last node of each block of 8 is carried to the next. As a scalar loop the recurrence costs
 // a multiply-add and a multiply per node in sequence and was about a quarter of a default
 // solve on the 1000^2-class maps. The scan only reassociates the recurrence: |B| < 1, so it
 // changes u by rounding only.
@@ -19,29 +19,42 @@
 namespace hbvp::detail {
 namespace {
 
-using simd::kLanes;
 using simd::loadFloats;
-using simd::Mask;
-using simd::Vec;
 
-// Lanes shifted up by S (lane k takes lane k - S), the first S lanes from `fill`.
-template <int S>
-[[gnu::always_inline]] inline Vec shiftUp(Vec v, Vec fill) {
-  if constexpr (S == 1) {
-    return __builtin_shuffle(fill, v, Mask{7, 8, 9, 10, 11, 12, 13, 14});
-  } else if constexpr (S == 2) {
-    return __builtin_shuffle(fill, v, Mask{6, 7, 8, 9, 10, 11, 12, 13});
-  } else {
-    static_assert(S == 4);
-    return __builtin_shuffle(fill, v, Mask{4, 5, 6, 7, 8, 9, 10, 11});
-  }
-}
-
-// One scan step: node k's map now reaches back to node k - 2S (or to the vector's start).
-template <int S>
-[[gnu::always_inline]] inline void compose(Vec& A, Vec& B) {
-  A += B * shiftUp<S>(A, Vec{});
-  B *= shiftUp<S>(B, simd::splat(1.0));
+// The prefix scan on a block of 8 nodes held in P = 8 / N vectors, whatever the width N, so
+// that every width rounds alike. Step S: node k's map now reaches back to node k - 2S (or to
+// the block's start): lane k of the block takes lane k - S of it, the first S lanes from the
+// fill (0 for A, 1 for B).
+constexpr int kScan = 8;
+template <int S, class V, int P>
+[[gnu::always_inline]] inline void compose(V (&A)[P], V (&B)[P]) {
+  constexpr int N = simd::kLanesIn<V>;
+  V sa[P], sb[P];
+  simd::unroll<P>([&](auto part) __attribute__((always_inline)) {
+    constexpr int p = decltype(part)::value;
+    V fa{}, fb = simd::splat<V>(1.0);
+    if constexpr (S < N) {  // from this vector and the one before it
+      if constexpr (p > 0) {
+        fa = A[p - 1];
+        fb = B[p - 1];
+      }
+      sa[p] = simd::shuffle<simd::ShiftIn<S>>(fa, A[p]);
+      sb[p] = simd::shuffle<simd::ShiftIn<S>>(fb, B[p]);
+    } else {  // a whole vector S / N before
+      constexpr int q = p - S / N;
+      if constexpr (q >= 0) {
+        fa = A[q];
+        fb = B[q];
+      }
+      sa[p] = fa;
+      sb[p] = fb;
+    }
+  });
+  simd::unroll<P>([&](auto part) __attribute__((always_inline)) {
+    constexpr int p = decltype(part)::value;
+    A[p] += B[p] * sa[p];
+    B[p] *= sb[p];
+  });
 }
 
 // The 9 coefficient planes of a level, offset to padded index 0.
@@ -50,21 +63,22 @@ struct Planes {
   explicit Planes(const GalerkinLevel& L) {
     for (int j = 0; j < 9; ++j) k[j] = L.a.data() + static_cast<std::size_t>(j) * L.padded();
   }
-  /// sum_k a_k u_(i + offset k) for 8 nodes from i, k in order; without the west and centre
-  /// terms (3, 4) unless kAll. The same sums, in the same order, as the scalar tails.
-  template <bool kAll>
-  [[gnu::always_inline]] Vec apply(const double* u, std::ptrdiff_t i, std::ptrdiff_t s) const {
+  /// sum_k a_k u_(i + offset k) for a vector of nodes from i, k in order; without the west and
+  /// centre terms (3, 4) unless kAll. The same sums, in the same order, as the scalar tails.
+  template <class V, bool kAll>
+  [[gnu::always_inline]] V apply(const double* u, std::ptrdiff_t i, std::ptrdiff_t s) const {
+    using simd::load;
     const double* n = u + i - s;
     const double* so = u + i + s;
-    Vec sum = loadFloats(k[0] + i) * simd::load(n - 1) + loadFloats(k[1] + i) * simd::load(n) +
-              loadFloats(k[2] + i) * simd::load(n + 1);
+    V sum = loadFloats<V>(k[0] + i) * load<V>(n - 1) + loadFloats<V>(k[1] + i) * load<V>(n) +
+            loadFloats<V>(k[2] + i) * load<V>(n + 1);
     if constexpr (kAll) {
-      sum = sum + loadFloats(k[3] + i) * simd::load(u + i - 1) +
-            loadFloats(k[4] + i) * simd::load(u + i);
+      sum = sum + loadFloats<V>(k[3] + i) * load<V>(u + i - 1) +
+            loadFloats<V>(k[4] + i) * load<V>(u + i);
     }
-    return sum + loadFloats(k[5] + i) * simd::load(u + i + 1) +
-           loadFloats(k[6] + i) * simd::load(so - 1) + loadFloats(k[7] + i) * simd::load(so) +
-           loadFloats(k[8] + i) * simd::load(so + 1);
+    return sum + loadFloats<V>(k[5] + i) * load<V>(u + i + 1) +
+           loadFloats<V>(k[6] + i) * load<V>(so - 1) + loadFloats<V>(k[7] + i) * load<V>(so) +
+           loadFloats<V>(k[8] + i) * load<V>(so + 1);
   }
   /// The same sum for node i alone (the row tails).
   template <bool kAll>
@@ -78,7 +92,9 @@ struct Planes {
 };
 
 // The residual r = f - A u of interior row y (0 on dead nodes).
+template <class V>
 [[gnu::always_inline]] inline void residualRow(GalerkinLevel& L, const Planes& c, int y) {
+  constexpr int kLanes = simd::kLanesIn<V>;
   const double* u = L.u.data();
   const double* f = L.f.data();
   const double* d = L.dinv.data();
@@ -87,19 +103,19 @@ struct Planes {
   const std::ptrdiff_t b = y * s + 1, e = b + L.w;
   std::ptrdiff_t i = b;
   for (; i + kLanes <= e; i += kLanes) {
-    const Vec au = c.apply<true>(u, i, s);
-    const Vec live = simd::load(d + i);
-    simd::store(r + i, live != 0.0 ? simd::load(f + i) - au : Vec{});
+    const V au = c.apply<V, true>(u, i, s);
+    const V live = simd::load<V>(d + i);
+    simd::store(r + i, live != 0.0 ? simd::load<V>(f + i) - au : V{});
   }
   for (; i < e; ++i) {
     r[i] = d[i] != 0.0 ? f[i] - c.apply1<true>(u, i, s) : 0.0;
   }
 }
 
-}  // namespace
-
-HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps, bool then_residual, int first,
-                                     int last) {
+template <class V>
+[[gnu::always_inline]] inline void galerkinSmoothLanes(GalerkinLevel& L, int sweeps,
+                                                       bool then_residual, int first, int last) {
+  constexpr int kLanes = simd::kLanesIn<V>, kParts = kScan / kLanes;
   double* u = L.u.data();
   const double* f = L.f.data();
   const double* d = L.dinv.data();
@@ -107,21 +123,28 @@ HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps, bool then_res
   const std::ptrdiff_t s = L.stride;
   auto row = [&](int y) __attribute__((always_inline)) {
     const std::ptrdiff_t b = y * s + 1, e = b + L.w;
-    Vec west = simd::splat(u[b - 1]);  // in every lane
+    V west = simd::splat<V>(u[b - 1]);  // in every lane
     std::ptrdiff_t i = b;
-    for (; i + kLanes <= e; i += kLanes) {
-      const Vec sum = c.apply<false>(u, i, s);
-      const Vec dv = simd::load(d + i);
-      Vec A = (simd::load(f + i) - sum) * dv;
-      Vec B = -(loadFloats(c.k[3] + i) * dv);
+    for (; i + kScan <= e; i += kScan) {
+      V A[kParts], B[kParts];
+      simd::unroll<kParts>([&](auto part) __attribute__((always_inline)) {
+        const std::ptrdiff_t j = i + decltype(part)::value * kLanes;
+        const V sum = c.apply<V, false>(u, j, s);
+        const V dv = simd::load<V>(d + j);
+        A[part] = (simd::load<V>(f + j) - sum) * dv;
+        B[part] = -(loadFloats<V>(c.k[3] + j) * dv);
+      });
       compose<1>(A, B);
       compose<2>(A, B);
       compose<4>(A, B);
-      const Vec x = A + B * west;
-      simd::store(u + i, x);
+      V x;
+      simd::unroll<kParts>([&](auto part) __attribute__((always_inline)) {
+        x = A[part] + B[part] * west;
+        simd::store(u + i + decltype(part)::value * kLanes, x);
+      });
       // The last lane to every lane in one permute: the carried recurrence is the row's
       // critical path, and a lane extract then a broadcast is one step longer (2% of the sweep).
-      west = __builtin_shuffle(x, Mask{7, 7, 7, 7, 7, 7, 7, 7});
+      west = simd::shuffle<simd::Last>(x, x);
     }
     for (double w = west[0]; i < e; ++i) {
       const double rest = f[i] - c.apply1<false>(u, i, s);
@@ -144,15 +167,23 @@ HBVP_SIMD_CLONES void galerkinSmooth(GalerkinLevel& L, int sweeps, bool then_res
       if (y < first) break;
       if (y <= last) row(y);
     }
-    if (then_residual && t - sweeps >= first) residualRow(L, c, t - sweeps);
+    if (then_residual && t - sweeps >= first) residualRow<V>(L, c, t - sweeps);
   }
   // The loop took rows first .. last - 1.
-  if (then_residual && last >= first) residualRow(L, c, last);
+  if (then_residual && last >= first) residualRow<V>(L, c, last);
 }
 
-HBVP_SIMD_CLONES void galerkinResidual(GalerkinLevel& L) {
+template <class V>
+[[gnu::always_inline]] inline void galerkinResidualLanes(GalerkinLevel& L) {
   const Planes c(L);
-  for (int y = 1; y <= L.h; ++y) residualRow(L, c, y);
+  for (int y = 1; y <= L.h; ++y) residualRow<V>(L, c, y);
 }
+
+}  // namespace
+
+HBVP_SIMD_KERNEL(void, galerkinSmooth,
+                 (GalerkinLevel & L, int sweeps, bool then_residual, int first, int last),
+                 (L, sweeps, then_residual, first, last))
+HBVP_SIMD_KERNEL(void, galerkinResidual, (GalerkinLevel & L), (L))
 
 }  // namespace hbvp::detail

@@ -74,10 +74,12 @@ void buildHierarchy(const Problem& pb, const MultigridOptions& opt, std::vector<
 // Full weighting R = [1 2 1; 2 4 2; 1 2 1] / 16 (times the factor 4 of the coarse scaling),
 // separated: each fine column of the three rows under coarse row J blended first,
 // v(x) = r(x, 2J - 1) + 2 r(x, 2J) + r(x, 2J + 1), then f(I) = (v(2I - 1) + 2 v(2I) +
-// v(2I + 1)) / 4 for eight coarse nodes per vector (the even and odd v split by shuffles).
-HBVP_SIMD_CLONES void restrictResidual(const QLevel& fine, QLevel& coarse) {
-  using simd::Mask;
-  using simd::Vec;
+// v(2I + 1)) / 4 for a vector of coarse nodes at a time (the even and odd v split by shuffles).
+namespace {
+
+template <class V>
+[[gnu::always_inline]] inline void restrictResidualLanes(const QLevel& fine, QLevel& coarse) {
+  constexpr int kLanes = simd::kLanesIn<V>;
   const double* r = fine.r.data();
   const std::ptrdiff_t s = fine.stride;
   for (int J = 1; J <= coarse.h; ++J) {
@@ -86,20 +88,19 @@ HBVP_SIMD_CLONES void restrictResidual(const QLevel& fine, QLevel& coarse) {
       return mid[x - s] + 2.0 * mid[x] + mid[x + s];
     };
     auto vv = [&](std::ptrdiff_t x) __attribute__((always_inline)) {
-      return simd::load(mid + x - s) + 2.0 * simd::load(mid + x) + simd::load(mid + x + s);
+      return simd::load<V>(mid + x - s) + 2.0 * simd::load<V>(mid + x) + simd::load<V>(mid + x + s);
     };
     double* f = coarse.f.data() + coarse.at(0, J);
     const double* m = coarse.mask.data() + coarse.at(0, J);
     int I = 1;
-    // Coarse I .. I + 7 read fine x = 2I - 1 .. 2I + 15 <= 2 coarse.w + 1 <= fine.w + 1.
-    for (; I + 7 <= coarse.w; I += 8) {
+    // Coarse I .. I + N - 1 read fine x = 2I - 1 .. 2I + 2N - 1 <= 2 coarse.w + 1 <= fine.w + 1.
+    for (; I + kLanes - 1 <= coarse.w; I += kLanes) {
       const std::ptrdiff_t x = 2 * I - 1;
-      const Vec A = vv(x), B = vv(x + 8);
-      const Vec even = __builtin_shuffle(A, B, Mask{0, 2, 4, 6, 8, 10, 12, 14});
-      const Vec odd = __builtin_shuffle(A, B, Mask{1, 3, 5, 7, 9, 11, 13, 15});
-      const Vec next =
-          __builtin_shuffle(even, simd::splat(v(x + 16)), Mask{1, 2, 3, 4, 5, 6, 7, 8});
-      simd::store(f + I, simd::load(m + I) * (0.25 * (even + 2.0 * odd + next)));
+      const V A = vv(x), B = vv(x + kLanes);
+      const V even = simd::shuffle<simd::Evens>(A, B);
+      const V odd = simd::shuffle<simd::Odds>(A, B);
+      const V next = simd::shuffle<simd::ShiftOut>(even, simd::splat<V>(v(x + 2 * kLanes)));
+      simd::store(f + I, simd::load<V>(m + I) * (0.25 * (even + 2.0 * odd + next)));
     }
     for (; I <= coarse.w; ++I) {
       const std::ptrdiff_t x = 2 * I;
@@ -110,10 +111,11 @@ HBVP_SIMD_CLONES void restrictResidual(const QLevel& fine, QLevel& coarse) {
 
 // Bilinear P (eq. (8)), row by row: the coarse rows under fine row Y blended first,
 // t(I) = wa e(I, Y/2) + wb e(I, Y/2 + 1), then v(X) = (t(X/2) + t((X+1)/2)) / 2, which is t
-// itself at even X. Eight fine nodes per vector from five t values: the averages of
-// neighbouring t for the odd X, interleaved with t for the even X.
-HBVP_SIMD_CLONES void prolongAdd(const QLevel& coarse, QLevel& fine) {
-  using simd::Vec;
+// itself at even X. 2N fine nodes per step from N + 1 t values: the averages of neighbouring
+// t for the odd X, interleaved with t for the even X.
+template <class V>
+[[gnu::always_inline]] inline void prolongAddLanes(const QLevel& coarse, QLevel& fine) {
+  constexpr int kLanes = simd::kLanesIn<V>;
   const double* e = coarse.u.data();
   for (int Y = 1; Y <= fine.h; ++Y) {
     // Fine row Y lies on coarse row Y/2 (even) or between rows (Y-1)/2 and (Y+1)/2 (odd).
@@ -126,19 +128,20 @@ HBVP_SIMD_CLONES void prolongAdd(const QLevel& coarse, QLevel& fine) {
     auto t = [&](int I) __attribute__((always_inline)) {
       return wa * ea[I] + wb * eb[I];
     };
-    const Vec va = simd::splat(wa), vb = simd::splat(wb);
+    const V va = simd::splat<V>(wa), vb = simd::splat<V>(wb);
     int X = 1;
-    // 16 fine nodes X .. X + 15 (X odd) from t(c) .. t(c + 8), c = (X - 1) / 2; c + 8 is at
-    // most the right ghost of the coarse row.
-    for (; X + 15 <= fine.w; X += 16) {
+    // 2N fine nodes X .. X + 2N - 1 (X odd) from t(c) .. t(c + N), c = (X - 1) / 2; c + N is
+    // at most the right ghost of the coarse row.
+    for (; X + 2 * kLanes - 1 <= fine.w; X += 2 * kLanes) {
+      using simd::load;
       const int c = (X - 1) >> 1;
-      const Vec T = va * simd::load(ea + c) + vb * simd::load(eb + c);
-      const Vec Tn = va * simd::load(ea + c + 1) + vb * simd::load(eb + c + 1);
-      const Vec avg = 0.5 * (T + Tn);  // odd X; even X take Tn
-      const Vec lo = __builtin_shuffle(avg, Tn, simd::Mask{0, 8, 1, 9, 2, 10, 3, 11});
-      const Vec hi = __builtin_shuffle(avg, Tn, simd::Mask{4, 12, 5, 13, 6, 14, 7, 15});
-      simd::store(u + X, simd::load(u + X) + simd::load(m + X) * lo);
-      simd::store(u + X + 8, simd::load(u + X + 8) + simd::load(m + X + 8) * hi);
+      const V T = va * load<V>(ea + c) + vb * load<V>(eb + c);
+      const V Tn = va * load<V>(ea + c + 1) + vb * load<V>(eb + c + 1);
+      const V avg = 0.5 * (T + Tn);  // odd X; even X take Tn
+      const V lo = simd::shuffle<simd::Interleave<false>>(avg, Tn);
+      const V hi = simd::shuffle<simd::Interleave<true>>(avg, Tn);
+      simd::store(u + X, load<V>(u + X) + load<V>(m + X) * lo);
+      simd::store(u + X + kLanes, load<V>(u + X + kLanes) + load<V>(m + X + kLanes) * hi);
     }
     for (; X <= fine.w; ++X) {
       const double v = 0.5 * (t(X >> 1) + t((X + 1) >> 1));  // I0 == I1 for even X
@@ -146,6 +149,11 @@ HBVP_SIMD_CLONES void prolongAdd(const QLevel& coarse, QLevel& fine) {
     }
   }
 }
+
+}  // namespace
+
+HBVP_SIMD_KERNEL(void, restrictResidual, (const QLevel& fine, QLevel& coarse), (fine, coarse))
+HBVP_SIMD_KERNEL(void, prolongAdd, (const QLevel& coarse, QLevel& fine), (coarse, fine))
 
 void prolongSolution(const QLevel& coarse, QLevel& fine) {
   const std::size_t n = fine.padded();

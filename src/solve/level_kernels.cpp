@@ -1,4 +1,4 @@
-// The per-node passes of a QLevel besides the smoothers, eight nodes per vector: the residual
+// The per-node passes of a QLevel besides the smoothers, a vector of nodes at a time: the residual
 // of (I - W) u = f, the update norm of a cycle, the relative residual of the solution level,
 // and its field ln q. Each reads the whole level once per cycle (per sweep, for GS and SOR). As
 // scalar loops they were about a fifth of a default solve on willow_garage (perf), much of it a
@@ -15,48 +15,47 @@
 namespace hbvp::detail {
 namespace {
 
-using simd::kLanes;
-using simd::Vec;
-
-template <bool kUniform, bool kDrop>
+template <class V, bool kUniform, bool kDrop>
 [[gnu::always_inline]] inline void residualRows(QLevel& L, int first, int last, double drop) {
   const kernel::Weights<kUniform> w(L);
-  const simd::Weights<kUniform> vw(L);
-  for (int py = first; py <= last; ++py) residualRow<kUniform, kDrop>(L, w, vw, py, drop);
+  const simd::Weights<V, kUniform> vw(L);
+  for (int py = first; py <= last; ++py) residualRow<V, kUniform, kDrop>(L, w, vw, py, drop);
 }
 
-template <bool kUniform>
+template <class V, bool kUniform>
 [[gnu::always_inline]] inline RelativeResidual relativeRows(const QLevel& L, double mark) {
+  using M = simd::MaskOf<V>;
+  constexpr int kLanes = simd::kLanesIn<V>;
   const double* u = L.u.data();
   const unsigned char* reach = L.reach.data();
   const kernel::Weights<kUniform> w(L);
-  const simd::Weights<kUniform> vw(L);
+  const simd::Weights<V, kUniform> vw(L);
   const std::ptrdiff_t s = L.stride;
   const double inf = std::numeric_limits<double>::infinity();
-  Vec worst{}, smallest = simd::splat(inf);
-  simd::Mask nan{}, underflowed{}, negative{};  // counts are negated: a true lane is -1
+  V worst{}, smallest = simd::splat<V>(inf);
+  M nan{}, underflowed{}, negative{};  // counts are negated: a true lane is -1
   RelativeResidual out;
   bool scalar_nan = false;
-  const Vec vmark = simd::splat(mark);
+  const V vmark = simd::splat<V>(mark);
   for (int py = 1; py <= L.h; ++py) {
     const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
     const std::ptrdiff_t e = b + L.w;
     std::ptrdiff_t i = b;
-    simd::Mask moving{};  // lanes of this row at or above the mark, or with q <= 0
+    M moving{};  // lanes of this row at or above the mark, or with q <= 0
     bool row_moving = false;
     for (; i + kLanes <= e; i += kLanes) {
-      const simd::Mask in = simd::loadFlags(reach + i);
-      const Vec c = simd::load(u + i);
-      const simd::Mask pos = in & (c > 0.0);
-      const simd::Mask neg = in & (c < 0.0);
+      const M in = simd::loadFlags<V>(reach + i);
+      const V c = simd::load<V>(u + i);
+      const M pos = in & (c > 0.0);
+      const M neg = in & (c < 0.0);
       underflowed += in & ~pos & ~neg;
       negative += neg;
-      const Vec sum = vw.sumAt(u, i, s);
-      const Vec rel = simd::select(pos, simd::abs(sum - c) / c, Vec{});
+      const V sum = vw.sumAt(u, i, s);
+      const V rel = simd::select(pos, simd::abs(sum - c) / c, V{});
       nan |= rel != rel;
       moving |= (in & ~pos) | ~(rel < vmark);
       worst = rel > worst ? rel : worst;
-      const Vec q = simd::select(pos, c, simd::splat(inf));
+      const V q = simd::select(pos, c, simd::splat<V>(inf));
       smallest = q < smallest ? q : smallest;
     }
     for (; i < e; ++i) {
@@ -72,7 +71,7 @@ template <bool kUniform>
       out.max = std::max(out.max, rel);
       out.min_q = std::min(out.min_q, u[i]);
     }
-    for (int k = 0; k < kLanes; ++k) row_moving |= moving[k] != 0;
+    row_moving |= simd::anyLane(moving);
     if (row_moving) {
       out.active.first = std::min(out.active.first, py);
       out.active.last = py;
@@ -83,35 +82,132 @@ template <bool kUniform>
     out.min_q = std::min(out.min_q, smallest[k]);
     out.underflowed -= underflowed[k];
     out.negative -= negative[k];
-    scalar_nan |= nan[k] != 0;
   }
+  scalar_nan |= simd::anyLane(nan);
   if (scalar_nan) out.max = std::numeric_limits<double>::quiet_NaN();
   return out;
 }
 
-}  // namespace
-
-HBVP_SIMD_CLONES void residualOfRows(QLevel& L, int first, int last, double drop) {
+template <class V>
+[[gnu::always_inline]] inline void residualOfRowsLanes(QLevel& L, int first, int last,
+                                                       double drop) {
   first = std::max(first, 1);
   last = std::min(last, L.h);
   if (drop > 0.0) {
-    L.uniform ? residualRows<true, true>(L, first, last, drop)
-              : residualRows<false, true>(L, first, last, drop);
+    L.uniform ? residualRows<V, true, true>(L, first, last, drop)
+              : residualRows<V, false, true>(L, first, last, drop);
   } else {
-    L.uniform ? residualRows<true, false>(L, first, last, drop)
-              : residualRows<false, false>(L, first, last, drop);
+    L.uniform ? residualRows<V, true, false>(L, first, last, drop)
+              : residualRows<V, false, false>(L, first, last, drop);
   }
 }
+
+template <class V>
+[[gnu::always_inline]] inline void goalDataLanes(QLevel& L) {
+  const Node* node = L.node.data();
+  double* u = L.u.data();
+  const std::size_t n = L.padded();
+  for (std::size_t i = 0; i < n; ++i) u[i] = node[i] == Node::Goal ? u[i] : 0.0;  // vectorised
+}
+
+template <class V>
+[[gnu::always_inline]] inline RelativeResidual relativeResidualLanes(const QLevel& L, double mark) {
+  return L.uniform ? relativeRows<V, true>(L, mark) : relativeRows<V, false>(L, mark);
+}
+
+template <class V>
+[[gnu::always_inline]] inline double takeChangeLanes(QLevel& L) {
+  constexpr int kLanes = simd::kLanesIn<V>;
+  double* u = L.u.data();
+  double* prev = L.prev.data();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(L.padded());
+  V worst{};
+  simd::MaskOf<V> nan{};
+  std::ptrdiff_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    const V c = simd::load<V>(u + i);
+    const V a = simd::abs(c - simd::load<V>(prev + i));
+    nan |= a != a;
+    worst = a > worst ? a : worst;
+    simd::store(prev + i, c);
+  }
+  double out = simd::maxLane(worst);
+  bool any_nan = simd::anyLane(nan);
+  for (; i < n; ++i) {
+    const double a = std::abs(u[i] - prev[i]);
+    any_nan |= std::isnan(a);
+    out = std::max(out, a);
+    prev[i] = u[i];
+  }
+  return any_nan ? std::numeric_limits<double>::quiet_NaN() : out;
+}
+
+template <class V>
+[[gnu::always_inline]] inline Field toFieldLanes(const QLevel& L) {
+  // As Field::fromQ, without the intermediate grid of q: the output is the one fresh array.
+  // std::log per node was a tenth of a kept 513^2 paper solve; simd::log runs a vector at a
+  // time, the row tails through the same function (padded with 1), so every node rounds alike.
+  using M = simd::MaskOf<V>;
+  constexpr int kLanes = simd::kLanesIn<V>;
+  Field field{outputGrid(L.w, L.h, 0.0)};
+  const double ninf = -std::numeric_limits<double>::infinity();
+  const auto* node = reinterpret_cast<const unsigned char*>(L.node.data());
+  const unsigned char* reach = L.reach.data();
+  const double* u = L.u.data();
+  constexpr auto kGoal = static_cast<long long>(Node::Goal);
+  // ln q = ln u + ln g, ln g linear along the row: at map column x + k, ln g(x + 1, y + 1).
+  const bool gauged = L.gauge.active();
+  const V lane = simd::iota<V>();
+  for (int y = 0; y < L.h; ++y) {
+    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, y + 1));
+    double* out = &field.log_q(0, y);
+    const V row_gauge = simd::splat<V>(L.gauge.logAt(1.0, y + 1.0));
+    for (int x = 0; x < L.w; x += kLanes) {
+      const std::ptrdiff_t i = b + x;
+      const int n = std::min(kLanes, L.w - x);
+      V q = simd::splat<V>(1.0);
+      M keep{}, goal{};
+      if (n == kLanes) {
+        q = simd::load<V>(u + i);
+        keep = simd::loadFlags<V>(reach + i);
+        goal = simd::loadBytes<V>(node + i) == kGoal;
+      } else {
+        for (int k = 0; k < n; ++k) {
+          q[k] = u[i + k];
+          keep[k] = reach[i + k] != 0 ? -1 : 0;
+          goal[k] = node[i + k] == kGoal ? -1 : 0;
+        }
+      }
+      // Goals hold q = 1 (ln q = 0); free cells not reached and cells with q <= 0 get -inf.
+      V l = simd::log(q);
+      if (gauged) l += row_gauge + simd::splat<V>(L.gauge.ax) * (lane + static_cast<double>(x));
+      const V v = simd::select(goal, V{}, simd::select(keep & (q > 0.0), l, simd::splat<V>(ninf)));
+      if (n == kLanes) {
+        simd::store(out + x, v);
+      } else {
+        for (int k = 0; k < n; ++k) out[x + k] = v[k];
+      }
+    }
+  }
+  return field;
+}
+
+}  // namespace
+
+HBVP_SIMD_KERNEL(void, residualOfRows, (QLevel & L, int first, int last, double drop),
+                 (L, first, last, drop))
 
 void residual(QLevel& L) {
   residualOfRows(L, 1, L.h, 0.0);
 }
 
-HBVP_SIMD_CLONES void residualOfGoalData(QLevel& L) {
-  const Node* node = L.node.data();
-  double* u = L.u.data();
+namespace {
+HBVP_SIMD_KERNEL(void, goalData, (QLevel & L), (L))
+}  // namespace
+
+void residualOfGoalData(QLevel& L) {
+  goalData(L);
   const std::size_t n = L.padded();
-  for (std::size_t i = 0; i < n; ++i) u[i] = node[i] == Node::Goal ? u[i] : 0.0;  // vectorised
   // L.goals is in index order (finishLevel): rows g0 + 1 .. g1 - 1 hold every goal.
   const auto s = static_cast<std::size_t>(L.stride);
   const int g0 = L.goals.empty() ? L.h + 1 : static_cast<int>(L.goals.front() / s) - 1;
@@ -127,82 +223,8 @@ void residualDroppingConverged(QLevel& L, double drop) {
   residualOfRows(L, 1, L.h, drop);
 }
 
-HBVP_SIMD_CLONES RelativeResidual relativeResidual(const QLevel& L, double mark) {
-  return L.uniform ? relativeRows<true>(L, mark) : relativeRows<false>(L, mark);
-}
-
-HBVP_SIMD_CLONES double takeChange(QLevel& L) {
-  double* u = L.u.data();
-  double* prev = L.prev.data();
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(L.padded());
-  Vec worst{};
-  simd::Mask nan{};
-  std::ptrdiff_t i = 0;
-  for (; i + kLanes <= n; i += kLanes) {
-    const Vec c = simd::load(u + i);
-    const Vec a = simd::abs(c - simd::load(prev + i));
-    nan |= a != a;
-    worst = a > worst ? a : worst;
-    simd::store(prev + i, c);
-  }
-  double out = simd::maxLane(worst);
-  bool any_nan = false;
-  for (int k = 0; k < kLanes; ++k) any_nan |= nan[k] != 0;
-  for (; i < n; ++i) {
-    const double a = std::abs(u[i] - prev[i]);
-    any_nan |= std::isnan(a);
-    out = std::max(out, a);
-    prev[i] = u[i];
-  }
-  return any_nan ? std::numeric_limits<double>::quiet_NaN() : out;
-}
-
-HBVP_SIMD_CLONES Field toField(const QLevel& L) {
-  // As Field::fromQ, without the intermediate grid of q: the output is the one fresh array.
-  // std::log per node was a tenth of a kept 513^2 paper solve; simd::log runs 8 per vector,
-  // the row tails through the same function (padded with 1), so every node rounds alike.
-  Field field{outputGrid(L.w, L.h, 0.0)};
-  const double ninf = -std::numeric_limits<double>::infinity();
-  const auto* node = reinterpret_cast<const unsigned char*>(L.node.data());
-  const unsigned char* reach = L.reach.data();
-  const double* u = L.u.data();
-  constexpr auto kGoal = static_cast<long long>(Node::Goal);
-  // ln q = ln u + ln g, ln g linear along the row: at map column x + k, ln g(x + 1, y + 1).
-  const bool gauged = L.gauge.active();
-  Vec lane{};
-  for (int k = 0; k < kLanes; ++k) lane[k] = k;
-  for (int y = 0; y < L.h; ++y) {
-    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, y + 1));
-    double* out = &field.log_q(0, y);
-    const Vec row_gauge = simd::splat(L.gauge.logAt(1.0, y + 1.0));
-    for (int x = 0; x < L.w; x += kLanes) {
-      const std::ptrdiff_t i = b + x;
-      const int n = std::min(kLanes, L.w - x);
-      Vec q = simd::splat(1.0);
-      simd::Mask keep{}, goal{};
-      if (n == kLanes) {
-        q = simd::load(u + i);
-        keep = simd::loadFlags(reach + i);
-        goal = simd::loadBytes(node + i) == kGoal;
-      } else {
-        for (int k = 0; k < n; ++k) {
-          q[k] = u[i + k];
-          keep[k] = reach[i + k] != 0 ? -1 : 0;
-          goal[k] = node[i + k] == kGoal ? -1 : 0;
-        }
-      }
-      // Goals hold q = 1 (ln q = 0); free cells not reached and cells with q <= 0 get -inf.
-      Vec l = simd::log(q);
-      if (gauged) l += row_gauge + simd::splat(L.gauge.ax) * (lane + static_cast<double>(x));
-      const Vec v = simd::select(goal, Vec{}, simd::select(keep & (q > 0.0), l, simd::splat(ninf)));
-      if (n == kLanes) {
-        simd::store(out + x, v);
-      } else {
-        for (int k = 0; k < n; ++k) out[x + k] = v[k];
-      }
-    }
-  }
-  return field;
-}
+HBVP_SIMD_KERNEL(RelativeResidual, relativeResidual, (const QLevel& L, double mark), (L, mark))
+HBVP_SIMD_KERNEL(double, takeChange, (QLevel & L), (L))
+HBVP_SIMD_KERNEL(Field, toField, (const QLevel& L), (L))
 
 }  // namespace hbvp::detail

@@ -1,7 +1,7 @@
-// Red-black Gauss-Seidel on a QLevel, eight nodes per vector.
+// Red-black Gauss-Seidel on a QLevel, one vector of nodes at a time (simd.hpp: 8, 4 or 2).
 //
 // The natural layout keeps both colours in one row, so a row of one colour is a stride-2
-// access. Instead each vector holds eight consecutive nodes of the row, all eight updates are
+// access. Instead each vector holds consecutive nodes of the row, all their updates are
 // computed, and the other colour's lanes get a zero increment (their mask is multiplied by an
 // alternating 1, 0 pattern). Half the lanes are wasted, but with 8-lane vectors that is still
 // four useful updates per instruction instead of one.
@@ -23,15 +23,13 @@
 namespace hbvp::detail {
 namespace {
 
-using simd::kLanes;
-using simd::Vec;
-
 // One row of one colour: nodes b + first, b + first + 2, ... below b + n. Returns max |change|
 // when kNorm.
-template <bool kUniform, bool kRhs, bool kNorm>
+template <class V, bool kUniform, bool kRhs, bool kNorm>
 [[gnu::always_inline]] inline double colourRow(QLevel& L, const kernel::Weights<kUniform>& w,
-                                               const simd::Weights<kUniform>& vw, int py,
+                                               const simd::Weights<V, kUniform>& vw, int py,
                                                int colour) {
+  constexpr int kLanes = simd::kLanesIn<V>;
   double* u = L.u.data();
   const double* f = L.f.data();
   const double* m = L.mask.data();
@@ -39,77 +37,80 @@ template <bool kUniform, bool kRhs, bool kNorm>
   const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
   const std::ptrdiff_t n = L.w;
   const int first = (1 + py + colour) & 1;  // as kernel::sweepColourRow
-  const Vec pick = first == 0 ? Vec{1, 0, 1, 0, 1, 0, 1, 0} : Vec{0, 1, 0, 1, 0, 1, 0, 1};
-  Vec worst{};
-  Vec prev = simd::splat(u[b - 1]);  // lane 7 is the left ghost, which no pass writes
+  const V even = simd::evenLanes<V>();
+  const V pick = first == 0 ? even : 1.0 - even;
+  V worst{};
+  V prev = simd::splat<V>(u[b - 1]);  // the last lane is the left ghost, which no pass writes
   std::ptrdiff_t j = 0;
   for (; j + kLanes <= n; j += kLanes) {
     const std::ptrdiff_t i = b + j;
-    const Vec c = simd::load(u + i);
-    // u[i + 8]: the next vector's first node or the right ghost; not written yet in this pass.
-    const Vec next = simd::splat(u[i + kLanes]);
-    const Vec left = __builtin_shuffle(prev, c, simd::Mask{7, 8, 9, 10, 11, 12, 13, 14});
-    const Vec right = __builtin_shuffle(c, next, simd::Mask{1, 2, 3, 4, 5, 6, 7, 8});
-    Vec rhs = vw.sum(i, left, right, simd::load(u + i - s), simd::load(u + i + s)) - c;
-    if constexpr (kRhs) rhs += simd::load(f + i);
-    const Vec d = (simd::load(m + i) * pick) * rhs;
+    const V c = simd::load<V>(u + i);
+    // u[i + kLanes]: the next vector's first node or the right ghost; not written yet in this
+    // pass.
+    const V next = simd::splat<V>(u[i + kLanes]);
+    const V left = simd::shuffle<simd::ShiftIn<1>>(prev, c);
+    const V right = simd::shuffle<simd::ShiftOut>(c, next);
+    V rhs = vw.sum(i, left, right, simd::load<V>(u + i - s), simd::load<V>(u + i + s)) - c;
+    if constexpr (kRhs) rhs += simd::load<V>(f + i);
+    const V d = (simd::load<V>(m + i) * pick) * rhs;
     simd::store(u + i, c + d);
     if constexpr (kNorm) {
-      const Vec a = simd::abs(d);
+      const V a = simd::abs(d);
       worst = worst < a ? a : worst;
     }
     prev = c;  // the other colour's lanes, the only ones the next vector reads, are unchanged
   }
-  // The last n % 8 nodes: the scalar row kernel.
+  // The last n % kLanes nodes: the scalar row kernel.
   const double tail = kernel::sweepColourRow<kUniform, kRhs, kNorm>(L, w, py, colour, j);
   return kNorm ? std::max(simd::maxLane(worst), tail) : 0.0;
 }
 
-template <bool kUniform, bool kRhs, bool kNorm>
+template <class V, bool kUniform, bool kRhs, bool kNorm>
 [[gnu::always_inline]] inline double sweep(QLevel& L, int sweeps, RowBand band) {
   const kernel::Weights<kUniform> w(L);
-  const simd::Weights<kUniform> vw(L);
+  const simd::Weights<V, kUniform> vw(L);
   return kernel::fusedRedBlack(
       band, sweeps,
       [&](int py, int colour, bool last) __attribute__((always_inline)) {
-        return last ? colourRow<kUniform, kRhs, kNorm>(L, w, vw, py, colour)
-                    : colourRow<kUniform, kRhs, false>(L, w, vw, py, colour);
+        return last ? colourRow<V, kUniform, kRhs, kNorm>(L, w, vw, py, colour)
+                    : colourRow<V, kUniform, kRhs, false>(L, w, vw, py, colour);
       },
       [](int) {});
 }
 
-template <bool kUniform, bool kRhs, bool kDrop>
+template <class V, bool kUniform, bool kRhs, bool kDrop>
 [[gnu::always_inline]] inline void sweepThenResidual(QLevel& L, int sweeps, double drop,
                                                      RowBand band) {
   const kernel::Weights<kUniform> w(L);
-  const simd::Weights<kUniform> vw(L);
+  const simd::Weights<V, kUniform> vw(L);
   kernel::fusedRedBlack(
       band, sweeps,
       [&](int py, int colour, bool) __attribute__((always_inline)) {
-        return colourRow<kUniform, kRhs, false>(L, w, vw, py, colour);
+        return colourRow<V, kUniform, kRhs, false>(L, w, vw, py, colour);
       },
       [&](int py)
-          __attribute__((always_inline)) { residualRow<kUniform, kDrop>(L, w, vw, py, drop); });
+          __attribute__((always_inline)) { residualRow<V, kUniform, kDrop>(L, w, vw, py, drop); });
 }
 
-template <bool kUniform>
+template <class V, bool kUniform>
 [[gnu::always_inline]] inline void sweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop,
                                                      RowBand band) {
   if (drop > 0.0) {
-    rhs ? sweepThenResidual<kUniform, true, true>(L, sweeps, drop, band)
-        : sweepThenResidual<kUniform, false, true>(L, sweeps, drop, band);
+    rhs ? sweepThenResidual<V, kUniform, true, true>(L, sweeps, drop, band)
+        : sweepThenResidual<V, kUniform, false, true>(L, sweeps, drop, band);
   } else {
-    rhs ? sweepThenResidual<kUniform, true, false>(L, sweeps, drop, band)
-        : sweepThenResidual<kUniform, false, false>(L, sweeps, drop, band);
+    rhs ? sweepThenResidual<V, kUniform, true, false>(L, sweeps, drop, band)
+        : sweepThenResidual<V, kUniform, false, false>(L, sweeps, drop, band);
   }
 }
 
 // The sweeps on the rows of `band` (within the level), for the stencil kind, f and norm.
+template <class V>
 [[gnu::always_inline]] inline double sweepRows(QLevel& L, bool rhs, bool norm, int sweeps,
                                                RowBand band) {
   auto run = [&]<bool kUniform, bool kRhs>() __attribute__((always_inline)) {
-    return norm ? sweep<kUniform, kRhs, true>(L, sweeps, band)
-                : sweep<kUniform, kRhs, false>(L, sweeps, band);
+    return norm ? sweep<V, kUniform, kRhs, true>(L, sweeps, band)
+                : sweep<V, kUniform, kRhs, false>(L, sweeps, band);
   };
   if (L.uniform) {
     return rhs ? run.template operator()<true, true>() : run.template operator()<true, false>();
@@ -121,25 +122,38 @@ RowBand clip(RowBand band, const QLevel& L) {
   return {std::max(band.first, 1), std::min(band.last, L.h)};
 }
 
+template <class V>
+[[gnu::always_inline]] inline void redBlackSweepThenResidualLanes(QLevel& L, bool rhs, int sweeps,
+                                                                  double drop, RowBand band) {
+  band = clip(band, L);
+  L.uniform ? sweepThenResidual<V, true>(L, rhs, sweeps, drop, band)
+            : sweepThenResidual<V, false>(L, rhs, sweeps, drop, band);
+}
+
+template <class V>
+[[gnu::always_inline]] inline double redBlackSweepLanes(QLevel& L, bool rhs, bool norm,
+                                                        int sweeps) {
+  return sweepRows<V>(L, rhs, norm, sweeps, RowBand::all(L.h));
+}
+
+template <class V>
+[[gnu::always_inline]] inline void redBlackSweepRowsLanes(QLevel& L, bool rhs, int sweeps,
+                                                          RowBand band) {
+  sweepRows<V>(L, rhs, false, sweeps, clip(band, L));
+}
+
 }  // namespace
 
-HBVP_SIMD_CLONES void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop,
-                                                RowBand band) {
-  band = clip(band, L);
-  L.uniform ? sweepThenResidual<true>(L, rhs, sweeps, drop, band)
-            : sweepThenResidual<false>(L, rhs, sweeps, drop, band);
-}
+HBVP_SIMD_KERNEL(void, redBlackSweepThenResidual,
+                 (QLevel & L, bool rhs, int sweeps, double drop, RowBand band),
+                 (L, rhs, sweeps, drop, band))
+HBVP_SIMD_KERNEL(double, redBlackSweep, (QLevel & L, bool rhs, bool norm, int sweeps),
+                 (L, rhs, norm, sweeps))
+HBVP_SIMD_KERNEL(void, redBlackSweepRows, (QLevel & L, bool rhs, int sweeps, RowBand band),
+                 (L, rhs, sweeps, band))
 
 void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop) {
   redBlackSweepThenResidual(L, rhs, sweeps, drop, RowBand::all(L.h));
-}
-
-HBVP_SIMD_CLONES double redBlackSweep(QLevel& L, bool rhs, bool norm, int sweeps) {
-  return sweepRows(L, rhs, norm, sweeps, RowBand::all(L.h));
-}
-
-HBVP_SIMD_CLONES void redBlackSweepRows(QLevel& L, bool rhs, int sweeps, RowBand band) {
-  sweepRows(L, rhs, false, sweeps, clip(band, L));
 }
 
 }  // namespace hbvp::detail

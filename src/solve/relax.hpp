@@ -3,7 +3,7 @@
 // red-black Gauss-Seidel, plus the residual of (I - W) u = f, the update norm and the relative
 // residual. Branch-free inner loops: fixed nodes are skipped by multiplying the update with a
 // 0/1 mask, never by testing the node type. The red-black sweep and the per-node passes run
-// eight nodes per vector (red_black_sweep.cpp, level_kernels.cpp); the scalar kernels here are
+// a vector of nodes at a time (red_black_sweep.cpp, level_kernels.cpp); the scalar kernels here are
 // the lexicographic sweeps, the vector kernels' row tails and their test reference.
 #include <algorithm>
 #include <cmath>
@@ -170,7 +170,7 @@ template <class Row>
   return fusedRedBlack(RowBand::all(h), sweeps, row, [](int) {});
 }
 
-// The scalar red-black sweep: the reference that redBlackSweep (8 nodes per vector) is tested
+// The scalar red-black sweep: the reference that redBlackSweep (vectors of nodes) is tested
 // against.
 template <bool kUniform, bool kRhs, bool kNorm>
 inline double sweepRedBlack(QLevel& L) {
@@ -182,7 +182,7 @@ inline double sweepRedBlack(QLevel& L) {
 
 }  // namespace kernel
 
-/// `sweeps` times kernel::sweepRedBlack, eight nodes per vector, in one pass over memory
+/// `sweeps` times kernel::sweepRedBlack, a vector of nodes at a time, in one pass over memory
 /// (red_black_sweep.cpp); the same result. With `norm`, max |change| of the last sweep.
 double redBlackSweep(QLevel& L, bool rhs, bool norm, int sweeps = 1);
 /// The same on the rows of `band` only.

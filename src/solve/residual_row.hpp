@@ -1,5 +1,5 @@
 #pragma once
-// One row of the residual r = f - (I - W) u, eight nodes per vector: shared by the residual
+// One row of the residual r = f - (I - W) u, a vector of nodes at a time: shared by the residual
 // pass (level_kernels.cpp) and the smoothing pass that ends with it (red_black_sweep.cpp),
 // so both give the same bits.
 #include <cmath>
@@ -11,12 +11,11 @@
 namespace hbvp::detail {
 
 /// r on padded row py; with kDrop, r = 0 where |r| < drop * u (residualDroppingConverged).
-template <bool kUniform, bool kDrop>
+template <class V, bool kUniform, bool kDrop>
 [[gnu::always_inline]] inline void residualRow(QLevel& L, const kernel::Weights<kUniform>& w,
-                                               const simd::Weights<kUniform>& vw, int py,
+                                               const simd::Weights<V, kUniform>& vw, int py,
                                                double drop) {
-  using simd::kLanes;
-  using simd::Vec;
+  constexpr int kLanes = simd::kLanesIn<V>;
   const double* u = L.u.data();
   const double* f = L.f.data();
   const double* m = L.mask.data();
@@ -26,11 +25,11 @@ template <bool kUniform, bool kDrop>
   const std::ptrdiff_t e = b + L.w;
   std::ptrdiff_t i = b;
   for (; i + kLanes <= e; i += kLanes) {
-    const Vec sum = vw.sumAt(u, i, s);
-    const Vec c = simd::load(u + i);
-    const Vec ri = simd::load(m + i) * (sum + simd::load(f + i) - c);
+    const V sum = vw.sumAt(u, i, s);
+    const V c = simd::load<V>(u + i);
+    const V ri = simd::load<V>(m + i) * (sum + simd::load<V>(f + i) - c);
     if constexpr (kDrop) {
-      simd::store(r + i, simd::abs(ri) < simd::splat(drop) * c ? Vec{} : ri);
+      simd::store(r + i, simd::abs(ri) < simd::splat<V>(drop) * c ? V{} : ri);
     } else {
       simd::store(r + i, ri);
     }
