@@ -26,18 +26,10 @@ namespace simd = hbvp::detail::simd;
 
 constexpr int kRounds = 7;
 
-std::vector<int> widths() {
-  std::vector<int> out;
-  for (int n : {8, 4, 2}) {
-    if (n <= simd::widestLanes()) out.push_back(n);
-  }
-  return out;
-}
-
 // kRounds rounds of `run` at every width (the value it returns: a time), then the counters.
 // The benchmark's own time is the widest width's.
 void compareWidths(benchmark::State& state, const std::function<double()>& run) {
-  const std::vector<int> ws = widths();
+  const std::vector<int> ws = simd::runnableLanes();
   for (auto _ : state) {
     std::vector<std::vector<double>> t(ws.size());
     for (int round = 0; round < kRounds; ++round) {

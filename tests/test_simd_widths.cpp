@@ -47,21 +47,13 @@ struct WidestAfter {
   ~WidestAfter() { simd::setLanes(simd::widestLanes()); }
 };
 
-std::vector<int> widthsHere() {
-  std::vector<int> out;
-  for (int n : {2, 4, 8}) {
-    if (n <= simd::widestLanes()) out.push_back(n);
-  }
-  return out;
-}
-
 // Runs `run` at every width and expects the outcome of the widest at each.
 void expectSameAtEveryWidth(const std::function<Outcome()>& run) {
   WidestAfter restore;
   simd::setLanes(simd::widestLanes());
   const Outcome want = run();
   ASSERT_FALSE(want.log_q.empty());
-  for (int n : widthsHere()) {
+  for (int n : simd::runnableLanes()) {
     if (n == simd::widestLanes()) continue;
     simd::setLanes(n);
     const Outcome got = run();
@@ -91,6 +83,8 @@ TEST(SimdWidths, LanesAreTheCpusWidestUnlessSet) {
   WidestAfter restore;
   EXPECT_EQ(simd::lanes(), simd::widestLanes());
   EXPECT_TRUE(simd::widestLanes() == 2 || simd::widestLanes() == 4 || simd::widestLanes() == 8);
+  EXPECT_EQ(simd::runnableLanes().front(), simd::widestLanes());
+  EXPECT_EQ(simd::runnableLanes().back(), 2);
   simd::setLanes(2);
   EXPECT_EQ(simd::lanes(), 2);
   EXPECT_THROW(simd::setLanes(3), std::invalid_argument);

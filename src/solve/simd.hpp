@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstring>
 #include <utility>
+#include <vector>
 
 #include "solve/q_level.hpp"
 
@@ -21,7 +22,9 @@
 // HBVP_SIMD_KERNEL(ret, name, (params), (args)) defines `ret name(params)`, which runs
 // `name##Lanes<V>(args)` (an always_inline template over the vector type V) at the width
 // simd::lanes() names: per call a switch on one integer, against kernels that each run over
-// a level or a band of rows. Elsewhere than x86-64 the kernels run on 2 lanes (128 bits).
+// a level or a band of rows. A kernel may leave V unused: its plain loops are then compiled,
+// and auto-vectorised, for each width's target. Elsewhere than x86-64 the kernels run on 2
+// lanes (128 bits).
 #if defined(__x86_64__)
 #define HBVP_SIMD_WIDTHS(ret, name, params, args)                     \
   __attribute__((target("arch=x86-64-v4"))) ret name##Width8 params { \
@@ -60,6 +63,8 @@ namespace hbvp::detail::simd {
 /// 2), unless setLanes chose another.
 int lanes();
 int widestLanes();
+/// The widths this CPU runs, widest first.
+std::vector<int> runnableLanes();
 /// Runs the kernels on n lanes from now on (2, 4 or 8, at most widestLanes(); otherwise
 /// std::invalid_argument): for tests and benchmarks that compare the widths in one process.
 /// Every width gives the same results bit for bit. Not for use while a solve runs.

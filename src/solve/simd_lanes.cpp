@@ -3,6 +3,7 @@
 #include <atomic>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "solve/simd.hpp"
 
@@ -28,6 +29,14 @@ std::atomic<int>& current() {
 int widestLanes() {
   static const int widest = detectWidest();
   return widest;
+}
+
+std::vector<int> runnableLanes() {
+  std::vector<int> out;
+  for (int n : {8, 4, 2}) {
+    if (n <= widestLanes()) out.push_back(n);
+  }
+  return out;
 }
 
 int lanes() {
