@@ -37,6 +37,24 @@ inline OccupancyMap randomBlockMap(int w, int h, double density, int max_block,
   return m;
 }
 
+/// randomBlockMap's map inside obstacle margins of random width on each row (some rows fully
+/// blocked), as building and mine maps have: the sweeps skip the rows' fixed ends
+/// (q_level.hpp, ColumnSpan). The goal stays free.
+inline OccupancyMap marginMap(int w, int h, std::uint64_t seed) {
+  OccupancyMap m = randomBlockMap(w, h, 0.1, 2, seed);
+  std::mt19937_64 rng(seed + 1);
+  for (int y = 0; y < h; ++y) {
+    const bool blocked = rng() % 7 == 0;
+    const int left = blocked ? w : static_cast<int>(rng() % static_cast<std::uint64_t>(w / 2 + 1));
+    const int right = static_cast<int>(rng() % static_cast<std::uint64_t>(w / 2 + 1));
+    for (int x = 0; x < w; ++x) {
+      if (x < left || x >= w - right) m.cells(x, y) = Occupancy::Obstacle;
+    }
+  }
+  m.cells[m.goals.front()] = Occupancy::Free;
+  return m;
+}
+
 /// Problem of a map with its own goals and the given perturbation.
 inline Problem problemOf(const OccupancyMap& m, double eps = 0.0, Vec2 dir = {1.0, 0.0}) {
   ProblemOptions o;

@@ -320,6 +320,72 @@ TEST(Galerkin, SmoothAndResidualMatchPlainLoops) {
   }
 }
 
+// The smoother, the residual and the restriction skip the dead nodes at the ends of each row
+// (ColumnSpan): the same bits as the whole rows (a level without spans), the dead ends of u
+// and r set to 0 as the whole rows leave them. A second level down reads a first level's
+// spans.
+TEST(Galerkin, RowsDeadEndsSkippedGiveTheSameBits) {
+  for (const auto& [w, h] : {std::pair{41, 30}, std::pair{90, 57}}) {
+    for (double eps : {0.0, 0.8}) {
+      const detail::QLevel fine = detail::makeFineLevel(
+          testing::problemOf(testing::marginMap(w, h, static_cast<std::uint64_t>(h)), eps));
+      const GalerkinLevel first = detail::coarsenQLevel(fine);
+      const GalerkinLevel second = detail::coarsenGalerkin(first);
+      for (const GalerkinLevel* built : {&first, &second}) {
+        GalerkinLevel spans = *built;
+        // On the first level whole blocks of 8 are skipped; on the small second one, any node.
+        const int skip = built == &first ? 8 : 0;
+        int trimmed = 0;
+        for (int J = 1; J <= spans.h; ++J) {
+          const detail::ColumnSpan c = spans.liveIn(J);
+          for (int I = 1; I <= spans.w; ++I) {
+            if (I < c.lo || I > c.hi) {
+              ASSERT_EQ(spans.dinv[spans.at(I, J)], 0.0) << I << "," << J;
+            }
+          }
+          trimmed += c.lo > c.hi || c.lo > 1 + skip || c.hi < spans.w - skip;
+        }
+        EXPECT_GT(trimmed, spans.h / 4) << w << "x" << h << ", skip " << skip;
+        std::mt19937_64 rng(static_cast<std::uint64_t>(w));
+        std::uniform_real_distribution<double> unit(-1.0, 1.0);
+        for (int J = 1; J <= spans.h; ++J) {
+          for (int I = 1; I <= spans.w; ++I) {
+            const std::size_t C = spans.at(I, J);
+            // Dead nodes hold a stale correction, as after a prolongation: the smoother sets 0.
+            spans.u[C] = unit(rng);
+            spans.f[C] = spans.dinv[C] != 0.0 ? unit(rng) : 0.0;
+          }
+        }
+        GalerkinLevel whole = spans;
+        whole.live.clear();  // liveIn: every row in full
+        std::fill(spans.r.begin(), spans.r.end(), -7.0);
+        std::fill(whole.r.begin(), whole.r.end(), -7.0);
+        detail::galerkinSmooth(spans, 3, true);
+        detail::galerkinSmooth(whole, 3, true);
+        EXPECT_EQ(spans.u, whole.u) << w << "x" << h;
+        EXPECT_EQ(spans.r, whole.r) << w << "x" << h;
+        detail::galerkinSmooth(spans, 1);
+        detail::galerkinSmooth(whole, 1);
+        detail::galerkinResidual(spans);
+        detail::galerkinResidual(whole);
+        EXPECT_EQ(spans.u, whole.u) << w << "x" << h;
+        EXPECT_EQ(spans.r, whole.r) << w << "x" << h;
+      }
+      // The restriction onto the first level, from a fine residual that is 0 on fixed nodes.
+      detail::UninitialisedLevelArray<double> r(fine.padded(), 0.0);
+      std::mt19937_64 rng(static_cast<std::uint64_t>(w + h));
+      std::uniform_real_distribution<double> unit(-1.0, 1.0);
+      for (std::size_t i = 0; i < r.size(); ++i) r[i] = fine.mask[i] * unit(rng);
+      GalerkinLevel whole = first;
+      whole.live.clear();
+      detail::UninitialisedLevelArray<double> a(first.padded(), -7.0), b(first.padded(), -7.0);
+      detail::galerkinRestrict(r.data(), fine.stride, first, a);
+      detail::galerkinRestrict(r.data(), fine.stride, whole, b);
+      EXPECT_EQ(a, b) << w << "x" << h;
+    }
+  }
+}
+
 // The vector transfers (galerkin_cycle.cpp) against the slot weights applied per node:
 // restriction of a random fine residual and prolongation of a random coarse correction.
 TEST(Galerkin, TransfersMatchPlainLoops) {
@@ -556,6 +622,10 @@ TEST(Galerkin, LocalUpdateEqualsRebuild) {
               << "R, level " << l << ", edit at " << e.x0 << "," << e.y0;
           EXPECT_EQ(a.a, b.a) << "A_c, level " << l << ", edit at " << e.x0 << "," << e.y0;
           EXPECT_EQ(a.dinv, b.dinv) << "level " << l << ", edit at " << e.x0 << "," << e.y0;
+          for (int J = 1; J <= a.h; ++J) {
+            ASSERT_EQ(a.liveIn(J).lo, b.liveIn(J).lo) << "level " << l << ", row " << J;
+            ASSERT_EQ(a.liveIn(J).hi, b.liveIn(J).hi) << "level " << l << ", row " << J;
+          }
         }
         detail::QLevel fa = fine, fb = fine;
         for (std::size_t i = 0; i < fa.r.size(); ++i) fa.r[i] = fb.r[i] = fine.mask[i] * 1e-3;

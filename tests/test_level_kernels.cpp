@@ -424,6 +424,59 @@ TEST(LevelKernels, RelativeResidualCountsAndMaximum) {
   }
 }
 
+// The sweeps and the passes that read or write a whole row skip the fixed nodes at the ends
+// of each row (ColumnSpan): the same bits as the whole rows, which a level without spans takes.
+TEST(LevelKernels, RowsFixedEndsSkippedGiveTheSameBits) {
+  for (const auto& [w, h] : {std::pair{37, 29}, std::pair{70, 41}}) {
+    for (double eps : {0.0, 1.2}) {
+      QLevel spans = detail::makeFineLevel(
+          testing::problemOf(testing::marginMap(w, h, static_cast<std::uint64_t>(w)), eps));
+      std::mt19937_64 rng(static_cast<std::uint64_t>(h));
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      for (std::size_t i = 0; i < spans.padded(); ++i) {
+        if (spans.mask[i] != 0.0) spans.u[i] = unit(rng);
+        spans.f[i] = spans.mask[i] * (unit(rng) - 0.5) * 0.1;
+      }
+      // The spans are those of the free nodes, and the margins make some rows shorter.
+      int trimmed = 0;
+      for (int py = 1; py <= h; ++py) {
+        const detail::ColumnSpan c = spans.liveIn(py);
+        for (int px = 1; px <= w; ++px) {
+          const bool free = spans.mask[spans.at(px, py)] != 0.0;
+          if (px < c.lo || px > c.hi) {
+            ASSERT_FALSE(free) << px << "," << py;
+          }
+        }
+        if (c.lo <= c.hi) {
+          EXPECT_NE(spans.mask[spans.at(c.lo, py)], 0.0);
+          EXPECT_NE(spans.mask[spans.at(c.hi, py)], 0.0);
+        }
+        trimmed += c.lo > c.hi || c.lo > 8 || c.hi < w - 8;
+      }
+      EXPECT_GT(trimmed, h / 2);
+      QLevel whole = spans;
+      whole.live.clear();  // liveIn: every row in full
+      for (bool rhs : {false, true}) {
+        QLevel a = spans, b = whole;
+        EXPECT_EQ(detail::redBlackSweep(a, rhs, true, 3), detail::redBlackSweep(b, rhs, true, 3));
+        EXPECT_EQ(a.u, b.u);
+        std::fill(a.r.begin(), a.r.end(), -7.0);
+        std::fill(b.r.begin(), b.r.end(), -7.0);
+        detail::redBlackSweepThenResidual(a, rhs, 2, rhs ? 0.0 : 0.05);
+        detail::redBlackSweepThenResidual(b, rhs, 2, rhs ? 0.0 : 0.05);
+        EXPECT_EQ(a.u, b.u);
+        EXPECT_EQ(a.r, b.r);
+        const detail::RelativeResidual ra = detail::relativeResidual(a, 1e-3);
+        const detail::RelativeResidual rb = detail::relativeResidual(b, 1e-3);
+        EXPECT_EQ(ra.max, rb.max);
+        EXPECT_EQ(ra.min_q, rb.min_q);
+        EXPECT_EQ(ra.active.first, rb.active.first);
+        EXPECT_EQ(ra.active.last, rb.active.last);
+      }
+    }
+  }
+}
+
 // The rows of the nodes still moving: every row holding a free reachable node whose relative
 // residual is at least the mark, or whose q is not positive, lies between active.first and
 // active.last, and those two rows hold one.

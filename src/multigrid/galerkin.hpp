@@ -63,6 +63,11 @@ struct GalerkinLevel {
   /// bit for bit, so rt is neither computed nor stored (9 floats a coarse node, about a tenth of a
   /// first solve's memory) and restriction() is p.
   bool symmetric = false;
+  std::vector<ColumnSpan> live;  // per padded row: the live nodes' span (coarsen)
+  /// The live nodes' span of padded row py; the whole row where coarsen has not set it.
+  ColumnSpan liveIn(int py) const {
+    return live.empty() ? ColumnSpan{1, w} : live[static_cast<std::size_t>(py)];
+  }
   const UninitialisedLevelArray<float>& restriction() const { return symmetric ? p : rt; }
   /// Slot `slot` of the transfer weights t (p or rt): padded() floats from there.
   static const float* plane(const UninitialisedLevelArray<float>& t, std::size_t padded, int slot) {

@@ -47,9 +47,15 @@ template <class V>
   };
   const std::ptrdiff_t cs = G.stride;
   for (int J = std::max(first, 1); J <= std::min(last, G.h); ++J) {
-    int I = 1;
+    // 0 on the dead ends of the row, the vectors that hold a live node in full.
+    const ColumnSpan live = G.liveIn(J);
+    const int lo = live.lo > live.hi ? G.w + 1 : 1 + (live.lo - 1) / kLanes * kLanes;
+    const int hi = live.lo > live.hi ? 0 : live.hi;
+    double* row = out.data() + J * cs;
+    std::fill(row + 1, row + lo, 0.0);
+    int I = lo;
     // Coarse I .. I + N - 1 read fine columns 2I - 1 .. 2I + 2N - 1 <= 2 G.w + 1 <= fw + 1.
-    for (; I + kLanes - 1 <= G.w; I += kLanes) {
+    for (; I + kLanes - 1 <= G.w && I <= hi; I += kLanes) {
       const std::ptrdiff_t C = J * cs + I;
       const std::ptrdiff_t b = 2 * J * fs + 2 * I - 1;
       const Columns<V> mid = columns<V>(r, b), dn = columns<V>(r, b + fs),
@@ -60,6 +66,10 @@ template <class V>
                   vw(C, kD00) * dn.right + vw(C - 1, kD10) * dn.left + vw(C - cs, kD01) * up.right +
                   vw(C - cs - 1, kD11) * up.left;
       simd::store(out.data() + C, simd::load<V>(G.dinv.data() + C) != 0.0 ? v : V{});
+    }
+    if (I > hi) {
+      std::fill(row + std::min(I, G.w + 1), row + G.w + 1, 0.0);
+      continue;
     }
     for (; I <= G.w; ++I) {
       const std::ptrdiff_t C = J * cs + I;

@@ -459,6 +459,8 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
   }
   if (!rap) return;
   for (int J = J0; J <= J1; ++J) dropDeadCouplings(G, J, I0, I1);
+  if (whole) G.live.clear();
+  liveColumns(G.dinv.data(), cs, G.w, G.h, J0, J1, G.live);
 }
 
 }  // namespace

@@ -101,11 +101,20 @@ template <class V>
   double* r = L.r.data();
   const std::ptrdiff_t s = L.stride;
   const std::ptrdiff_t b = y * s + 1, e = b + L.w;
-  std::ptrdiff_t i = b;
-  for (; i + kLanes <= e; i += kLanes) {
+  // r = 0 on the dead ends of the row, the vectors that hold a live node in full.
+  const ColumnSpan span = L.liveIn(y);
+  const std::ptrdiff_t lo = span.lo > span.hi ? e : b + (span.lo - 1) / kLanes * kLanes;
+  const std::ptrdiff_t hi = span.lo > span.hi ? e : b + span.hi;  // after the last live node
+  std::fill(r + b, r + lo, 0.0);
+  std::ptrdiff_t i = lo;
+  for (; i + kLanes <= e && i < hi; i += kLanes) {
     const V au = c.apply<V, true>(u, i, s);
     const V live = simd::load<V>(d + i);
     simd::store(r + i, live != 0.0 ? simd::load<V>(f + i) - au : V{});
+  }
+  if (i >= hi) {
+    std::fill(r + i, r + e, 0.0);
+    return;
   }
   for (; i < e; ++i) {
     r[i] = d[i] != 0.0 ? f[i] - c.apply1<true>(u, i, s) : 0.0;
@@ -123,9 +132,15 @@ template <class V>
   const std::ptrdiff_t s = L.stride;
   auto row = [&](int y) __attribute__((always_inline)) {
     const std::ptrdiff_t b = y * s + 1, e = b + L.w;
-    V west = simd::splat<V>(u[b - 1]);  // in every lane
-    std::ptrdiff_t i = b;
-    for (; i + kScan <= e; i += kScan) {
+    // Only the blocks that hold a live node; the dead ends of the row get u = 0, which is
+    // what the recurrence gives a dead node (d = 0), so the live nodes get the same bits.
+    const ColumnSpan span = L.liveIn(y);
+    const std::ptrdiff_t lo = span.lo > span.hi ? e : b + (span.lo - 1) / kScan * kScan;
+    const std::ptrdiff_t hi = span.lo > span.hi ? e : b + span.hi;  // after the last live node
+    std::fill(u + b, u + lo, 0.0);
+    V west = simd::splat<V>(u[lo - 1]);  // in every lane: the left ghost or a dead node's 0
+    std::ptrdiff_t i = lo;
+    for (; i + kScan <= e && i < hi; i += kScan) {
       V A[kParts], B[kParts];
       simd::unroll<kParts>([&](auto part) __attribute__((always_inline)) {
         const std::ptrdiff_t j = i + decltype(part)::value * kLanes;
@@ -145,6 +160,10 @@ template <class V>
       // The last lane to every lane in one permute: the carried recurrence is the row's
       // critical path, and a lane extract then a broadcast is one step longer (2% of the sweep).
       west = simd::shuffle<simd::Last>(x, x);
+    }
+    if (i >= hi) {
+      std::fill(u + i, u + e, 0.0);
+      return;
     }
     for (double w = west[0]; i < e; ++i) {
       const double rest = f[i] - c.apply1<false>(u, i, s);

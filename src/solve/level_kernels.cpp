@@ -40,10 +40,14 @@ template <class V, bool kUniform>
   for (int py = 1; py <= L.h; ++py) {
     const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
     const std::ptrdiff_t e = b + L.w;
-    std::ptrdiff_t i = b;
+    // Reachable nodes are free: only the vectors that hold a free node.
+    const ColumnSpan live = L.liveIn(py);
+    if (live.lo > live.hi) continue;
+    const std::ptrdiff_t hi = b + live.hi;  // after the last free node
+    std::ptrdiff_t i = b + (live.lo - 1) / kLanes * kLanes;
     M moving{};  // lanes of this row at or above the mark, or with q <= 0
     bool row_moving = false;
-    for (; i + kLanes <= e; i += kLanes) {
+    for (; i + kLanes <= e && i < hi; i += kLanes) {
       const M in = simd::loadFlags<V>(reach + i);
       const V c = simd::load<V>(u + i);
       const M pos = in & (c > 0.0);
@@ -58,7 +62,7 @@ template <class V, bool kUniform>
       const V q = simd::select(pos, c, simd::splat<V>(inf));
       smallest = q < smallest ? q : smallest;
     }
-    for (; i < e; ++i) {
+    for (; i < hi; ++i) {
       if (!reach[i]) continue;
       if (!(u[i] > 0.0)) {
         ++(u[i] < 0.0 ? out.negative : out.underflowed);

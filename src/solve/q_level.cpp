@@ -130,6 +130,18 @@ void markReachable(QLevel& L) {
 
 }  // namespace
 
+void liveColumns(const double* live, std::ptrdiff_t stride, int w, int h, int first, int last,
+                 std::vector<ColumnSpan>& spans) {
+  spans.resize(static_cast<std::size_t>(h) + 2);  // rows 0 and h + 1 (ghosts) stay empty
+  for (int py = std::max(first, 1); py <= std::min(last, h); ++py) {
+    const double* row = live + py * stride;
+    int lo = 1, hi = w;
+    while (lo <= w && row[lo] == 0.0) ++lo;
+    while (hi >= lo && row[hi] == 0.0) --hi;
+    spans[static_cast<std::size_t>(py)] = {lo, hi};
+  }
+}
+
 void finishLevel(QLevel& L, double epsilon, Vec2 direction,
                  const std::vector<Vec2>& direction_field) {
   L.epsilon = epsilon;
@@ -164,6 +176,7 @@ void finishLevel(QLevel& L, double epsilon, Vec2 direction,
     i = static_cast<std::size_t>(static_cast<const unsigned char*>(hit) - nodes);
     L.goals.push_back(i);
   }
+  liveColumns(L.mask.data(), L.stride, L.w, L.h, 1, L.h, L.live);
   // Reachability on this level: free nodes 4-connected to a goal (the rest keep q = 0).
   std::fill(L.reach.begin(), L.reach.end(), std::uint8_t{0});
   markReachable(L);

@@ -42,6 +42,18 @@ struct Gauge {
 /// (u = q / g must stay far from overflow, and from underflow where q is not tiny).
 std::optional<Gauge> symmetricGauge(const Problem& problem);
 
+/// The first and last interior column (padded) of one row holding a node that a smoother
+/// updates; lo > hi where the row has none. The sweeps skip the fixed nodes before lo and
+/// after hi: on building and mine maps whole ends of rows lie outside the free space (the
+/// rows' free spans cover 77% of willow_garage, 37% of large_mine).
+struct ColumnSpan {
+  int lo = 1, hi = 0;
+};
+/// Per padded row of a grid of `w` x `h` interior nodes and row stride `stride`: the span of
+/// the nodes whose `live` value is nonzero, for rows `first`..`last` (spans sized h + 2).
+void liveColumns(const double* live, std::ptrdiff_t stride, int w, int h, int first, int last,
+                 std::vector<ColumnSpan>& spans);
+
 struct QLevel {
   int w = 0;                             // interior cells per row
   int h = 0;                             // interior rows
@@ -62,12 +74,17 @@ struct QLevel {
   LevelArray<NodeRun> runs;              // finishLevel's scratch, kept with the level
   std::vector<std::uint32_t> row_runs;   // finishLevel's scratch: first run of each row
   std::vector<std::size_t> near_goal;    // free nodes next to a point goal (goal_relaxation.hpp)
+  std::vector<ColumnSpan> live;          // per padded row: the free nodes' span (finishLevel)
 
   std::size_t at(int px, int py) const {
     return static_cast<std::size_t>(py) * static_cast<std::size_t>(stride) +
            static_cast<std::size_t>(px);
   }
   std::size_t padded() const { return static_cast<std::size_t>(stride) * (h + 2); }
+  /// The free nodes' span of padded row py; the whole row where finishLevel has not run.
+  ColumnSpan liveIn(int py) const {
+    return live.empty() ? ColumnSpan{1, w} : live[static_cast<std::size_t>(py)];
+  }
 };
 
 /// Sizes every array of `level` for w x h cells (all zero, all nodes Obstacle), in the buffers

@@ -39,10 +39,16 @@ template <class V, bool kUniform, bool kRhs, bool kNorm>
   const int first = (1 + py + colour) & 1;  // as kernel::sweepColourRow
   const V even = simd::evenLanes<V>();
   const V pick = first == 0 ? even : 1.0 - even;
+  // Only the vectors that hold a free node: fixed nodes do not change (mask 0), so skipping
+  // the row's fixed ends gives the same bits.
+  const ColumnSpan live = L.liveIn(py);
+  if (live.lo > live.hi) return 0.0;
+  const std::ptrdiff_t end = live.hi;  // node offsets j < end hold the free nodes' columns
   V worst{};
-  V prev = simd::splat<V>(u[b - 1]);  // the last lane is the left ghost, which no pass writes
-  std::ptrdiff_t j = 0;
-  for (; j + kLanes <= n; j += kLanes) {
+  std::ptrdiff_t j = (live.lo - 1) / kLanes * kLanes;
+  // The last lane is the node left of the first vector: the left ghost, or a fixed node.
+  V prev = simd::splat<V>(u[b + j - 1]);
+  for (; j + kLanes <= n && j < end; j += kLanes) {
     const std::ptrdiff_t i = b + j;
     const V c = simd::load<V>(u + i);
     // u[i + kLanes]: the next vector's first node or the right ghost; not written yet in this
@@ -61,7 +67,8 @@ template <class V, bool kUniform, bool kRhs, bool kNorm>
     prev = c;  // the other colour's lanes, the only ones the next vector reads, are unchanged
   }
   // The last n % kLanes nodes: the scalar row kernel.
-  const double tail = kernel::sweepColourRow<kUniform, kRhs, kNorm>(L, w, py, colour, j);
+  const double tail =
+      j < end ? kernel::sweepColourRow<kUniform, kRhs, kNorm>(L, w, py, colour, j) : 0.0;
   return kNorm ? std::max(simd::maxLane(worst), tail) : 0.0;
 }
 

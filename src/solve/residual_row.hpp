@@ -2,6 +2,7 @@
 // One row of the residual r = f - (I - W) u, a vector of nodes at a time: shared by the residual
 // pass (level_kernels.cpp) and the smoothing pass that ends with it (red_black_sweep.cpp),
 // so both give the same bits.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -23,8 +24,13 @@ template <class V, bool kUniform, bool kDrop>
   const std::ptrdiff_t s = L.stride;
   const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
   const std::ptrdiff_t e = b + L.w;
-  std::ptrdiff_t i = b;
-  for (; i + kLanes <= e; i += kLanes) {
+  // r = 0 (the mask) on the fixed ends of the row, the vectors that hold a free node in full.
+  const ColumnSpan live = L.liveIn(py);
+  const std::ptrdiff_t lo = live.lo > live.hi ? e : b + (live.lo - 1) / kLanes * kLanes;
+  const std::ptrdiff_t hi = live.lo > live.hi ? e : b + live.hi;  // after the last free node
+  std::fill(r + b, r + lo, 0.0);
+  std::ptrdiff_t i = lo;
+  for (; i + kLanes <= e && i < hi; i += kLanes) {
     const V sum = vw.sumAt(u, i, s);
     const V c = simd::load<V>(u + i);
     const V ri = simd::load<V>(m + i) * (sum + simd::load<V>(f + i) - c);
@@ -33,6 +39,10 @@ template <class V, bool kUniform, bool kDrop>
     } else {
       simd::store(r + i, ri);
     }
+  }
+  if (i >= hi) {
+    std::fill(r + i, r + e, 0.0);
+    return;
   }
   for (; i < e; ++i) {
     const double ri = m[i] * (kernel::neighbourSum<kUniform>(u, w, i, s) + f[i] - u[i]);
