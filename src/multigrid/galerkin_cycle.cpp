@@ -48,12 +48,11 @@ template <class V>
   const std::ptrdiff_t cs = G.stride;
   for (int J = std::max(first, 1); J <= std::min(last, G.h); ++J) {
     // 0 on the dead ends of the row, the vectors that hold a live node in full.
-    const ColumnSpan live = G.liveIn(J);
-    const int lo = live.lo > live.hi ? G.w + 1 : 1 + (live.lo - 1) / kLanes * kLanes;
-    const int hi = live.lo > live.hi ? 0 : live.hi;
+    const auto [lo, end] = nodesOf(G.liveIn(J), 1, G.w + 1, kLanes);  // columns
     double* row = out.data() + J * cs;
     std::fill(row + 1, row + lo, 0.0);
-    int I = lo;
+    auto I = static_cast<int>(lo);
+    const auto hi = static_cast<int>(end) - 1;  // the last live column
     // Coarse I .. I + N - 1 read fine columns 2I - 1 .. 2I + 2N - 1 <= 2 G.w + 1 <= fw + 1.
     for (; I + kLanes - 1 <= G.w && I <= hi; I += kLanes) {
       const std::ptrdiff_t C = J * cs + I;

@@ -102,9 +102,7 @@ template <class V>
   const std::ptrdiff_t s = L.stride;
   const std::ptrdiff_t b = y * s + 1, e = b + L.w;
   // r = 0 on the dead ends of the row, the vectors that hold a live node in full.
-  const ColumnSpan span = L.liveIn(y);
-  const std::ptrdiff_t lo = span.lo > span.hi ? e : b + (span.lo - 1) / kLanes * kLanes;
-  const std::ptrdiff_t hi = span.lo > span.hi ? e : b + span.hi;  // after the last live node
+  const auto [lo, hi] = nodesOf(L.liveIn(y), b, e, kLanes);
   std::fill(r + b, r + lo, 0.0);
   std::ptrdiff_t i = lo;
   for (; i + kLanes <= e && i < hi; i += kLanes) {
@@ -134,9 +132,7 @@ template <class V>
     const std::ptrdiff_t b = y * s + 1, e = b + L.w;
     // Only the blocks that hold a live node; the dead ends of the row get u = 0, which is
     // what the recurrence gives a dead node (d = 0), so the live nodes get the same bits.
-    const ColumnSpan span = L.liveIn(y);
-    const std::ptrdiff_t lo = span.lo > span.hi ? e : b + (span.lo - 1) / kScan * kScan;
-    const std::ptrdiff_t hi = span.lo > span.hi ? e : b + span.hi;  // after the last live node
+    const auto [lo, hi] = nodesOf(L.liveIn(y), b, e, kScan);
     std::fill(u + b, u + lo, 0.0);
     V west = simd::splat<V>(u[lo - 1]);  // in every lane: the left ghost or a dead node's 0
     std::ptrdiff_t i = lo;

@@ -41,10 +41,8 @@ template <class V, bool kUniform>
     const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
     const std::ptrdiff_t e = b + L.w;
     // Reachable nodes are free: only the vectors that hold a free node.
-    const ColumnSpan live = L.liveIn(py);
-    if (live.lo > live.hi) continue;
-    const std::ptrdiff_t hi = b + live.hi;  // after the last free node
-    std::ptrdiff_t i = b + (live.lo - 1) / kLanes * kLanes;
+    const auto [lo, hi] = nodesOf(L.liveIn(py), b, e, kLanes);
+    std::ptrdiff_t i = lo;
     M moving{};  // lanes of this row at or above the mark, or with q <= 0
     bool row_moving = false;
     for (; i + kLanes <= e && i < hi; i += kLanes) {

@@ -49,6 +49,16 @@ std::optional<Gauge> symmetricGauge(const Problem& problem);
 struct ColumnSpan {
   int lo = 1, hi = 0;
 };
+/// The nodes [first, end) of a row that a kernel taking `block` nodes at a time visits for
+/// span `c`, the row's interior being [b, e) (b: column 1): from the block holding c.lo
+/// (counted from b) to just after c.hi; both e where the row has none.
+struct RowNodes {
+  std::ptrdiff_t first, end;
+};
+inline RowNodes nodesOf(ColumnSpan c, std::ptrdiff_t b, std::ptrdiff_t e, int block) {
+  if (c.lo > c.hi) return {e, e};
+  return {b + (c.lo - 1) / block * block, b + c.hi};
+}
 /// Per padded row of a grid of `w` x `h` interior nodes and row stride `stride`: the span of
 /// the nodes whose `live` value is nonzero, for rows `first`..`last` (spans sized h + 2).
 void liveColumns(const double* live, std::ptrdiff_t stride, int w, int h, int first, int last,

@@ -41,11 +41,11 @@ template <class V, bool kUniform, bool kRhs, bool kNorm>
   const V pick = first == 0 ? even : 1.0 - even;
   // Only the vectors that hold a free node: fixed nodes do not change (mask 0), so skipping
   // the row's fixed ends gives the same bits.
-  const ColumnSpan live = L.liveIn(py);
-  if (live.lo > live.hi) return 0.0;
-  const std::ptrdiff_t end = live.hi;  // node offsets j < end hold the free nodes' columns
+  const auto [lo, hi] = nodesOf(L.liveIn(py), 0, n, kLanes);  // node offsets from b
+  if (lo == n) return 0.0;
+  const std::ptrdiff_t end = hi;
   V worst{};
-  std::ptrdiff_t j = (live.lo - 1) / kLanes * kLanes;
+  std::ptrdiff_t j = lo;
   // The last lane is the node left of the first vector: the left ghost, or a fixed node.
   V prev = simd::splat<V>(u[b + j - 1]);
   for (; j + kLanes <= n && j < end; j += kLanes) {

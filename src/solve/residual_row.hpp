@@ -25,9 +25,7 @@ template <class V, bool kUniform, bool kDrop>
   const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
   const std::ptrdiff_t e = b + L.w;
   // r = 0 (the mask) on the fixed ends of the row, the vectors that hold a free node in full.
-  const ColumnSpan live = L.liveIn(py);
-  const std::ptrdiff_t lo = live.lo > live.hi ? e : b + (live.lo - 1) / kLanes * kLanes;
-  const std::ptrdiff_t hi = live.lo > live.hi ? e : b + live.hi;  // after the last free node
+  const auto [lo, hi] = nodesOf(L.liveIn(py), b, e, kLanes);
   std::fill(r + b, r + lo, 0.0);
   std::ptrdiff_t i = lo;
   for (; i + kLanes <= e && i < hi; i += kLanes) {
