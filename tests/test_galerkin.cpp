@@ -382,6 +382,21 @@ TEST(Galerkin, RowsDeadEndsSkippedGiveTheSameBits) {
       detail::galerkinRestrict(r.data(), fine.stride, first, a);
       detail::galerkinRestrict(r.data(), fine.stride, whole, b);
       EXPECT_EQ(a, b) << w << "x" << h;
+      // The prolongations onto the fine level and onto the first, whose fixed (dead) nodes P
+      // leaves as they are, within the target's spans only.
+      detail::UninitialisedLevelArray<double> e1(first.padded(), 0.0), e2(second.padded(), 0.0);
+      for (std::size_t i = 0; i < e1.size(); ++i) e1[i] = first.dinv[i] != 0.0 ? unit(rng) : 0.0;
+      for (std::size_t i = 0; i < e2.size(); ++i) e2[i] = second.dinv[i] != 0.0 ? unit(rng) : 0.0;
+      detail::UninitialisedLevelArray<double> ua = fine.u, ub = fine.u;
+      detail::galerkinProlongAdd(first, e1, ua.data(), fine.stride, fine.w, fine.h, 1, fine.h,
+                                 &fine.live);
+      detail::galerkinProlongAdd(first, e1, ub.data(), fine.stride, fine.w, fine.h);
+      EXPECT_EQ(ua, ub) << w << "x" << h;
+      detail::UninitialisedLevelArray<double> la = e1, lb = e1;
+      detail::galerkinProlongAdd(second, e2, la.data(), first.stride, first.w, first.h, 1, first.h,
+                                 &first.live);
+      detail::galerkinProlongAdd(second, e2, lb.data(), first.stride, first.w, first.h);
+      EXPECT_EQ(la, lb) << w << "x" << h;
     }
   }
 }

@@ -197,10 +197,11 @@ class GalerkinHierarchy {
 void galerkinRestrict(const double* fine_r, std::ptrdiff_t fs, const GalerkinLevel& coarse,
                       UninitialisedLevelArray<double>& out, int first = 1, int last = 1 << 30);
 /// fine_u += P e (P is 0 on fixed fine nodes).
-/// With `first`, `last`: fine padded rows first..last only.
+/// With `first`, `last`: fine padded rows first..last only. With `live` (the fine level's
+/// spans, q_level.hpp): only the columns of each row that hold a free or live node.
 void galerkinProlongAdd(const GalerkinLevel& coarse, const UninitialisedLevelArray<double>& e,
                         double* fine_u, std::ptrdiff_t fs, int fw, int fh, int first = 1,
-                        int last = 1 << 30);
+                        int last = 1 << 30, const std::vector<ColumnSpan>* live = nullptr);
 
 /// P, R and A_c = R A P of the coarse level of `fine` (the problem's level, whose operator is
 /// I - W on free nodes, or a Galerkin level), built in `coarse`'s buffers (galerkin_setup.cpp).

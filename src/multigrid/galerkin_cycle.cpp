@@ -111,7 +111,8 @@ template <bool kFloor, class V>
 [[gnu::always_inline]] inline void prolongAddImpl(const GalerkinLevel& G,
                                                   const UninitialisedLevelArray<double>& e,
                                                   double* u, std::ptrdiff_t fs, int fw, int fh,
-                                                  int first, int last) {
+                                                  int first, int last,
+                                                  const std::vector<ColumnSpan>* live) {
   constexpr int kLanes = simd::kLanesIn<V>;
   const std::size_t n = G.padded();
   const float* p[kTransfer];
@@ -129,14 +130,21 @@ template <bool kFloor, class V>
     const int J = Y >> 1;
     double* row = u + Y * fs;
     const std::ptrdiff_t C0 = J * cs;
-    int X = 1;  // the vector part; coarse indices up to (X + 2N - 1) / 2 <= the right ghost
+    // P is 0 on the fine level's fixed (dead) nodes: only the steps that hold a free one.
+    const ColumnSpan span =
+        live == nullptr || live->empty() ? ColumnSpan{1, fw} : (*live)[static_cast<std::size_t>(Y)];
+    if (span.lo > span.hi) continue;
+    // The vector part; coarse indices up to (X + 2N - 1) / 2 <= the right ghost.
+    int X = 1 + (span.lo - 1) / (2 * kLanes) * (2 * kLanes);
+    const auto more = [&] { return X + 2 * kLanes - 1 <= fw && X <= span.hi; };
     if ((Y & 1) == 0) {
       // Fine row on coarse row J: coincident nodes (even X) and horizontal edges (odd X).
-      for (; X + 2 * kLanes - 1 <= fw; X += 2 * kLanes) {
+      for (; more(); X += 2 * kLanes) {
         const std::ptrdiff_t C = C0 + ((X - 1) >> 1);
         const V ec = simd::load<V>(E + C), ee = simd::load<V>(E + C + 1);
         store2(row + X, vp(C, kH0) * ec + vp(C, kH1) * ee, vp(C + 1, kCoincident) * ee);
       }
+      if (X > span.hi) continue;
       for (int I = (X + 1) >> 1; 2 * I <= fw; ++I) {
         const std::ptrdiff_t C = C0 + I;
         addTo<kFloor>(row[2 * I], p[kCoincident][C] * E[C]);
@@ -147,7 +155,7 @@ template <bool kFloor, class V>
       }
     } else {
       // Fine row between coarse rows J and J + 1: vertical edges and cell centres.
-      for (; X + 2 * kLanes - 1 <= fw; X += 2 * kLanes) {
+      for (; more(); X += 2 * kLanes) {
         using simd::load;
         const std::ptrdiff_t C = C0 + ((X - 1) >> 1);
         const V ec = load<V>(E + C), ee = load<V>(E + C + 1);
@@ -155,6 +163,7 @@ template <bool kFloor, class V>
         const V centre = vp(C, kD00) * ec + vp(C, kD10) * ee + vp(C, kD01) * en + vp(C, kD11) * ene;
         store2(row + X, centre, vp(C + 1, kV0) * ee + vp(C + 1, kV1) * ene);
       }
+      if (X > span.hi) continue;
       for (int I = (X + 1) >> 1; 2 * I <= fw; ++I) {
         const std::ptrdiff_t C = C0 + I;
         addTo<kFloor>(row[2 * I], p[kV0][C] * E[C] + p[kV1][C] * E[C + cs]);
@@ -172,22 +181,25 @@ template <class V>
 [[gnu::always_inline]] inline void prolongFloorLanes(const GalerkinLevel& G,
                                                      const UninitialisedLevelArray<double>& e,
                                                      double* u, std::ptrdiff_t fs, int fw, int fh,
-                                                     int first, int last) {
-  prolongAddImpl<true, V>(G, e, u, fs, fw, fh, first, last);
+                                                     int first, int last,
+                                                     const std::vector<ColumnSpan>* live) {
+  prolongAddImpl<true, V>(G, e, u, fs, fw, fh, first, last, live);
 }
 
 template <class V>
 [[gnu::always_inline]] inline void galerkinProlongAddLanes(const GalerkinLevel& G,
                                                            const UninitialisedLevelArray<double>& e,
                                                            double* u, std::ptrdiff_t fs, int fw,
-                                                           int fh, int first, int last) {
-  prolongAddImpl<false, V>(G, e, u, fs, fw, fh, first, last);
+                                                           int fh, int first, int last,
+                                                           const std::vector<ColumnSpan>* live) {
+  prolongAddImpl<false, V>(G, e, u, fs, fw, fh, first, last, live);
 }
 
 HBVP_SIMD_KERNEL(void, prolongFloor,
                  (const GalerkinLevel& G, const UninitialisedLevelArray<double>& e, double* u,
-                  std::ptrdiff_t fs, int fw, int fh, int first, int last),
-                 (G, e, u, fs, fw, fh, first, last))
+                  std::ptrdiff_t fs, int fw, int fh, int first, int last,
+                  const std::vector<ColumnSpan>* live),
+                 (G, e, u, fs, fw, fh, first, last, live))
 
 }  // namespace
 
@@ -197,8 +209,9 @@ HBVP_SIMD_KERNEL(void, galerkinRestrict,
                  (r, fs, G, out, first, last))
 HBVP_SIMD_KERNEL(void, galerkinProlongAdd,
                  (const GalerkinLevel& G, const UninitialisedLevelArray<double>& e, double* u,
-                  std::ptrdiff_t fs, int fw, int fh, int first, int last),
-                 (G, e, u, fs, fw, fh, first, last))
+                  std::ptrdiff_t fs, int fw, int fh, int first, int last,
+                  const std::vector<ColumnSpan>* live),
+                 (G, e, u, fs, fw, fh, first, last, live))
 
 namespace {
 
@@ -318,7 +331,7 @@ void GalerkinHierarchy::coarseCorrection(std::size_t l, bool revisit, bool resid
   const bool again = revisit && visits_ > 1 && l + 2 < levels_.size();
   cycle(l + 1, again);
   for (int v = 1; again && v < visits_; ++v) coarseCorrection(l + 1, false, v + 1 < visits_);
-  galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h, lb.first, lb.last);
+  galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h, lb.first, lb.last, &L.live);
   galerkinSmooth(L, post_, residual_after, lb.first, lb.last);
 }
 
@@ -361,7 +374,8 @@ void GalerkinHierarchy::correct(QLevel& fine, RowBand band) {
   // error, and a plain add leaves q < 0 there. q > 0 on every reachable cell is what the
   // relative criterion (and ln q) needs, so a correction may shrink q at most tenfold; near
   // convergence corrections are small relative to q and the floor never acts.
-  prolongFloor(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h, band.first, band.last);
+  prolongFloor(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h, band.first, band.last,
+               &fine.live);
 }
 
 void GalerkinHierarchy::fmgStart(QLevel& fine, int cycles, std::vector<double>& ms) {
@@ -390,13 +404,13 @@ void GalerkinHierarchy::fmgStart(QLevel& fine, int cycles, std::vector<double>& 
     GalerkinLevel& L = levels_[l];
     GalerkinLevel& C = levels_[l + 1];
     std::fill(L.u.begin(), L.u.end(), 0.0);
-    galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h);  // line 5
+    galerkinProlongAdd(C, C.u, L.u.data(), L.stride, L.w, L.h, 1, L.h, &L.live);  // line 5
     L.f = L.b;
     for (int j = 0; j < cycles; ++j) cycle(l, false);
     lap(ms[l]);
   }
   GalerkinLevel& C = levels_.front();
-  galerkinProlongAdd(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h);
+  galerkinProlongAdd(C, C.u, fine.u.data(), fine.stride, fine.w, fine.h, 1, fine.h, &fine.live);
   for (double& v : fine.u) v = std::max(v, 0.0);
 }
 
