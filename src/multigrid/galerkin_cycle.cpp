@@ -136,7 +136,9 @@ template <bool kFloor, class V>
     if (span.lo > span.hi) continue;
     // The vector part; coarse indices up to (X + 2N - 1) / 2 <= the right ghost.
     int X = 1 + (span.lo - 1) / (2 * kLanes) * (2 * kLanes);
-    const auto more = [&] { return X + 2 * kLanes - 1 <= fw && X <= span.hi; };
+    const auto more = [&]() __attribute__((always_inline)) {
+      return X + 2 * kLanes - 1 <= fw && X <= span.hi;
+    };
     if ((Y & 1) == 0) {
       // Fine row on coarse row J: coincident nodes (even X) and horizontal edges (odd X).
       for (; more(); X += 2 * kLanes) {

@@ -10,8 +10,6 @@
 // P fitted to a field of the right shape the coarse levels see that fall: willow_garage 16 ->
 // 6 cycles. Each weight of a fine node f is multiplied by t_f / sum_J P_fJ t_J, clamped to
 // [1/2, 2] (wider clamps, or fitting to a rougher field, made some maps slower: numerics.md).
-#include <algorithm>
-
 #include "multigrid/galerkin.hpp"
 #include "multigrid/galerkin_rows.hpp"
 
