@@ -43,12 +43,11 @@ template <class V, bool kUniform, bool kRhs, bool kNorm>
   // the row's fixed ends gives the same bits.
   const auto [lo, hi] = nodesOf(L.liveIn(py), 0, n, kLanes);  // node offsets from b
   if (lo == n) return 0.0;
-  const std::ptrdiff_t end = hi;
   V worst{};
   std::ptrdiff_t j = lo;
   // The last lane is the node left of the first vector: the left ghost, or a fixed node.
   V prev = simd::splat<V>(u[b + j - 1]);
-  for (; j + kLanes <= n && j < end; j += kLanes) {
+  for (; j + kLanes <= n && j < hi; j += kLanes) {
     const std::ptrdiff_t i = b + j;
     const V c = simd::load<V>(u + i);
     // u[i + kLanes]: the next vector's first node or the right ghost; not written yet in this
@@ -66,9 +65,9 @@ template <class V, bool kUniform, bool kRhs, bool kNorm>
     }
     prev = c;  // the other colour's lanes, the only ones the next vector reads, are unchanged
   }
-  // The last n % kLanes nodes: the scalar row kernel.
+  // The last n % kLanes nodes, when free nodes lie among them: the scalar row kernel.
   const double tail =
-      j < end ? kernel::sweepColourRow<kUniform, kRhs, kNorm>(L, w, py, colour, j) : 0.0;
+      j < hi ? kernel::sweepColourRow<kUniform, kRhs, kNorm>(L, w, py, colour, j) : 0.0;
   return kNorm ? std::max(simd::maxLane(worst), tail) : 0.0;
 }
 
