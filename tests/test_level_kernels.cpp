@@ -41,6 +41,7 @@ QLevel randomLevel(int w, int h, bool per_node, std::uint64_t seed) {
   }
   QLevel L = detail::makeFineLevel(pb);
   EXPECT_EQ(L.uniform, !per_node);
+  L.f.assign(L.padded(), 0.0);  // a level with a right-hand side, as a coarse level has
   std::mt19937_64 rng(seed + 17);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (std::size_t i = 0; i < L.padded(); ++i) {
@@ -373,6 +374,7 @@ TEST(LevelKernels, RestrictionIsFullWeighting) {
     detail::residual(fine);  // random r on free nodes, 0 on fixed nodes and ghosts
     Problem pb = testing::problemOf(testing::randomBlockMap(w / 2, h / 2, 0.2, 1, 3));
     QLevel coarse = detail::makeFineLevel(pb);  // a coarse level with fixed nodes of its own
+    coarse.f.assign(coarse.padded(), 0.0);      // and its right-hand side (hierarchy.cpp)
     detail::restrictResidual(fine, coarse);
     auto r = [&](int X, int Y) { return fine.r[fine.at(X, Y)]; };
     for (int J = 1; J <= coarse.h; ++J) {
@@ -433,6 +435,7 @@ TEST(LevelKernels, RowsFixedEndsSkippedGiveTheSameBits) {
           testing::problemOf(testing::marginMap(w, h, static_cast<std::uint64_t>(w)), eps));
       std::mt19937_64 rng(static_cast<std::uint64_t>(h));
       std::uniform_real_distribution<double> unit(0.0, 1.0);
+      spans.f.assign(spans.padded(), 0.0);
       for (std::size_t i = 0; i < spans.padded(); ++i) {
         if (spans.mask[i] != 0.0) spans.u[i] = unit(rng);
         spans.f[i] = spans.mask[i] * (unit(rng) - 0.5) * 0.1;
@@ -473,6 +476,33 @@ TEST(LevelKernels, RowsFixedEndsSkippedGiveTheSameBits) {
         EXPECT_EQ(ra.active.first, rb.active.first);
         EXPECT_EQ(ra.active.last, rb.active.last);
       }
+    }
+  }
+}
+
+// The finest level stores no right-hand side (it is 0): its residual passes, fused with the
+// sweeps or not, give the bits of the same level with f = 0 stored.
+TEST(LevelKernels, FinestLevelHoldsNoRightHandSide) {
+  for (const auto& [w, h] : kSizes) {
+    QLevel none = detail::makeFineLevel(
+        testing::problemOf(testing::randomBlockMap(w, h, 0.15, 2, 5), 1.2, {0.6, 0.8}));
+    EXPECT_TRUE(none.f.empty()) << w << "x" << h;
+    std::mt19937_64 rng(static_cast<std::uint64_t>(w + h));
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (std::size_t i = 0; i < none.padded(); ++i) {
+      if (none.mask[i] != 0.0) none.u[i] = unit(rng);
+    }
+    QLevel zero = none;
+    zero.f.assign(zero.padded(), 0.0);
+    for (double drop : {0.0, 0.05}) {
+      QLevel a = none, b = zero;
+      detail::redBlackSweepThenResidual(a, false, 2, drop);
+      detail::redBlackSweepThenResidual(b, false, 2, drop);
+      EXPECT_EQ(a.u, b.u) << w << "x" << h;
+      EXPECT_EQ(a.r, b.r) << w << "x" << h;
+      detail::residualOfRows(a, 1, h, drop);
+      detail::residualOfRows(b, 1, h, drop);
+      EXPECT_EQ(a.r, b.r) << w << "x" << h;
     }
   }
 }

@@ -13,13 +13,17 @@
 
 namespace hbvp::detail {
 
-void allocateLevel(QLevel& L, int w, int h) {
+void allocateLevel(QLevel& L, int w, int h, bool rhs) {
   const bool same_shape = L.w == w && L.h == h && L.r.size() == L.padded();
   L.w = w;
   L.h = h;
   L.stride = w + 2;
   const std::size_t n = L.padded();
-  L.f.assign(n, 0.0);
+  if (rhs) {
+    L.f.assign(n, 0.0);
+  } else {
+    L.f.clear();  // keeps the capacity, which is not touched again
+  }
   // Arrays whose interior is written before it is read (finishLevel writes u and mask on every
   // interior node, residual() r, and prev is copied from u before takeChange), and whose ghosts
   // no pass writes: a level of the same shape keeps them as they are (r and prev were 0.2 ms of
@@ -207,7 +211,7 @@ Stencil fineStencil(const Problem& pb, const Gauge* gauge) {
 }
 
 void makeFineLevel(const Problem& pb, QLevel& L, const Gauge* gauge) {
-  allocateLevel(L, pb.width(), pb.height());
+  allocateLevel(L, pb.width(), pb.height(), false);  // f = 0: none stored
   std::vector<Vec2> dirs;
   if (!pb.uniform()) dirs.assign(L.padded(), pb.direction);
   for (int y = 0; y < pb.height(); ++y) {

@@ -73,7 +73,7 @@ struct QLevel {
   bool uniform = true;                   // one stencil for every cell (else the w* arrays hold it)
   Stencil s;                             // the uniform stencil
   UninitialisedLevelArray<double> u;     // unknown (q or e), padded, ghost border = 0
-  LevelArray<double> f;                  // right-hand side, padded (0 on the finest level)
+  LevelArray<double> f;                  // right-hand side, padded; empty on the finest (0)
   UninitialisedLevelArray<double> r;     // residual scratch, padded, ghost border = 0
   UninitialisedLevelArray<double> prev;  // copy of u, for the update norm over a V-cycle
   UninitialisedLevelArray<double> mask;  // 1.0 on free nodes, 0.0 on fixed nodes and ghosts
@@ -102,7 +102,9 @@ struct QLevel {
 /// is rebuilt without touching fresh memory, whose first-touch page faults dominate the setup.
 /// A level of the same shape keeps the interior of u, mask, r and prev (their ghosts are 0):
 /// finishLevel writes u and mask, the passes r and prev.
-void allocateLevel(QLevel& level, int w, int h);
+/// `rhs` false: f is left empty (the solution level, whose right-hand side is 0: 8 bytes a node
+/// neither first-touched nor streamed by the residual passes).
+void allocateLevel(QLevel& level, int w, int h, bool rhs = true);
 QLevel allocateLevel(int w, int h);
 /// Fills masks, colour masks, weights and the reachability flags from `node`, with stencil
 /// weights of eq. (2) for `epsilon` and the uniform direction or a per-node direction grid

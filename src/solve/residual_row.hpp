@@ -12,7 +12,8 @@
 namespace hbvp::detail {
 
 /// r on padded row py; with kDrop, r = 0 where |r| < drop * u (residualDroppingConverged).
-template <class V, bool kUniform, bool kDrop>
+/// kRhs: the level has a right-hand side f (none on the finest level, where it is 0).
+template <class V, bool kUniform, bool kDrop, bool kRhs>
 [[gnu::always_inline]] inline void residualRow(QLevel& L, const kernel::Weights<kUniform>& w,
                                                const simd::Weights<V, kUniform>& vw, int py,
                                                double drop) {
@@ -31,7 +32,8 @@ template <class V, bool kUniform, bool kDrop>
   for (; i + kLanes <= e && i < hi; i += kLanes) {
     const V sum = vw.sumAt(u, i, s);
     const V c = simd::load<V>(u + i);
-    const V ri = simd::load<V>(m + i) * (sum + simd::load<V>(f + i) - c);
+    const V ri = kRhs ? simd::load<V>(m + i) * (sum + simd::load<V>(f + i) - c)
+                      : simd::load<V>(m + i) * (sum - c);
     if constexpr (kDrop) {
       simd::store(r + i, simd::abs(ri) < simd::splat<V>(drop) * c ? V{} : ri);
     } else {
@@ -43,7 +45,8 @@ template <class V, bool kUniform, bool kDrop>
     return;
   }
   for (; i < e; ++i) {
-    const double ri = m[i] * (kernel::neighbourSum<kUniform>(u, w, i, s) + f[i] - u[i]);
+    const double sum = kernel::neighbourSum<kUniform>(u, w, i, s);
+    const double ri = kRhs ? m[i] * (sum + f[i] - u[i]) : m[i] * (sum - u[i]);
     r[i] = kDrop && std::abs(ri) < drop * u[i] ? 0.0 : ri;
   }
 }
