@@ -65,9 +65,7 @@ struct GalerkinLevel {
   bool symmetric = false;
   std::vector<ColumnSpan> live;  // per padded row: the live nodes' span (coarsen)
   /// The live nodes' span of padded row py; the whole row where coarsen has not set it.
-  ColumnSpan liveIn(int py) const {
-    return live.empty() ? ColumnSpan{1, w} : live[static_cast<std::size_t>(py)];
-  }
+  ColumnSpan liveIn(int py) const { return spanIn(live, py, w); }
   const UninitialisedLevelArray<float>& restriction() const { return symmetric ? p : rt; }
   /// Slot `slot` of the transfer weights t (p or rt): padded() floats from there.
   static const float* plane(const UninitialisedLevelArray<float>& t, std::size_t padded, int slot) {

@@ -131,8 +131,7 @@ template <bool kFloor, class V>
     double* row = u + Y * fs;
     const std::ptrdiff_t C0 = J * cs;
     // P is 0 on the fine level's fixed (dead) nodes: only the steps that hold a free one.
-    const ColumnSpan span =
-        live == nullptr || live->empty() ? ColumnSpan{1, fw} : (*live)[static_cast<std::size_t>(Y)];
+    const ColumnSpan span = live == nullptr ? ColumnSpan{1, fw} : spanIn(*live, Y, fw);
     if (span.lo > span.hi) continue;
     // The vector part; coarse indices up to (X + 2N - 1) / 2 <= the right ghost.
     int X = 1 + (span.lo - 1) / (2 * kLanes) * (2 * kLanes);

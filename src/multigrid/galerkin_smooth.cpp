@@ -128,12 +128,13 @@ template <class V>
   const double* d = L.dinv.data();
   const Planes c(L);
   const std::ptrdiff_t s = L.stride;
-  auto row = [&](int y) __attribute__((always_inline)) {
+  // `first_sweep`: the row's dead ends are set to 0 then, and stay so for the later sweeps.
+  auto row = [&](int y, bool first_sweep) __attribute__((always_inline)) {
     const std::ptrdiff_t b = y * s + 1, e = b + L.w;
     // Only the blocks that hold a live node; the dead ends of the row get u = 0, which is
     // what the recurrence gives a dead node (d = 0), so the live nodes get the same bits.
     const auto [lo, hi] = nodesOf(L.liveIn(y), b, e, kScan);
-    std::fill(u + b, u + lo, 0.0);
+    if (first_sweep) std::fill(u + b, u + lo, 0.0);
     V west = simd::splat<V>(u[lo - 1]);  // in every lane: the left ghost or a dead node's 0
     std::ptrdiff_t i = lo;
     for (; i + kScan <= e && i < hi; i += kScan) {
@@ -158,7 +159,7 @@ template <class V>
       west = simd::shuffle<simd::Last>(x, x);
     }
     if (i >= hi) {
-      std::fill(u + i, u + e, 0.0);
+      if (first_sweep) std::fill(u + i, u + e, 0.0);
       return;
     }
     for (double w = west[0]; i < e; ++i) {
@@ -180,7 +181,7 @@ template <class V>
     for (int k = 0; k < sweeps; ++k) {
       const int y = t - k;
       if (y < first) break;
-      if (y <= last) row(y);
+      if (y <= last) row(y, k == 0);
     }
     if (then_residual && t - sweeps >= first) residualRow<V>(L, c, t - sweeps);
   }

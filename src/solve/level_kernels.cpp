@@ -19,10 +19,7 @@ template <class V, bool kUniform, bool kDrop>
 [[gnu::always_inline]] inline void residualRows(QLevel& L, int first, int last, double drop) {
   const kernel::Weights<kUniform> w(L);
   const simd::Weights<V, kUniform> vw(L);
-  for (int py = first; py <= last; ++py) {
-    L.f.empty() ? residualRow<V, kUniform, kDrop, false>(L, w, vw, py, drop)
-                : residualRow<V, kUniform, kDrop, true>(L, w, vw, py, drop);
-  }
+  for (int py = first; py <= last; ++py) residualRowOf<V, kUniform, kDrop>(L, w, vw, py, drop);
 }
 
 template <class V, bool kUniform>

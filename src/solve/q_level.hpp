@@ -49,6 +49,11 @@ std::optional<Gauge> symmetricGauge(const Problem& problem);
 struct ColumnSpan {
   int lo = 1, hi = 0;
 };
+/// Span `py` of `live` (sized h + 2), or the whole row of `w` nodes where `live` is empty (a
+/// level whose spans were never set).
+inline ColumnSpan spanIn(const std::vector<ColumnSpan>& live, int py, int w) {
+  return live.empty() ? ColumnSpan{1, w} : live[static_cast<std::size_t>(py)];
+}
 /// The nodes [first, end) of a row that a kernel taking `block` nodes at a time visits for
 /// span `c`, the row's interior being [b, e) (b: column 1): from the block holding c.lo
 /// (counted from b) to just after c.hi; both e where the row has none.
@@ -92,9 +97,7 @@ struct QLevel {
   }
   std::size_t padded() const { return static_cast<std::size_t>(stride) * (h + 2); }
   /// The free nodes' span of padded row py; the whole row where finishLevel has not run.
-  ColumnSpan liveIn(int py) const {
-    return live.empty() ? ColumnSpan{1, w} : live[static_cast<std::size_t>(py)];
-  }
+  ColumnSpan liveIn(int py) const { return spanIn(live, py, w); }
 };
 
 /// Sizes every array of `level` for w x h cells (all zero, all nodes Obstacle), in the buffers

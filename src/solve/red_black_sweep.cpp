@@ -89,15 +89,13 @@ template <class V, bool kUniform, bool kRhs, bool kDrop>
                                                      RowBand band) {
   const kernel::Weights<kUniform> w(L);
   const simd::Weights<V, kUniform> vw(L);
-  const bool has_f = !L.f.empty();  // the residual takes f wherever the level holds one
   kernel::fusedRedBlack(
       band, sweeps,
       [&](int py, int colour, bool) __attribute__((always_inline)) {
         return colourRow<V, kUniform, kRhs, false>(L, w, vw, py, colour);
       },
       [&](int py) __attribute__((always_inline)) {
-        has_f ? residualRow<V, kUniform, kDrop, true>(L, w, vw, py, drop)
-              : residualRow<V, kUniform, kDrop, false>(L, w, vw, py, drop);
+        residualRowOf<V, kUniform, kDrop>(L, w, vw, py, drop);
       });
 }
 

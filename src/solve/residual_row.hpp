@@ -51,4 +51,13 @@ template <class V, bool kUniform, bool kDrop, bool kRhs>
   }
 }
 
+/// residualRow with f where the level holds one (none on the finest level).
+template <class V, bool kUniform, bool kDrop>
+[[gnu::always_inline]] inline void residualRowOf(QLevel& L, const kernel::Weights<kUniform>& w,
+                                                 const simd::Weights<V, kUniform>& vw, int py,
+                                                 double drop) {
+  L.f.empty() ? residualRow<V, kUniform, kDrop, false>(L, w, vw, py, drop)
+              : residualRow<V, kUniform, kDrop, true>(L, w, vw, py, drop);
+}
+
 }  // namespace hbvp::detail
