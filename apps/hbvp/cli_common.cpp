@@ -217,6 +217,7 @@ nlohmann::json toJson(const SolveReport& r) {
           {"reason", std::string(toString(r.reason))},
           {"linear_path", r.linear_path},
           {"tree_path", r.tree_path},
+          {"local_relaxations", r.local_relaxations},
           {"warm_started", r.warm_started},
           {"note", r.note},
           {"per_level", levels}};

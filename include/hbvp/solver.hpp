@@ -78,6 +78,13 @@ struct MultigridOptions {
   /// maps of seeds 1-8 at 257^2-1025^2 the same 2 cycles to the paper's criterion as with 3
   /// and 4, in 8-10% less time (docs/solvers.md).
   int coarse_sweeps = 2;
+  /// Default mode only (the q-space attempt): after a fine cycle that leaves only a few cells
+  /// at or above the tolerance, relax those cells one by one, queueing each neighbour an update
+  /// pushes over it (adaptive relaxation), and stop there if every cell then meets the
+  /// tolerance; otherwise undo the updates and cycle on. The last shortfall of a cycle is
+  /// often a few dozen cells: cycles to 1e-3 on large_mine 15 -> 5, willow_garage 3 -> 2
+  /// (docs/solvers.md). false: cycles only.
+  bool leftover_relaxation = true;
   void validate() const;  // throws InputError naming field, value and rule
 };
 
@@ -125,6 +132,9 @@ struct SolveReport {
   /// along the tree of free cells, or along the breadth-first layers where free space is a
   /// tree of corridors (`note` says which).
   bool tree_path = false;
+  /// Default Method::Hbvp, q-space FMG: Gauss-Seidel updates of single cells that took the last
+  /// cells above the tolerance below it after the final cycle (0: the cycles alone met it).
+  long long local_relaxations = 0;
   bool converged() const { return reason == StopReason::Converged; }
 };
 

@@ -14,6 +14,7 @@
 #include "solve/methods.hpp"
 #include "solve/relax.hpp"
 #include "solve/stationary.hpp"
+#include "solve/worklist_relaxation.hpp"
 #include "solve/workspace.hpp"
 #include "util/format.hpp"
 
@@ -53,6 +54,7 @@ class LinearFmg {
     if (local_sweeps_ > 0) {
       for (QLevel& L : levels_) findGoalNeighbourhood(L, mg.goal_radius, L.near_goal);
     }
+    rows_above_.reserve(static_cast<std::size_t>(levels_[0].h) + 2);
     order_ = opt.multigrid.smoother == MultigridOptions::Smoother::Lexicographic
                  ? Order::Lexicographic
                  : Order::RedBlack;
@@ -132,7 +134,9 @@ class LinearFmg {
                  "undefined there; use the log-space default (paper_mode = false)";
     }
     Solution sol{toField(levels_[0]), std::move(rep)};
-    sol.report.max_relative_residual = maxRelativeResidual(levels_[0]);
+    // The finest level's last norm pass read the u the field was taken from.
+    sol.report.max_relative_residual =
+        last_norm_ ? maxRelativeResidual(levels_[0], *last_norm_) : maxRelativeResidual(levels_[0]);
     sol.report.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
     return sol;
   }
@@ -145,8 +149,13 @@ class LinearFmg {
       return update;
     }
     const bool bands = k == 0 && bandsAllowed();
-    const RelativeResidual rr = relativeResidual(
-        levels_[k], bands ? kDropBelow * opt_.tolerance : std::numeric_limits<double>::infinity());
+    const bool leftovers = k == 0 && dropsConverged() && opt_.multigrid.leftover_relaxation;
+    const double inf = std::numeric_limits<double>::infinity();
+    const RelativeResidual rr =
+        relativeResidual(levels_[k], bands ? kDropBelow * opt_.tolerance : inf,
+                         leftovers ? opt_.tolerance : inf, leftovers ? &rows_above_ : nullptr);
+    if (k == 0) last_norm_ = rr;
+    above_ = rr.above;
     underflowed_ = rr.underflowed;
     negative_ = rr.negative;
     min_q_ = rr.min_q;
@@ -174,6 +183,33 @@ class LinearFmg {
   bool fitNow(double n) const {
     return attempt_ && galerkin_ && !fit_done_ && dropsConverged() && levels_[0].epsilon == 0.0 &&
            !levels_[0].gauge.active() && n < kFitBelow && min_q_ < kFitDeeperThan;
+  }
+
+  // After a fine cycle of norm n (update: its update norm) that missed the tolerance: where few
+  // nodes are still at or above it, relax them one by one (worklist_relaxation.hpp) and keep
+  // the result if every node then meets the tolerance, with n its norm; otherwise the level is
+  // left exactly as the cycle left it, so that an attempt that fails costs only time.
+  void relaxLeftovers(double& n, double update, SolveReport& rep) {
+    if (!opt_.multigrid.leftover_relaxation || !dropsConverged() || met(n) || underflowed_ > 0 ||
+        negative_ > 0 || above_ == 0) {
+      return;
+    }
+    QLevel& L = levels_[0];
+    const long long cap =
+        std::max(kLeftoverMinBudget, static_cast<long long>(L.w) * L.h / kLeftoverCellsPerUpdate);
+    if (above_ > cap / kLeftoverSeedsAtMost) return;
+    WorklistScratch& scratch = ws_ != nullptr ? ws_->worklist : worklist_;
+    const WorklistOutcome w = relaxAboveThreshold(
+        L, rows_above_, opt_.tolerance, std::min(cap, kLeftoverUpdatesPerSeed * above_), scratch);
+    if (!w.drained) return;
+    const double relaxed = norm(0, update);
+    if (met(relaxed)) {
+      n = relaxed;
+      rep.local_relaxations = w.relaxations;
+      return;
+    }
+    undoRelaxations(L, scratch);  // rounding: the vector pass sums in another order
+    n = norm(0, update);
   }
 
   // Algorithm 1, line 2: "solve exactly the coarsest grid" with SOR (the paper: GS or SOR),
@@ -238,6 +274,7 @@ class LinearFmg {
     RowBand band = RowBand::all(L.h);
     while (j < cycles) {  // line 6
       ++j;
+      last_norm_.reset();              // u changes
       preSmoothThenResidual(k, band);  // line 7, and r for line 8
       coarseCorrection(k, band);       // lines 8-11
       if (band.covers(L.h)) {
@@ -249,6 +286,7 @@ class LinearFmg {
       if (j == 1) first = update;
       const double before = n;
       n = norm(k, update);
+      if (finest) relaxLeftovers(n, update, rep);
       // A band cycle that did not lower the norm: the rows outside the band were not settled
       // after all (see kBandMargin).
       if (!band.covers(L.h) && !(n < before)) bands_off_ = true;
@@ -369,6 +407,15 @@ class LinearFmg {
     relaxTimes<true>(L, order_, mg.post_smooth);  // line 11
   }
 
+  // relaxLeftovers: at most kLeftoverUpdatesPerSeed updates per node above the tolerance, and
+  // one per kLeftoverCellsPerUpdate cells of the map (at least kLeftoverMinBudget); no attempt
+  // with more nodes above the tolerance than 1 / kLeftoverSeedsAtMost of that cap. Measured on
+  // 13 shared maps (eps = 0, tolerances 1e-6 and 1e-3), the attempts that drained took 3 to 58
+  // updates per node above; an update costs about 30 ns, a willow_garage cycle about 25 ms.
+  static constexpr long long kLeftoverUpdatesPerSeed = 64;
+  static constexpr long long kLeftoverSeedsAtMost = 32;
+  static constexpr long long kLeftoverCellsPerUpdate = 16;
+  static constexpr long long kLeftoverMinBudget = 4096;
   static constexpr int kCoarsestSweeps = 100000;
   static constexpr int kGalerkinFmgCycles = 1;
   // W-cycles on the Galerkin levels in the default solver's attempts (paper mode keeps the
@@ -438,6 +485,10 @@ class LinearFmg {
   int local_sweeps_ = 0;  // MultigridOptions::goal_sweeps, 0 with CoarseMask::Injection
   long long underflowed_ = 0;
   long long negative_ = 0;
+  long long above_ = 0;                        // norm(): the nodes at or above the tolerance
+  std::vector<int> rows_above_;                // norm(): their rows
+  std::optional<RelativeResidual> last_norm_;  // norm()'s pass of the finest level's u as it is
+  WorklistScratch worklist_;                   // relaxLeftovers' scratch without a workspace
   double min_q_ = 0.0;
   RowBand active_;  // norm(): the rows of the nodes still moving
   bool attempt_ = false;

@@ -23,7 +23,9 @@ template <class V, bool kUniform, bool kDrop>
 }
 
 template <class V, bool kUniform>
-[[gnu::always_inline]] inline RelativeResidual relativeRows(const QLevel& L, double mark) {
+[[gnu::always_inline]] inline RelativeResidual relativeRows(const QLevel& L, double mark,
+                                                            double above_mark,
+                                                            std::vector<int>* rows_above) {
   using M = simd::MaskOf<V>;
   constexpr int kLanes = simd::kLanesIn<V>;
   const double* u = L.u.data();
@@ -33,10 +35,11 @@ template <class V, bool kUniform>
   const std::ptrdiff_t s = L.stride;
   const double inf = std::numeric_limits<double>::infinity();
   V worst{}, smallest = simd::splat<V>(inf);
-  M nan{}, underflowed{}, negative{};  // counts are negated: a true lane is -1
+  M nan{}, underflowed{}, negative{}, above{};  // counts are negated: a true lane is -1
   RelativeResidual out;
   bool scalar_nan = false;
-  const V vmark = simd::splat<V>(mark);
+  const V vmark = simd::splat<V>(mark), vabove = simd::splat<V>(above_mark);
+  if (rows_above != nullptr) rows_above->clear();
   for (int py = 1; py <= L.h; ++py) {
     const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
     const std::ptrdiff_t e = b + L.w;
@@ -44,7 +47,8 @@ template <class V, bool kUniform>
     const auto [lo, hi] = nodesOf(L.liveIn(py), b, e, kLanes);
     std::ptrdiff_t i = lo;
     M moving{};  // lanes of this row at or above the mark, or with q <= 0
-    bool row_moving = false;
+    M high{};    // lanes of this row at or above above_mark
+    bool row_moving = false, row_high = false;
     for (; i + kLanes <= e && i < hi; i += kLanes) {
       const M in = simd::loadFlags<V>(reach + i);
       const V c = simd::load<V>(u + i);
@@ -56,6 +60,9 @@ template <class V, bool kUniform>
       const V rel = simd::select(pos, simd::abs(sum - c) / c, V{});
       nan |= rel != rel;
       moving |= (in & ~pos) | ~(rel < vmark);
+      const M hi_lanes = pos & ~(rel < vabove);
+      high |= hi_lanes;
+      above += hi_lanes;
       worst = rel > worst ? rel : worst;
       const V q = simd::select(pos, c, simd::splat<V>(inf));
       smallest = q < smallest ? q : smallest;
@@ -70,10 +77,15 @@ template <class V, bool kUniform>
       const double rel = std::abs(kernel::neighbourSum<kUniform>(u, w, i, s) - u[i]) / u[i];
       scalar_nan |= std::isnan(rel);
       row_moving |= !(rel < mark);
+      if (!(rel < above_mark)) {
+        ++out.above;
+        row_high = true;
+      }
       out.max = std::max(out.max, rel);
       out.min_q = std::min(out.min_q, u[i]);
     }
     row_moving |= simd::anyLane(moving);
+    if (rows_above != nullptr && (row_high || simd::anyLane(high))) rows_above->push_back(py);
     if (row_moving) {
       out.active.first = std::min(out.active.first, py);
       out.active.last = py;
@@ -84,6 +96,7 @@ template <class V, bool kUniform>
     out.min_q = std::min(out.min_q, smallest[k]);
     out.underflowed -= underflowed[k];
     out.negative -= negative[k];
+    out.above -= above[k];
   }
   scalar_nan |= simd::anyLane(nan);
   if (scalar_nan) out.max = std::numeric_limits<double>::quiet_NaN();
@@ -113,8 +126,11 @@ template <class V>
 }
 
 template <class V>
-[[gnu::always_inline]] inline RelativeResidual relativeResidualLanes(const QLevel& L, double mark) {
-  return L.uniform ? relativeRows<V, true>(L, mark) : relativeRows<V, false>(L, mark);
+[[gnu::always_inline]] inline RelativeResidual relativeResidualLanes(const QLevel& L, double mark,
+                                                                     double above_mark,
+                                                                     std::vector<int>* rows_above) {
+  return L.uniform ? relativeRows<V, true>(L, mark, above_mark, rows_above)
+                   : relativeRows<V, false>(L, mark, above_mark, rows_above);
 }
 
 template <class V>
@@ -225,7 +241,9 @@ void residualDroppingConverged(QLevel& L, double drop) {
   residualOfRows(L, 1, L.h, drop);
 }
 
-HBVP_SIMD_KERNEL(RelativeResidual, relativeResidual, (const QLevel& L, double mark), (L, mark))
+HBVP_SIMD_KERNEL(RelativeResidual, relativeResidual,
+                 (const QLevel& L, double mark, double above_mark, std::vector<int>* rows_above),
+                 (L, mark, above_mark, rows_above))
 HBVP_SIMD_KERNEL(double, takeChange, (QLevel & L), (L))
 HBVP_SIMD_KERNEL(Field, toField, (const QLevel& L), (L))
 

@@ -277,13 +277,16 @@ double maxRelativeResidualImpl(const QLevel& L) {
 
 }  // namespace
 
-double maxRelativeResidual(const QLevel& L) {
+double maxRelativeResidual(const QLevel& L, const RelativeResidual& rr) {
   // The free 4-neighbours of a reachable node are reachable, and its other neighbours hold
   // 0 or 1; so without negative q at reachable nodes and without q below kNormalQ, the cycle
   // norm's sums (relativeResidual, a vector of nodes at a time, 6x faster) are these exactly.
-  const RelativeResidual rr = relativeResidual(L);
   if (rr.negative == 0 && rr.min_q >= kNormalQ) return rr.max;
   return L.uniform ? maxRelativeResidualImpl<true>(L) : maxRelativeResidualImpl<false>(L);
+}
+
+double maxRelativeResidual(const QLevel& L) {
+  return maxRelativeResidual(L, relativeResidual(L));
 }
 
 double paperSorOmega(int m, int n) {

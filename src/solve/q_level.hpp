@@ -69,6 +69,8 @@ inline RowNodes nodesOf(ColumnSpan c, std::ptrdiff_t b, std::ptrdiff_t e, int bl
 void liveColumns(const double* live, std::ptrdiff_t stride, int w, int h, int first, int last,
                  std::vector<ColumnSpan>& spans);
 
+struct RelativeResidual;  // relax.hpp
+
 struct QLevel {
   int w = 0;                             // interior cells per row
   int h = 0;                             // interior rows
@@ -129,6 +131,8 @@ Field toField(const QLevel& level);
 /// neighbour: those were about a tenth of a kept 513^2 paper solve. With a gauge the sums are
 /// in u, whose relative residual is q's: c_nb u_nb / u_c = w_nb q_nb / q_c.
 double maxRelativeResidual(const QLevel& level);
+/// The same, given relativeResidual(level) already taken on level.u as it is (relax.hpp).
+double maxRelativeResidual(const QLevel& level, const RelativeResidual& rr);
 
 /// The paper's SOR factor, eq. (3): omega = 4 / (2 + sqrt(4 - c^2)), c = cos(pi/m) + cos(pi/n).
 /// A 1 x 1 grid would give omega = 2 (no convergence); it gets 1.

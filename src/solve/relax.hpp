@@ -235,15 +235,21 @@ void residualOfGoalData(QLevel& L);
 /// node's relative residual is.
 /// `active`: the first and last rows holding a free reachable node whose relative residual is
 /// not below `mark` (or whose q is not positive); empty (first > last) if none.
+/// `above`: the free reachable nodes with q > 0 whose relative residual is not below
+/// `above_mark`; with `rows_above`, the rows holding one, in order (the seeds of
+/// relaxAboveThreshold, worklist_relaxation.hpp).
 struct RelativeResidual {
   double max = 0.0;
   long long underflowed = 0;
   long long negative = 0;
+  long long above = 0;
   double min_q = std::numeric_limits<double>::infinity();
   RowBand active{1 << 30, -1};
 };
 RelativeResidual relativeResidual(const QLevel& L,
-                                  double mark = std::numeric_limits<double>::infinity());
+                                  double mark = std::numeric_limits<double>::infinity(),
+                                  double above_mark = std::numeric_limits<double>::infinity(),
+                                  std::vector<int>* rows_above = nullptr);
 
 /// max |u - prev| over the level (the update norm of a whole V-cycle), and prev = u for the
 /// next cycle: one pass instead of a copy plus a compare.

@@ -13,6 +13,7 @@
 #include "logspace/log_workspace.hpp"
 #include "multigrid/galerkin.hpp"
 #include "solve/q_level.hpp"
+#include "solve/worklist_relaxation.hpp"
 
 namespace hbvp::detail {
 
@@ -23,6 +24,7 @@ struct SolverWorkspace {
   LogScratch log;               // the log-space solver's
   TreeScratch tree;             // the tree solver's
   LayerScratch layers;          // the layer solver's (log_layers.hpp)
+  WorklistScratch worklist;     // the q-space attempt's last relaxations (fmg_linear.cpp)
 };
 
 /// The Galerkin mode's solution level and coarse levels for `pb` in `fine` and `galerkin`. With
