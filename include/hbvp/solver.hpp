@@ -83,7 +83,7 @@ struct MultigridOptions {
   /// pushes over it (adaptive relaxation), and stop there if every cell then meets the
   /// tolerance; otherwise undo the updates and cycle on. The last shortfall of a cycle is
   /// often a few dozen cells: cycles to 1e-3 on large_mine 15 -> 5, willow_garage 3 -> 2
-  /// (docs/solvers.md). false: cycles only.
+  /// (docs/numerics.md, "The last cells relaxed one by one"). false: cycles only.
   bool leftover_relaxation = true;
   void validate() const;  // throws InputError naming field, value and rule
 };

@@ -5,9 +5,9 @@
 //
 // Under the relative criterion a V-cycle's last shortfall is often a few dozen nodes: after
 // willow_garage's second cycle 87 of its 1.1 million reachable cells were above 1e-3, all at
-// ln q < -120 (the rest below 5e-4), and 261 relaxations brought every cell under it, where the
-// third cycle costs a quarter of the solve. Where the shortfall is a smooth error over a deep
-// room, relaxations only push it around; the budget stops those attempts early.
+// ln q < -120 (the rest below 5e-4), and about 300 updates brought every cell under it, where
+// the third cycle costs a fifth of the solve. Where the shortfall is a smooth error over a deep
+// room, relaxations only push it around; the caller's budget ends those attempts.
 #include <cstddef>
 #include <vector>
 
