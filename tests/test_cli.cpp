@@ -155,6 +155,26 @@ TEST(Cli, PlanOnATreeReportsTheExactPath) {
   EXPECT_NE(t.out.find("solve path: exact elimination"), std::string::npos) << t.out;
 }
 
+// The bundled arena2 with the demo's goal: the q-space FMG's last cells are relaxed one by one
+// (MultigridOptions::leftover_relaxation), and both outputs say so.
+TEST(Cli, PlanReportsTheLastCellsRelaxedOneByOne) {
+  const std::string args = "plan " + kArena + " --goal 1,112 --start 268,190";
+  const testing::CliResult r = runCli(args + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["solve"]["linear_path"].get<bool>());
+  EXPECT_TRUE(j["solve"]["converged"].get<bool>());
+  const long long local = j["solve"]["local_relaxations"].get<long long>();
+  EXPECT_GT(local, 0);
+  EXPECT_LE(j["solve"]["max_relative_residual"].get<double>(), 1e-6);
+  const testing::CliResult t = runCli(args);
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("solve path: q-space FMG, its last cells relaxed one by one (" +
+                       std::to_string(local) + " updates)"),
+            std::string::npos)
+      << t.out;
+}
+
 TEST(Cli, PlanJsonAndOutputs) {
   TempDir tmp;
   const std::string png = tmp.file("f.png"), npy = tmp.file("f.npy"), csv = tmp.file("p.csv");

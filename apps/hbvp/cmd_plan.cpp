@@ -168,7 +168,13 @@ int runPlan(const PlanArgs& a) {
       const char* path = s["tree_path"].get<bool>()     ? "exact elimination"
                          : s["linear_path"].get<bool>() ? "q-space FMG"
                                                         : "log space";
-      std::printf("solve path: %s\n", path);
+      const long long local = s.value("local_relaxations", 0LL);
+      if (local > 0) {
+        std::printf("solve path: %s, its last cells relaxed one by one (%lld updates)\n", path,
+                    local);
+      } else {
+        std::printf("solve path: %s\n", path);
+      }
     }
     if (const std::string note = s.value("note", std::string()); !note.empty()) {
       std::printf("note: %s\n", note.c_str());
