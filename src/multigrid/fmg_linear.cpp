@@ -149,7 +149,7 @@ class LinearFmg {
       return update;
     }
     const bool bands = k == 0 && bandsAllowed();
-    const bool leftovers = k == 0 && dropsConverged() && opt_.multigrid.leftover_relaxation;
+    const bool leftovers = k == 0 && leftoversAllowed();
     const double inf = std::numeric_limits<double>::infinity();
     const RelativeResidual rr =
         relativeResidual(levels_[k], bands ? kDropBelow * opt_.tolerance : inf,
@@ -177,6 +177,7 @@ class LinearFmg {
     return dropsConverged() && galerkin_ && order_ == Order::RedBlack && local_sweeps_ == 0 &&
            !bands_off_;
   }
+  bool leftoversAllowed() const { return dropsConverged() && opt_.multigrid.leftover_relaxation; }
   bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0 && negative_ == 0; }
   // Interpolation fitted to the field, once per solve, in the attempts at eps = 0, after the
   // finest level's cycle of norm n (see kFitBelow).
@@ -190,10 +191,7 @@ class LinearFmg {
   // the result if every node then meets the tolerance, with n its norm; otherwise the level is
   // left exactly as the cycle left it, so that an attempt that fails costs only time.
   void relaxLeftovers(double& n, double update, SolveReport& rep) {
-    if (!opt_.multigrid.leftover_relaxation || !dropsConverged() || met(n) || underflowed_ > 0 ||
-        negative_ > 0 || above_ == 0) {
-      return;
-    }
+    if (!leftoversAllowed() || met(n) || underflowed_ > 0 || negative_ > 0 || above_ == 0) return;
     QLevel& L = levels_[0];
     const long long cap =
         std::max(kLeftoverMinBudget, static_cast<long long>(L.w) * L.h / kLeftoverCellsPerUpdate);
