@@ -27,19 +27,24 @@ WorklistOutcome relaxQueue(QLevel& L, const std::vector<int>& rows, double thres
   LevelArray<std::size_t>& queue = scratch.queue;
   queue.clear();
   scratch.undo.clear();
+  // A node may be queued more than once before its turn; a later copy finds it below the
+  // threshold and is skipped. The queue never holds more than the seeds (at most budget) and
+  // 4 x budget entries, so neither array grows in the loops below.
+  queue.reserve(static_cast<std::size_t>(5 * budget + 1));
+  scratch.undo.reserve(static_cast<std::size_t>(budget));
   for (const int py : rows) {
     const ColumnSpan c = L.liveIn(py);
     for (int px = c.lo; px <= c.hi; ++px) {
       const std::size_t i = L.at(px, py);
-      if (high(i)) queue.push_back(i);
+      if (!high(i)) continue;
+      queue.push_back(i);
+      if (static_cast<long long>(queue.size()) > budget) {  // too many: not one update
+        out.seeds = static_cast<long long>(queue.size());
+        return out;
+      }
     }
   }
   out.seeds = static_cast<long long>(queue.size());
-  if (out.seeds > budget) return out;
-  // A node may be queued more than once before its turn; a later copy finds it below the
-  // threshold and is skipped. The queue never holds more than seeds + 4 x budget entries.
-  queue.reserve(static_cast<std::size_t>(out.seeds + 4 * budget));
-  scratch.undo.reserve(static_cast<std::size_t>(budget));
   const std::size_t up = static_cast<std::size_t>(s);
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t n = queue[head];

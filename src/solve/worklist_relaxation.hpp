@@ -17,7 +17,7 @@
 namespace hbvp::detail {
 
 struct WorklistOutcome {
-  long long seeds = 0;        // nodes at or above the threshold when it started
+  long long seeds = 0;        // nodes at or above the threshold when it started (budget + 1: more)
   long long relaxations = 0;  // Gauss-Seidel updates done
   /// Every free reachable node with q > 0 ended below the threshold (as evaluated node by node;
   /// a solver still takes its stopping norm from a full pass).
