@@ -181,7 +181,7 @@ class GalerkinHierarchy {
   std::vector<RowBand> bands_;  // the rows each coarse level works on in this cycle
   GalerkinScratch scratch_;
   BandedLu coarsest_;
-  std::vector<double> fit_[2];  // fitTo's field injected onto a coarse level, two in turn
+  UninitialisedLevelArray<double> fit_[2];  // fitTo's field on a coarse level, two in turn
   bool fitted_ = false;
   int pre_ = 1, post_ = 1;
   int visits_ = 1;

@@ -254,10 +254,16 @@ void GalerkinHierarchy::coarsenAll(const QLevel& fine, const FitField* fit) {
     const GalerkinLevel& C = levels_[l - 1];
     if (fit != nullptr) {
       // The field on level l - 1: injection (coarse node I sits on fine node 2I).
-      std::vector<double>& next = fit_[l & 1];
-      next.resize(C.padded());  // kept across solves: allocates once per map size
+      UninitialisedLevelArray<double>& next = fit_[l & 1];
+      next.resize(C.padded());  // written below on every node FitField::at reads
+      // FitField::at(2I, 2J) without its bounds test per node: nodes past t's padded grid get
+      // 0, the others max(u, 0) (the loop through at() was 1.5% of willow_garage's solve).
       for (int J = 0; J <= C.h + 1; ++J) {
-        for (int I = 0; I <= C.w + 1; ++I) next[C.at(I, J)] = t.at(2 * I, 2 * J);
+        double* out = next.data() + C.at(0, J);
+        const int inside = 2 * J <= t.h + 1 ? std::min(C.w + 1, (t.w + 1) / 2) : -1;
+        const double* in = t.u + static_cast<std::ptrdiff_t>(2 * J) * t.stride;
+        for (int I = 0; I <= inside; ++I) out[I] = in[2 * I] > 0.0 ? in[2 * I] : 0.0;
+        for (int I = inside + 1; I <= C.w + 1; ++I) out[I] = 0.0;
       }
       t = FitField{next.data(), C.stride, C.w, C.h};
     }

@@ -57,7 +57,7 @@ template <class V>
 template <class V>
 [[gnu::always_inline]] inline V roundToFloat(V v) {
   if constexpr (kVector<V>) {
-    return __builtin_convertvector(__builtin_convertvector(v, simd::FloatsOf<V>), V);
+    return simd::widen<V>(__builtin_convertvector(v, simd::FloatsOf<V>));
   } else {
     return static_cast<double>(static_cast<float>(v));
   }
@@ -129,7 +129,7 @@ template <class V, class T>
     F a, b;
     std::memcpy(&a, p, sizeof a);
     std::memcpy(&b, p + simd::kLanesIn<V>, sizeof b);
-    return __builtin_convertvector(simd::shuffle<simd::Evens>(a, b), V);
+    return simd::widen<V>(simd::shuffle<simd::Evens>(a, b));
   } else {
     return simd::shuffle<simd::Evens>(simd::load<V>(p), simd::load<V>(p + simd::kLanesIn<V>));
   }

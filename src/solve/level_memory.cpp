@@ -18,6 +18,8 @@ constexpr std::size_t kAlign = 64;  // a cache line, and the vector kernels' 8 d
 // pages at most) come from the heap.
 constexpr std::size_t kSlabMin = std::size_t{16} << 10;
 constexpr int kSpareSlabs = 16;  // empty slabs kept for the next solve (32 MiB)
+// A large array's tail shorter than this stays in small pages (allocateLevelMemory).
+constexpr std::size_t kSmallTail = std::size_t{64} << 10;
 
 void adviseHuge([[maybe_unused]] void* p, [[maybe_unused]] std::size_t bytes) {
 #if defined(MADV_HUGEPAGE)
@@ -160,16 +162,21 @@ bool inSlab(std::size_t bytes) {
 void* allocateLevelMemory(std::size_t bytes) {
   if (inSlab(bytes)) return pool().allocate(bytes);
   if (bytes < kHugePage) return ::operator new(bytes);
-  // Whole huge pages hold the first floor(bytes / 2 MiB) * 2 MiB; the rest of the array stays
-  // in small pages, so an array just over a multiple of 2 MiB does not touch (and zero) most
-  // of one more huge page. The allocation itself is rounded up for aligned_alloc.
+  // The allocation is rounded up to whole huge pages for aligned_alloc. Its last huge page is
+  // advised too unless the array's tail in it is under kSmallTail: 64 KiB of small-page
+  // faults cost about what one huge page's fault and zeroing do (2.8 against 0.075 ms per MB,
+  // above), and the cache below may hand the block to a longer array of the same rounded
+  // size, which would fault the rest of the tail one 4 KiB page at a time. Tails in small
+  // pages cost willow_garage's second and third fresh solves 464 and 218 such faults (up to
+  // about 5 ms).
   const std::size_t rounded = wholeHugePages(bytes);
   if (kCache) {
     if (void* p = cache().take(rounded)) return p;
   }
   void* p = std::aligned_alloc(kHugePage, rounded);
   if (p == nullptr) throw std::bad_alloc();
-  adviseHuge(p, bytes / kHugePage * kHugePage);
+  const std::size_t tail = bytes % kHugePage;
+  adviseHuge(p, tail >= kSmallTail ? rounded : bytes - tail);
   return p;
 }
 

@@ -7,8 +7,8 @@
 // kernel's zeroing were 60% of a fresh 513^2 Galerkin solve (perf), and running the same binary
 // with glibc's huge-page tunable (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) took it from 133 to
 // 32 ms. The allocator does the same for these arrays only, without the tunable:
-// - arrays of 2 MiB and more get their own 2 MiB-aligned block, whose whole huge pages are
-//   advised (the tail stays in small pages);
+// - arrays of 2 MiB and more get their own 2 MiB-aligned block of whole huge pages, all
+//   advised (a tail under 64 KiB in the last one stays in small pages);
 // - arrays from 16 KiB up to 2 MiB are carved from shared 2 MiB slabs, each one huge page;
 //   a slab is reused once all its arrays are freed (16 empty slabs are kept). A first
 //   `hbvp plan` on umass spent 70-90 ms of its solve's setup in small-page faults, 18-31 ms

@@ -114,12 +114,28 @@ template <class V>
 [[gnu::always_inline]] inline void store(double* p, V v) {
   std::memcpy(p, &v, sizeof v);
 }
+/// Floats widened to doubles, lane by lane.
+template <class V>
+[[gnu::always_inline]] inline V widen(FloatsOf<V> f) {
+#if defined(__x86_64__)
+  if constexpr (kLanesIn<V> >= 4) {
+    // One vcvtps2pd (AVX: the 4- and 8-lane kernels' targets). GCC 12 lowers the conversion
+    // as two half-width ones, an extract and an insert, and the Galerkin smoother widens 8
+    // coefficients per node: default solves ran 4-9% faster at 8 lanes and 10-16% at 4
+    // (docs/solvers.md, "Vector kernels"). The same bits: widening is exact.
+    V v;
+    asm("vcvtps2pd %1, %0" : "=v"(v) : "vm"(f));
+    return v;
+  }
+#endif
+  return __builtin_convertvector(f, V);
+}
 /// The floats at p, widened (the Galerkin levels store their coefficients as float).
 template <class V>
 [[gnu::always_inline]] inline V loadFloats(const float* p) {
   FloatsOf<V> f;
   std::memcpy(&f, p, sizeof f);
-  return __builtin_convertvector(f, V);
+  return widen<V>(f);
 }
 template <class V>
 [[gnu::always_inline]] inline V splat(double x) {
