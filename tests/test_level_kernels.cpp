@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "hbvp/reachability.hpp"
@@ -579,6 +581,58 @@ TEST(LevelKernels, TakeChangeIsTheMaxUpdateAndCopies) {
     const double got = detail::takeChange(L);
     EXPECT_NEAR(got, want, 1e-15) << w << "x" << h;
     EXPECT_EQ(L.prev, L.u);
+  }
+}
+
+// The post-smoothing pass that ends with both norms of a cycle gives the same u, prev, update
+// norm, relative residual, counts, band and rows above as the sweeps, takeChange and
+// relativeResidual one after the other; with zero and negative q (before any sweep) and NaN.
+TEST(LevelKernels, SweepThenNormsEqualsSweepsAndNormsInTurn) {
+  for (const auto& [w, h] : kSizes) {
+    for (bool per_node : {false, true}) {
+      QLevel start = randomLevel(w, h, per_node, static_cast<std::uint64_t>(7 * w + h));
+      std::mt19937_64 rng(static_cast<std::uint64_t>(31 * w + h));
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      start.prev = start.u;
+      for (std::size_t i = 0; i < start.padded(); ++i) {
+        if (start.mask[i] == 0.0) continue;
+        start.prev[i] += unit(rng) - 0.5;
+        const double r = unit(rng);
+        if (r < 0.05) start.u[i] = 0.0;
+        if (r > 0.95) start.u[i] = -start.u[i];
+      }
+      for (int sweeps : {0, 1, 3, 4}) {
+        for (bool nan : {false, true}) {
+          QLevel fused = start;
+          if (nan) fused.u[fused.at((w + 1) / 2, (h + 1) / 2)] = std::nan("");
+          QLevel ref = fused;
+          std::vector<int> rows_fused{-1}, rows_ref;
+          const detail::CycleNorms c =
+              detail::redBlackSweepThenNorms(fused, sweeps, 0.05, 0.02, &rows_fused);
+          detail::relaxTimes<false>(ref, detail::Order::RedBlack, sweeps);
+          const double update = detail::takeChange(ref);
+          const detail::RelativeResidual rr = detail::relativeResidual(ref, 0.05, 0.02, &rows_ref);
+          const std::string at = std::to_string(w) + "x" + std::to_string(h) + " sweeps " +
+                                 std::to_string(sweeps) + (nan ? " NaN" : "");
+          ASSERT_EQ(std::isnan(c.update), std::isnan(update)) << at;
+          ASSERT_EQ(std::isnan(c.residual.max), std::isnan(rr.max)) << at;
+          if (!nan) {
+            EXPECT_EQ(c.update, update) << at;
+            EXPECT_EQ(c.residual.max, rr.max) << at;
+          }
+          const std::size_t bytes = ref.padded() * sizeof(double);  // bits: NaN != NaN
+          EXPECT_EQ(std::memcmp(fused.u.data(), ref.u.data(), bytes), 0) << at;
+          EXPECT_EQ(std::memcmp(fused.prev.data(), ref.prev.data(), bytes), 0) << at;
+          EXPECT_EQ(c.residual.underflowed, rr.underflowed) << at;
+          EXPECT_EQ(c.residual.negative, rr.negative) << at;
+          EXPECT_EQ(c.residual.above, rr.above) << at;
+          EXPECT_EQ(c.residual.min_q, rr.min_q) << at;
+          EXPECT_EQ(c.residual.active.first, rr.active.first) << at;
+          EXPECT_EQ(c.residual.active.last, rr.active.last) << at;
+          EXPECT_EQ(rows_fused, rows_ref) << at;
+        }
+      }
+    }
   }
 }
 

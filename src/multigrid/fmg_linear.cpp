@@ -142,25 +142,60 @@ class LinearFmg {
   }
 
  private:
+  // What the relative residual of solution level k counts besides its maximum: the nodes at
+  // or above `mark` give the rows of the next band cycle, those at or above `above_mark`
+  // (listed by row in rows_above) the leftover relaxation's seeds.
+  struct NormMarks {
+    bool bands;
+    double mark, above_mark;
+    std::vector<int>* rows_above;
+  };
+  NormMarks normMarks(int k) {
+    const bool bands = k == 0 && bandsAllowed();
+    const bool leftovers = k == 0 && leftoversAllowed();
+    const double inf = std::numeric_limits<double>::infinity();
+    return {bands, bands ? kDropBelow * opt_.tolerance : inf, leftovers ? opt_.tolerance : inf,
+            leftovers ? &rows_above_ : nullptr};
+  }
   // Stopping norm of the solution level k after a sweep or a cycle whose update is `update`.
   double norm(int k, double update) {
     if (opt_.criterion == StopCriterion::UpdateMaxNorm) {
       underflowed_ = 0;
       return update;
     }
-    const bool bands = k == 0 && bandsAllowed();
-    const bool leftovers = k == 0 && leftoversAllowed();
-    const double inf = std::numeric_limits<double>::infinity();
-    const RelativeResidual rr =
-        relativeResidual(levels_[k], bands ? kDropBelow * opt_.tolerance : inf,
-                         leftovers ? opt_.tolerance : inf, leftovers ? &rows_above_ : nullptr);
+    const NormMarks m = normMarks(k);
+    return takeNorm(k, m, relativeResidual(levels_[k], m.mark, m.above_mark, m.rows_above));
+  }
+  double takeNorm(int k, const NormMarks& m, const RelativeResidual& rr) {
     if (k == 0) last_norm_ = rr;
     above_ = rr.above;
     underflowed_ = rr.underflowed;
     negative_ = rr.negative;
     min_q_ = rr.min_q;
-    active_ = bands ? rr.active : RowBand::all(levels_[k].h);
+    active_ = m.bands ? rr.active : RowBand::all(levels_[k].h);
     return rr.max;
+  }
+  // Algorithm 1, line 12 (the post-smoothing of solution level k, on the rows of `band`),
+  // then the cycle's update norm and stopping norm, n; returns the update norm. Smoothing a
+  // whole level red-black, the norms are taken in the same pass over memory.
+  double postSmoothThenNorms(int k, RowBand band, double& n) {
+    QLevel& L = levels_[k];
+    const int sweeps = opt_.multigrid.post_smooth;
+    if (band.covers(L.h) && order_ == Order::RedBlack &&
+        opt_.criterion != StopCriterion::UpdateMaxNorm) {
+      const NormMarks m = normMarks(k);
+      const CycleNorms c = redBlackSweepThenNorms(L, sweeps, m.mark, m.above_mark, m.rows_above);
+      n = takeNorm(k, m, c.residual);
+      return c.update;
+    }
+    if (band.covers(L.h)) {
+      relaxTimes<false>(L, order_, sweeps);
+    } else {
+      redBlackSweepRows(L, false, sweeps, band);
+    }
+    const double update = takeChange(L);
+    n = norm(k, update);
+    return update;
   }
 
   // The rows the next cycle of solution level k works on: those holding a node that passes a
@@ -275,15 +310,9 @@ class LinearFmg {
       last_norm_.reset();              // u changes
       preSmoothThenResidual(k, band);  // line 7, and r for line 8
       coarseCorrection(k, band);       // lines 8-11
-      if (band.covers(L.h)) {
-        relaxTimes<false>(L, order_, mg.post_smooth);  // line 12
-      } else {
-        redBlackSweepRows(L, false, mg.post_smooth, band);
-      }
-      const double update = takeChange(L);
-      if (j == 1) first = update;
       const double before = n;
-      n = norm(k, update);
+      const double update = postSmoothThenNorms(k, band, n);  // line 12
+      if (j == 1) first = update;
       if (finest) relaxLeftovers(n, update, rep);
       // A band cycle that did not lower the norm: the rows outside the band were not settled
       // after all (see kBandMargin).

@@ -455,10 +455,13 @@ void coarsen(const FineLevel& F, GalerkinLevel& G, GalerkinScratch& scratch, con
       fillRow(2 * J - 2);
       fillRow(2 * J - 1);
       rapAt(J - 1);
+      // Row J - 2 reads dinv on rows J - 3 .. J - 1, now all final: dropped while its rows
+      // are still in cache (a pass of its own after the loop was 3% of willow_garage's solve).
+      if (J - 2 >= J0) dropDeadCouplings(G, J - 2, I0, I1);
     }
   }
   if (!rap) return;
-  for (int J = J0; J <= J1; ++J) dropDeadCouplings(G, J, I0, I1);
+  dropDeadCouplings(G, J1, I0, I1);
   if (whole) G.live.clear();
   liveColumns(G.dinv.data(), cs, G.w, G.h, J0, J1, G.live);
 }

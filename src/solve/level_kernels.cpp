@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "solve/level_memory.hpp"
+#include "solve/norm_rows.hpp"
 #include "solve/relax.hpp"
 #include "solve/residual_row.hpp"
 #include "solve/simd.hpp"
@@ -26,81 +27,9 @@ template <class V, bool kUniform>
 [[gnu::always_inline]] inline RelativeResidual relativeRows(const QLevel& L, double mark,
                                                             double above_mark,
                                                             std::vector<int>* rows_above) {
-  using M = simd::MaskOf<V>;
-  constexpr int kLanes = simd::kLanesIn<V>;
-  const double* u = L.u.data();
-  const unsigned char* reach = L.reach.data();
-  const kernel::Weights<kUniform> w(L);
-  const simd::Weights<V, kUniform> vw(L);
-  const std::ptrdiff_t s = L.stride;
-  const double inf = std::numeric_limits<double>::infinity();
-  V worst{}, smallest = simd::splat<V>(inf);
-  M nan{}, underflowed{}, negative{}, above{};  // counts are negated: a true lane is -1
-  RelativeResidual out;
-  bool scalar_nan = false;
-  const V vmark = simd::splat<V>(mark), vabove = simd::splat<V>(above_mark);
-  if (rows_above != nullptr) rows_above->clear();
-  for (int py = 1; py <= L.h; ++py) {
-    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, py));
-    const std::ptrdiff_t e = b + L.w;
-    // Reachable nodes are free: only the vectors that hold a free node.
-    const auto [lo, hi] = nodesOf(L.liveIn(py), b, e, kLanes);
-    std::ptrdiff_t i = lo;
-    M moving{};  // lanes of this row at or above the mark, or with q <= 0
-    M high{};    // lanes of this row at or above above_mark
-    bool row_moving = false, row_high = false;
-    for (; i + kLanes <= e && i < hi; i += kLanes) {
-      const M in = simd::loadFlags<V>(reach + i);
-      const V c = simd::load<V>(u + i);
-      const M pos = in & (c > 0.0);
-      const M neg = in & (c < 0.0);
-      underflowed += in & ~pos & ~neg;
-      negative += neg;
-      const V sum = vw.sumAt(u, i, s);
-      const V rel = simd::select(pos, simd::abs(sum - c) / c, V{});
-      nan |= rel != rel;
-      moving |= (in & ~pos) | ~(rel < vmark);
-      const M hi_lanes = pos & ~(rel < vabove);
-      high |= hi_lanes;
-      above += hi_lanes;
-      worst = rel > worst ? rel : worst;
-      const V q = simd::select(pos, c, simd::splat<V>(inf));
-      smallest = q < smallest ? q : smallest;
-    }
-    for (; i < hi; ++i) {
-      if (!reach[i]) continue;
-      if (!(u[i] > 0.0)) {
-        ++(u[i] < 0.0 ? out.negative : out.underflowed);
-        row_moving = true;
-        continue;
-      }
-      const double rel = std::abs(kernel::neighbourSum<kUniform>(u, w, i, s) - u[i]) / u[i];
-      scalar_nan |= std::isnan(rel);
-      row_moving |= !(rel < mark);
-      if (!(rel < above_mark)) {
-        ++out.above;
-        row_high = true;
-      }
-      out.max = std::max(out.max, rel);
-      out.min_q = std::min(out.min_q, u[i]);
-    }
-    row_moving |= simd::anyLane(moving);
-    if (rows_above != nullptr && (row_high || simd::anyLane(high))) rows_above->push_back(py);
-    if (row_moving) {
-      out.active.first = std::min(out.active.first, py);
-      out.active.last = py;
-    }
-  }
-  for (int k = 0; k < kLanes; ++k) {
-    out.max = std::max(out.max, worst[k]);
-    out.min_q = std::min(out.min_q, smallest[k]);
-    out.underflowed -= underflowed[k];
-    out.negative -= negative[k];
-    out.above -= above[k];
-  }
-  scalar_nan |= simd::anyLane(nan);
-  if (scalar_nan) out.max = std::numeric_limits<double>::quiet_NaN();
-  return out;
+  RelativeRows<V, kUniform> rows(L, mark, above_mark, rows_above);
+  for (int py = 1; py <= L.h; ++py) rows.row(py);
+  return rows.result();
 }
 
 template <class V>
@@ -135,29 +64,9 @@ template <class V>
 
 template <class V>
 [[gnu::always_inline]] inline double takeChangeLanes(QLevel& L) {
-  constexpr int kLanes = simd::kLanesIn<V>;
-  double* u = L.u.data();
-  double* prev = L.prev.data();
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(L.padded());
-  V worst{};
-  simd::MaskOf<V> nan{};
-  std::ptrdiff_t i = 0;
-  for (; i + kLanes <= n; i += kLanes) {
-    const V c = simd::load<V>(u + i);
-    const V a = simd::abs(c - simd::load<V>(prev + i));
-    nan |= a != a;
-    worst = a > worst ? a : worst;
-    simd::store(prev + i, c);
-  }
-  double out = simd::maxLane(worst);
-  bool any_nan = simd::anyLane(nan);
-  for (; i < n; ++i) {
-    const double a = std::abs(u[i] - prev[i]);
-    any_nan |= std::isnan(a);
-    out = std::max(out, a);
-    prev[i] = u[i];
-  }
-  return any_nan ? std::numeric_limits<double>::quiet_NaN() : out;
+  ChangeRows<V> change(L);
+  change.nodes(0, static_cast<std::ptrdiff_t>(L.padded()));
+  return change.result();
 }
 
 template <class V>

@@ -16,6 +16,7 @@
 // Per colour lane the arithmetic is the scalar kernel's, in the same order (neighbourSum,
 // minus u, plus f, times the mask), so both give the same result (hbvp_core is built without
 // contraction into FMA).
+#include "solve/norm_rows.hpp"
 #include "solve/relax.hpp"
 #include "solve/residual_row.hpp"
 #include "solve/simd.hpp"
@@ -100,6 +101,29 @@ template <class V, bool kUniform, bool kRhs, bool kDrop>
 }
 
 template <class V, bool kUniform>
+[[gnu::always_inline]] inline CycleNorms sweepThenNorms(QLevel& L, int sweeps, double mark,
+                                                        double above_mark,
+                                                        std::vector<int>* rows_above) {
+  const kernel::Weights<kUniform> w(L);
+  const simd::Weights<V, kUniform> vw(L);
+  RelativeRows<V, kUniform> relative(L, mark, above_mark, rows_above);
+  ChangeRows<V> change(L);
+  const std::ptrdiff_t s = L.stride;
+  change.nodes(0, s);  // the ghost rows do not change, but takeChange covers them too
+  kernel::fusedRedBlack(
+      RowBand::all(L.h), sweeps,
+      [&](int py, int colour, bool) __attribute__((always_inline)) {
+        return colourRow<V, kUniform, false, false>(L, w, vw, py, colour);
+      },
+      [&](int py) __attribute__((always_inline)) {
+        change.nodes(py * s, (py + 1) * s);
+        relative.row(py);
+      });
+  change.nodes((L.h + 1) * s, (L.h + 2) * s);
+  return {change.result(), relative.result()};
+}
+
+template <class V, bool kUniform>
 [[gnu::always_inline]] inline void sweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop,
                                                      RowBand band) {
   if (drop > 0.0) {
@@ -138,6 +162,14 @@ template <class V>
 }
 
 template <class V>
+[[gnu::always_inline]] inline CycleNorms redBlackSweepThenNormsLanes(QLevel& L, int sweeps,
+                                                                     double mark, double above_mark,
+                                                                     std::vector<int>* rows_above) {
+  return L.uniform ? sweepThenNorms<V, true>(L, sweeps, mark, above_mark, rows_above)
+                   : sweepThenNorms<V, false>(L, sweeps, mark, above_mark, rows_above);
+}
+
+template <class V>
 [[gnu::always_inline]] inline double redBlackSweepLanes(QLevel& L, bool rhs, bool norm,
                                                         int sweeps) {
   return sweepRows<V>(L, rhs, norm, sweeps, RowBand::all(L.h));
@@ -154,6 +186,10 @@ template <class V>
 HBVP_SIMD_KERNEL(void, redBlackSweepThenResidual,
                  (QLevel & L, bool rhs, int sweeps, double drop, RowBand band),
                  (L, rhs, sweeps, drop, band))
+HBVP_SIMD_KERNEL(CycleNorms, redBlackSweepThenNorms,
+                 (QLevel & L, int sweeps, double mark, double above_mark,
+                  std::vector<int>* rows_above),
+                 (L, sweeps, mark, above_mark, rows_above))
 HBVP_SIMD_KERNEL(double, redBlackSweep, (QLevel & L, bool rhs, bool norm, int sweeps),
                  (L, rhs, norm, sweeps))
 HBVP_SIMD_KERNEL(void, redBlackSweepRows, (QLevel & L, bool rhs, int sweeps, RowBand band),

@@ -256,4 +256,17 @@ RelativeResidual relativeResidual(const QLevel& L,
 /// NaN if any node changed by NaN.
 double takeChange(QLevel& L);
 
+/// What a solution level's cycle ends with: its update norm (takeChange) and its relative
+/// residual.
+struct CycleNorms {
+  double update = 0.0;
+  RelativeResidual residual;
+};
+/// `sweeps` red-black sweeps without f (relaxTimes<false>), then takeChange(L) and
+/// relativeResidual(L, mark, above_mark, rows_above), each row's part as soon as the rows
+/// beside it are final: the same results as the three calls, in one pass over memory
+/// (red_black_sweep.cpp).
+CycleNorms redBlackSweepThenNorms(QLevel& L, int sweeps, double mark, double above_mark,
+                                  std::vector<int>* rows_above);
+
 }  // namespace hbvp::detail

@@ -122,7 +122,8 @@ template <class V>
     // One vcvtps2pd (AVX: the 4- and 8-lane kernels' targets). GCC 12 lowers the conversion
     // as two half-width ones, an extract and an insert, and the Galerkin smoother widens 8
     // coefficients per node: default solves ran 4-9% faster at 8 lanes and 10-16% at 4
-    // (docs/solvers.md, "Vector kernels"). The same bits: widening is exact.
+    // (docs/solvers.md, "Vector kernels"). The same bits: widening is exact. Widening 4 or 8
+    // lanes in a function built for the baseline fails to compile (impossible constraint).
     V v;
     asm("vcvtps2pd %1, %0" : "=v"(v) : "vm"(f));
     return v;
