@@ -76,7 +76,10 @@ template <class V>
   // time, the row tails through the same function (padded with 1), so every node rounds alike.
   using M = simd::MaskOf<V>;
   constexpr int kLanes = simd::kLanesIn<V>;
-  Field field{outputGrid(L.w, L.h, 0.0)};
+  // Each row is computed into `row` and appended: the output is written once, not filled
+  // first (a pass over 13.6 MB on willow_garage).
+  std::vector<double> values = outputValues(static_cast<std::size_t>(L.w) * L.h);
+  std::vector<double> row(static_cast<std::size_t>(L.w));
   const double ninf = -std::numeric_limits<double>::infinity();
   const auto* node = reinterpret_cast<const unsigned char*>(L.node.data());
   const unsigned char* reach = L.reach.data();
@@ -87,7 +90,7 @@ template <class V>
   const V lane = simd::iota<V>();
   for (int y = 0; y < L.h; ++y) {
     const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, y + 1));
-    double* out = &field.log_q(0, y);
+    double* out = row.data();
     const V row_gauge = simd::splat<V>(L.gauge.logAt(1.0, y + 1.0));
     for (int x = 0; x < L.w; x += kLanes) {
       const std::ptrdiff_t i = b + x;
@@ -115,8 +118,9 @@ template <class V>
         for (int k = 0; k < n; ++k) out[x + k] = v[k];
       }
     }
+    values.insert(values.end(), row.begin(), row.end());
   }
-  return field;
+  return Field{Grid<double>::fromValues(L.w, L.h, std::move(values))};
 }
 
 }  // namespace

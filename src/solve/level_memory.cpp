@@ -194,6 +194,12 @@ void freeLevelMemory(void* p, std::size_t bytes) noexcept {
 
 Grid<double> outputGrid(int width, int height, double fill) {
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  std::vector<double> values = outputValues(n);
+  values.assign(n, fill);
+  return Grid<double>::fromValues(width, height, std::move(values));
+}
+
+std::vector<double> outputValues(std::size_t n) {
   std::vector<double> values;
   values.reserve(n);  // allocated, not yet touched
   if (n * sizeof(double) >= 2 * kHugePage) {
@@ -203,8 +209,7 @@ Grid<double> outputGrid(int width, int height, double fill) {
     const std::uintptr_t last = (begin + n * sizeof(double)) / kHugePage * kHugePage;
     if (last > first) adviseHuge(reinterpret_cast<void*>(first), last - first);
   }
-  values.assign(n, fill);
-  return Grid<double>::fromValues(width, height, std::move(values));
+  return values;
 }
 
 }  // namespace hbvp::detail

@@ -36,6 +36,9 @@ namespace hbvp::detail {
 /// the development VM: the 7.4 MB field of epic/large_maze took 24 ms to create in a fresh
 /// process (small-page faults), 3 ms in memory touched before.
 Grid<double> outputGrid(int width, int height, double fill);
+/// The same memory, reserved for n values and advised but empty: for a caller that appends
+/// every value (toField), so that no fill is written only to be overwritten.
+std::vector<double> outputValues(std::size_t n);
 
 /// `bytes` of memory, 64-byte aligned from 16 KiB, as above. Thread-safe. Throws std::bad_alloc.
 void* allocateLevelMemory(std::size_t bytes);
