@@ -47,8 +47,8 @@ template <class V>
 template <class V>
 [[gnu::always_inline]] inline void stf(float* p, V v) {
   if constexpr (kVector<V>) {
-    const auto f = __builtin_convertvector(v, simd::FloatsOf<V>);
-    std::memcpy(p, &f, sizeof f);
+    using F = typename simd::Types<simd::kLanesIn<V>>::UnalignedFloats;  // as simd::store
+    *reinterpret_cast<F*>(p) = __builtin_convertvector(v, simd::FloatsOf<V>);
   } else {
     *p = static_cast<float>(v);
   }

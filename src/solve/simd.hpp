@@ -70,7 +70,8 @@ std::vector<int> runnableLanes();
 /// Every width gives the same results bit for bit. Not for use while a solve runs.
 void setLanes(int n);
 
-/// The vector types of one width: N doubles, N 64-bit lane masks (0 or -1), N floats.
+/// The vector types of one width: N doubles, N 64-bit lane masks (0 or -1), N floats, and
+/// the doubles and floats at their elements' alignment (for stores to arrays).
 template <int N>
 struct Types;
 template <>
@@ -78,18 +79,24 @@ struct Types<2> {
   using Vec = double __attribute__((vector_size(16)));
   using Mask = long long __attribute__((vector_size(16)));
   using Floats = float __attribute__((vector_size(8)));
+  using UnalignedVec = double __attribute__((vector_size(16), aligned(8)));
+  using UnalignedFloats = float __attribute__((vector_size(8), aligned(4)));
 };
 template <>
 struct Types<4> {
   using Vec = double __attribute__((vector_size(32)));
   using Mask = long long __attribute__((vector_size(32)));
   using Floats = float __attribute__((vector_size(16)));
+  using UnalignedVec = double __attribute__((vector_size(32), aligned(8)));
+  using UnalignedFloats = float __attribute__((vector_size(16), aligned(4)));
 };
 template <>
 struct Types<8> {
   using Vec = double __attribute__((vector_size(64)));
   using Mask = long long __attribute__((vector_size(64)));
   using Floats = float __attribute__((vector_size(32)));
+  using UnalignedVec = double __attribute__((vector_size(64), aligned(8)));
+  using UnalignedFloats = float __attribute__((vector_size(32), aligned(4)));
 };
 
 template <int N>
@@ -110,9 +117,13 @@ template <class V>
   std::memcpy(&v, p, sizeof v);
   return v;
 }
+/// Stored as a vector of doubles (8-byte aligned), not by memcpy: a memcpy store may alias
+/// anything, so GCC reloaded every pointer a kernel keeps in memory after each one (the
+/// Galerkin setup's plane pointers: apRow ran 27% fewer instructions, the willow_garage solve
+/// 3%; solvers.md, "Vector kernels"). A vector type aliases its element type only.
 template <class V>
 [[gnu::always_inline]] inline void store(double* p, V v) {
-  std::memcpy(p, &v, sizeof v);
+  *reinterpret_cast<typename Types<kLanesIn<V>>::UnalignedVec*>(p) = v;
 }
 /// Floats widened to doubles, lane by lane.
 template <class V>
