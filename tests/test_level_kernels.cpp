@@ -863,6 +863,41 @@ TEST(LevelKernels, ToFieldIsLnQOnReachedCells) {
   }
 }
 
+// The warm start's u from a field: e^(min(ln q, 0) - ln g) on free nodes, within 2 ulp of
+// std::exp (relative 1e-12 with a gauge, whose ln g is summed in another order), fixed nodes
+// untouched; -inf gives 0, ln q > 0 gives q = 1.
+TEST(LevelKernels, StartFromFieldIsEOfLnQOnFreeNodes) {
+  for (const bool gauged : {false, true}) {
+    for (const auto& [w, h] : kSizes) {
+      QLevel L = randomLevel(w, h, false, static_cast<std::uint64_t>(3 * w + h));
+      if (gauged) L.gauge = {0.37, -0.21, w / 2.0 + 1.0, h / 2.0 + 1.0};
+      Field f{Grid<double>(w, h, 0.0)};
+      std::mt19937_64 rng(static_cast<std::uint64_t>(w * h + 1));
+      std::uniform_real_distribution<double> lnq(-760.0, 0.5);
+      int k = 0;
+      for (double& v : f.log_q.values()) {
+        v = k % 9 == 4 ? -std::numeric_limits<double>::infinity() : lnq(rng);
+        ++k;
+      }
+      const std::vector<double> before(L.u.begin(), L.u.end());
+      detail::startFromField(L, f);
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const std::size_t i = L.at(x + 1, y + 1);
+          if (L.mask[i] == 0.0) {
+            EXPECT_EQ(L.u[i], before[i]) << x << "," << y;
+            continue;
+          }
+          const double want =
+              std::exp(std::min(f.log_q(x, y), 0.0) - L.gauge.logAt(x + 1.0, y + 1.0));
+          const double tol = gauged ? 1e-12 * want : 2.0 * ulp(want);
+          EXPECT_LE(std::abs(L.u[i] - want), tol) << x << "," << y << " gauged " << gauged;
+        }
+      }
+    }
+  }
+}
+
 TEST(LevelKernels, ReachabilityMatchesTheProblemsFloodFill) {
   // Dense blocks leave pockets cut off from the goal; two goals, one of them in a pocket of
   // its own on some seeds.

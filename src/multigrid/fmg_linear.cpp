@@ -97,15 +97,7 @@ class LinearFmg {
     if (initial != nullptr && N >= 1) {
       // Warm start (replanning): V-cycles on the finest level from the previous q; obstacles
       // and goals keep their Dirichlet values, cells without a previous value start at 0.
-      QLevel& F = levels_[0];
-      for (int y = 0; y < F.h; ++y) {
-        for (int x = 0; x < F.w; ++x) {
-          const std::size_t i = F.at(x + 1, y + 1);
-          if (F.mask[i] != 0.0) {
-            F.u[i] = std::exp(std::min(initial->log_q(x, y), 0.0) - F.gauge.logAt(x + 1, y + 1));
-          }
-        }
-      }
+      startFromField(levels_[0], *initial);
       rep.reason = fmgLevel(0, rep, t0, false);
     } else if (galerkin_ && N >= 1) {
       // Algorithm 1 on the Galerkin levels (a fixed kGalerkinFmgCycles per level: with

@@ -1,8 +1,8 @@
 // The per-node passes of a QLevel besides the smoothers, a vector of nodes at a time: the residual
 // of (I - W) u = f, the update norm of a cycle, the relative residual of the solution level,
-// and its field ln q. Each reads the whole level once per cycle (per sweep, for GS and SOR). As
-// scalar loops they were about a fifth of a default solve on willow_garage (perf), much of it a
-// running maximum that the compiler kept in memory.
+// its field ln q, and back from a field to u for a warm start. Each reads the whole level once per
+// cycle (per sweep, for GS and SOR). As scalar loops they were about a fifth of a default solve on
+// willow_garage (perf), much of it a running maximum that the compiler kept in memory.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -123,6 +123,48 @@ template <class V>
   return Field{Grid<double>::fromValues(L.w, L.h, std::move(values))};
 }
 
+template <class V>
+[[gnu::always_inline]] inline void startFromFieldLanes(QLevel& L, const Field& field) {
+  // u = e^(min(ln q, 0) - ln g) on free nodes; fixed nodes keep their Dirichlet values. A
+  // scalar std::exp per node was 2% of a willow_garage replan (perf). The row tails run
+  // through simd::exp too, so every node rounds alike.
+  constexpr int kLanes = simd::kLanesIn<V>;
+  const double* lq = field.log_q.values().data();
+  const double* mask = L.mask.data();
+  double* u = L.u.data();
+  const bool gauged = L.gauge.active();
+  const V lane = simd::iota<V>();
+  for (int y = 0; y < L.h; ++y) {
+    const std::ptrdiff_t b = static_cast<std::ptrdiff_t>(L.at(1, y + 1));
+    const double* l_row = lq + static_cast<std::ptrdiff_t>(y) * L.w;
+    const V row_gauge = simd::splat<V>(L.gauge.logAt(1.0, y + 1.0));
+    for (int x = 0; x < L.w; x += kLanes) {
+      const std::ptrdiff_t i = b + x;
+      const int n = std::min(kLanes, L.w - x);
+      V l{}, m{}, old{};
+      if (n == kLanes) {
+        l = simd::load<V>(l_row + x);
+        m = simd::load<V>(mask + i);
+        old = simd::load<V>(u + i);
+      } else {
+        for (int k = 0; k < n; ++k) {
+          l[k] = l_row[x + k];
+          m[k] = mask[i + k];
+          old[k] = u[i + k];
+        }
+      }
+      V e = simd::select(0.0 < l, V{}, l);  // ln q <= 0; NaN stays NaN, as with std::min
+      if (gauged) e -= row_gauge + simd::splat<V>(L.gauge.ax) * (lane + static_cast<double>(x));
+      const V v = simd::select(m != 0.0, simd::exp(e), old);
+      if (n == kLanes) {
+        simd::store(u + i, v);
+      } else {
+        for (int k = 0; k < n; ++k) u[i + k] = v[k];
+      }
+    }
+  }
+}
+
 }  // namespace
 
 HBVP_SIMD_KERNEL(void, residualOfRows, (QLevel & L, int first, int last, double drop),
@@ -159,5 +201,6 @@ HBVP_SIMD_KERNEL(RelativeResidual, relativeResidual,
                  (L, mark, above_mark, rows_above))
 HBVP_SIMD_KERNEL(double, takeChange, (QLevel & L), (L))
 HBVP_SIMD_KERNEL(Field, toField, (const QLevel& L), (L))
+HBVP_SIMD_KERNEL(void, startFromField, (QLevel & L, const Field& field), (L, field))
 
 }  // namespace hbvp::detail

@@ -125,6 +125,9 @@ QLevel makeFineLevel(const Problem& problem);
 /// The field ln q of the interior of `level.u` (ln u + ln g with a gauge); free cells not
 /// 4-connected to a goal get -inf.
 Field toField(const QLevel& level);
+/// Its inverse for a warm start: u = q / g = e^(min(ln q, 0) - ln g) on the free nodes of
+/// `level` (a field of the level's size), within 2 ulp of std::exp; fixed nodes keep their u.
+void startFromField(QLevel& level, const Field& field);
 /// hbvp::maxRelativeResidual(problem, toField(level)) without the field: the same sums in q
 /// (free reachable cells with q > 0; neighbours with q <= 0 count as 0, as their ln q = -inf
 /// does), equal to it up to the rounding of ln and exp (relative 1e-13). No exp per
