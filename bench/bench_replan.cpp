@@ -7,6 +7,10 @@
 // differs from one to 1e-11 by up to 4e-4 in ln q on Milan_1_1024 and 1e-3 on willow_garage,
 // and by more than 1e-4 on most cells, so smaller moves are mostly the solver's own error.)
 //   build/bench/bench_replan --benchmark_counters_tabular=true
+// ReplanScattered's `local_bound` is each step's finest-level cycle time scaled by `moved`,
+// against the cold solve: the ratio a re-solve would reach if its cycles touched only the cells
+// that move and nothing else cost anything (docs/online-planning.md, "Why the target is
+// blocked"); `rest` is the step's time outside those cycles, against the same cold solve.
 // HBVP_BENCH_VERBOSE=1 also prints each scattered step (cycles, warm, times) to stderr.
 #include <benchmark/benchmark.h>
 
@@ -143,7 +147,7 @@ void ReplanScattered(benchmark::State& state, const std::string& name) {
   hbvp::Solver kept;
   benchmark::DoNotOptimize(kept.solve(planner.problem()));
   std::mt19937 rng(7);
-  std::vector<double> ratios, moved;
+  std::vector<double> ratios, moved, bounds, rests;
   double warm_ms = 0.0, kept_ms = 0.0, warm_cycles = 0.0, cold_cycles = 0.0;
   int warm = 0;
   for (auto _ : state) {
@@ -163,12 +167,18 @@ void ReplanScattered(benchmark::State& state, const std::string& name) {
         const double ms = msSince(t0);
         ratios.push_back(r.time_ms / ms);
         moved.push_back(movedFraction(before, planner.field(), kMoved));
+        // The finest level's cycles (per_level is coarsest first), against the rest of the step.
+        const double cycles_ms = r.solve.per_level.empty() ? 0.0 : r.solve.per_level.back().time_ms;
+        bounds.push_back(moved.back() * cycles_ms / ms);
+        rests.push_back((r.time_ms - cycles_ms) / ms);
         if (std::getenv("HBVP_BENCH_VERBOSE") != nullptr) {
           std::fprintf(
               stderr,
-              "%s (%d,%d): %d cycles, warm %d, %.1f ms (setup %.1f); cold %d cycles %.1f ms\n",
+              "%s (%d,%d): %d cycles, warm %d, %.1f ms (setup %.1f, fine cycles %.1f); cold %d "
+              "cycles %.1f ms; moved %.3f\n",
               hbvp::toString(e.kind).data(), e.min.x, e.min.y, r.solve.iterations,
-              static_cast<int>(r.warm), r.time_ms, r.solve.setup_ms, cold.report.iterations, ms);
+              static_cast<int>(r.warm), r.time_ms, r.solve.setup_ms, cycles_ms,
+              cold.report.iterations, ms, moved.back());
         }
         warm_ms += r.time_ms;
         warm += r.warm;
@@ -188,6 +198,8 @@ void ReplanScattered(benchmark::State& state, const std::string& name) {
   state.counters["ratio_max"] = *std::max_element(ratios.begin(), ratios.end());
   state.counters["moved_median"] = median(moved);
   state.counters["moved_min"] = *std::min_element(moved.begin(), moved.end());
+  state.counters["local_bound_median"] = median(bounds);
+  state.counters["rest_median"] = median(rests);
   state.counters["warm_cycles"] = warm_cycles / n;
   state.counters["cold_cycles"] = cold_cycles / n;
   state.counters["warm"] = warm / n;
