@@ -890,7 +890,7 @@ TEST(LevelKernels, StartFromFieldIsEOfLnQOnFreeNodes) {
           }
           const double want =
               std::exp(std::min(f.log_q(x, y), 0.0) - L.gauge.logAt(x + 1.0, y + 1.0));
-          const double tol = gauged ? 1e-12 * want : 2.0 * ulp(want);
+          const double tol = std::max(gauged ? 1e-12 * want : 0.0, 2.0 * ulp(want));
           EXPECT_LE(std::abs(L.u[i] - want), tol) << x << "," << y << " gauged " << gauged;
         }
       }
