@@ -69,6 +69,13 @@ template <class V>
   return change.result();
 }
 
+/// ln g of the nodes at map columns x .. x + lanes - 1 of a row whose ln g at column 0 is
+/// `row_gauge`: toField adds it and startFromField subtracts it, the same bits both ways.
+template <class V>
+[[gnu::always_inline]] inline V logGaugeAt(const QLevel& L, V row_gauge, V lane, int x) {
+  return row_gauge + simd::splat<V>(L.gauge.ax) * (lane + static_cast<double>(x));
+}
+
 template <class V>
 [[gnu::always_inline]] inline Field toFieldLanes(const QLevel& L) {
   // As Field::fromQ, without the intermediate grid of q: the output is the one fresh array.
@@ -110,7 +117,7 @@ template <class V>
       }
       // Goals hold q = 1 (ln q = 0); free cells not reached and cells with q <= 0 get -inf.
       V l = simd::log(q);
-      if (gauged) l += row_gauge + simd::splat<V>(L.gauge.ax) * (lane + static_cast<double>(x));
+      if (gauged) l += logGaugeAt(L, row_gauge, lane, x);
       const V v = simd::select(goal, V{}, simd::select(keep & (q > 0.0), l, simd::splat<V>(ninf)));
       if (n == kLanes) {
         simd::store(out + x, v);
@@ -154,7 +161,7 @@ template <class V>
         }
       }
       V e = simd::select(0.0 < l, V{}, l);  // ln q <= 0; NaN stays NaN, as with std::min
-      if (gauged) e -= row_gauge + simd::splat<V>(L.gauge.ax) * (lane + static_cast<double>(x));
+      if (gauged) e -= logGaugeAt(L, row_gauge, lane, x);
       const V v = simd::select(m != 0.0, simd::exp(e), old);
       if (n == kLanes) {
         simd::store(u + i, v);
