@@ -2,49 +2,29 @@
 #include <string>
 #include <vector>
 
+#include "grid/map_random.hpp"
 #include "hbvp/environment.hpp"
 #include "hbvp/error.hpp"
 
 namespace hbvp {
-namespace {
+namespace detail {
 
-// SplitMix64: tiny, fast and fully specified, so maps are identical across standard libraries
-// (std::uniform_int_distribution is not).
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [lo, hi] (the modulo bias is negligible for map-sized ranges).
-  int uniform(int lo, int hi) {
-    return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1));
-  }
-
- private:
-  std::uint64_t state_;
-};
-
-// Labels 4-connected free regions; returns the cells of the largest.
 std::vector<Cell> largestFreeRegion(const Grid<Occupancy>& cells) {
-  Grid<int> label(cells.width(), cells.height(), -1);
+  Grid<std::uint8_t> seen(cells.width(), cells.height(), 0);
   std::vector<Cell> best, current, stack;
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (cells.values()[i] != Occupancy::Free || label.values()[i] >= 0) continue;
+    if (cells.values()[i] != Occupancy::Free || seen.values()[i] != 0) continue;
     current.clear();
     stack.assign(1, cells.cellAt(i));
-    label.values()[i] = 1;
+    seen.values()[i] = 1;
     while (!stack.empty()) {
       const Cell c = stack.back();
       stack.pop_back();
       current.push_back(c);
       const Cell nbs[4] = {{c.x + 1, c.y}, {c.x - 1, c.y}, {c.x, c.y + 1}, {c.x, c.y - 1}};
       for (Cell n : nbs) {
-        if (!cells.contains(n) || label[n] >= 0 || cells[n] != Occupancy::Free) continue;
-        label[n] = 1;
+        if (!cells.contains(n) || seen[n] != 0 || cells[n] != Occupancy::Free) continue;
+        seen[n] = 1;
         stack.push_back(n);
       }
     }
@@ -53,7 +33,13 @@ std::vector<Cell> largestFreeRegion(const Grid<Occupancy>& cells) {
   return best;
 }
 
-}  // namespace
+void placeGoal(OccupancyMap& map, SplitMix64& rng, const char* generator) {
+  const std::vector<Cell> region = largestFreeRegion(map.cells);
+  if (region.empty()) throw InputError(std::string(generator) + ": no free cell left for the goal");
+  map.goals.assign(1, region[rng.next() % region.size()]);
+}
+
+}  // namespace detail
 
 void EnvironmentOptions::validate() const {
   auto bad = [](const std::string& field, const std::string& value, const std::string& rule) {
@@ -74,7 +60,7 @@ void EnvironmentOptions::validate() const {
 
 OccupancyMap randomEnvironment(const EnvironmentOptions& o) {
   o.validate();
-  SplitMix64 rng(o.seed);
+  detail::SplitMix64 rng(o.seed);
   OccupancyMap map;
   map.cells = Grid<Occupancy>(o.width, o.height, Occupancy::Free);
   const int max_block = o.max_block ? o.max_block : std::max(3, std::min(o.width, o.height) / 12);
@@ -94,9 +80,7 @@ OccupancyMap randomEnvironment(const EnvironmentOptions& o) {
       }
     }
   }
-  const std::vector<Cell> region = largestFreeRegion(map.cells);
-  if (region.empty()) throw InputError("environment: no free cell left for the goal");
-  map.goals.push_back(region[rng.next() % region.size()]);
+  detail::placeGoal(map, rng, "environment");
   return map;
 }
 
