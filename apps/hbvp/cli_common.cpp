@@ -219,6 +219,11 @@ nlohmann::json toJson(const SolveReport& r) {
           {"tree_path", r.tree_path},
           {"local_relaxations", r.local_relaxations},
           {"warm_started", r.warm_started},
+          {"box",
+           {{"x", r.box.origin.x},
+            {"y", r.box.origin.y},
+            {"width", r.box.width},
+            {"height", r.box.height}}},
           {"note", r.note},
           {"per_level", levels}};
 }

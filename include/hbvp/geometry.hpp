@@ -17,6 +17,14 @@ struct Cell {
   friend constexpr auto operator<=>(const Cell&, const Cell&) = default;
 };
 
+/// A rectangle of cells: `origin` is its top-left cell (smallest x and y). Units: cells.
+struct CellBox {
+  Cell origin;
+  int width = 0;   // cells
+  int height = 0;  // cells
+  friend constexpr bool operator==(const CellBox&, const CellBox&) = default;
+};
+
 struct GridPoint {
   double x = 0.0;  // cells
   double y = 0.0;  // cells

@@ -135,6 +135,10 @@ struct SolveReport {
   /// Default Method::Hbvp, q-space FMG: Gauss-Seidel updates of single cells that took the last
   /// cells above the tolerance below it after the final cycle (0: the cycles alone met it).
   long long local_relaxations = 0;
+  /// The cells the solver worked on: the whole map, or for the default Method::Hbvp the
+  /// bounding box of the goals and free cells (ln q = -inf outside it, where every cell is an
+  /// obstacle). per_level's sizes are the box's levels.
+  CellBox box;
   bool converged() const { return reason == StopReason::Converged; }
 };
 

@@ -10,6 +10,7 @@
 
 #include "hbvp/error.hpp"
 #include "logspace/log_residual.hpp"
+#include "solve/free_box.hpp"
 #include "solve/methods.hpp"
 #include "solve/workspace.hpp"
 #include "util/format.hpp"
@@ -205,6 +206,56 @@ Solution solveDefault(const Problem& problem, const SolverOptions& options,
   return slow;
 }
 
+// The default solver warm-started from `initial` (same size as `problem`).
+Solution solveDefaultWarm(const Problem& problem, const SolverOptions& options,
+                          const Field& initial, detail::SolverWorkspace* ws) {
+  // An exact solve costs less than any warm start.
+  if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
+  detail::WarmAttempt warm;
+  if (options.multigrid.linear_first && options.criterion == StopCriterion::RelativeResidual &&
+      withinDoubleRange(initial)) {
+    // The previous field is representable as q: V-cycles from it, as the cold solve would
+    // have taken the q-space path too. (A log-space warm start costs about as much as a
+    // cold log-space solve on open maps, where the q-space path is 5-10x faster.)
+    Solution lin = detail::solveLinearAttempt(problem, options, &initial, ws);
+    if (meetsTolerance(lin, options)) {
+      lin.report.linear_path = true;
+      lin.report.warm_started = true;
+      return lin;
+    }
+    warm.why = "warm start: " + whyNotKept(lin.report);
+    warm.spent_ms = lin.report.time_ms;
+  } else {
+    warm = detail::solveLogMultigridWarm(problem, options, initial, logScratch(ws));
+    if (warm.solution) return std::move(*warm.solution);
+  }
+  // Cold, by the default's own choice of path. After failed warm V-cycles the cold FMG is
+  // still worth its few cycles: a far-moved goal or a re-routed corridor leaves the old
+  // field a poor start, not the problem out of q-space's reach.
+  Solution cold = solveDefault(problem, withTimeSpent(options, warm.spent_ms), ws);
+  cold.report.note =
+      warm.why + ": solved cold" + (cold.report.note.empty() ? "" : "; " + cold.report.note);
+  cold.report.time_ms += warm.spent_ms;
+  return cold;
+}
+
+// The default solver on the free cells' bounding box (free_box.hpp), cold or from `initial`.
+Solution solveBoxed(const Problem& problem, const SolverOptions& options, const Field* initial,
+                    detail::SolverWorkspace* ws) {
+  const std::optional<CellBox> box = detail::freeBox(problem);
+  if (!box) {
+    return initial != nullptr ? solveDefaultWarm(problem, options, *initial, ws)
+                              : solveDefault(problem, options, ws);
+  }
+  const Problem inner = detail::cropProblem(problem, *box);
+  Solution s = initial != nullptr
+                   ? solveDefaultWarm(inner, options, detail::cropField(*initial, *box), ws)
+                   : solveDefault(inner, options, ws);
+  s.field = detail::embedField(s.field, *box, problem.width(), problem.height());
+  s.report.box = *box;
+  return s;
+}
+
 Solution solveCold(const Problem& problem, const SolverOptions& options,
                    detail::SolverWorkspace* ws) {
   switch (options.method) {
@@ -217,7 +268,7 @@ Solution solveCold(const Problem& problem, const SolverOptions& options,
       return detail::solveLogGs(problem, options);
     case Method::Hbvp:
       return options.multigrid.paper_mode ? detail::solveMultigridLinear(problem, options, ws)
-                                          : solveDefault(problem, options, ws);
+                                          : solveBoxed(problem, options, nullptr, ws);
   }
   throw InputError("solver.method: unknown value");
 }
@@ -230,34 +281,7 @@ Solution solveWarm(const Problem& problem, const SolverOptions& options, const F
                      std::to_string(problem.width()) + "x" + std::to_string(problem.height()));
   }
   if (options.method == Method::Hbvp && !options.multigrid.paper_mode) {
-    // An exact solve costs less than any warm start.
-    if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
-    detail::WarmAttempt warm;
-    if (options.multigrid.linear_first && options.criterion == StopCriterion::RelativeResidual &&
-        withinDoubleRange(initial)) {
-      // The previous field is representable as q: V-cycles from it, as the cold solve would
-      // have taken the q-space path too. (A log-space warm start costs about as much as a
-      // cold log-space solve on open maps, where the q-space path is 5-10x faster.)
-      Solution lin = detail::solveLinearAttempt(problem, options, &initial, ws);
-      if (meetsTolerance(lin, options)) {
-        lin.report.linear_path = true;
-        lin.report.warm_started = true;
-        return lin;
-      }
-      warm.why = "warm start: " + whyNotKept(lin.report);
-      warm.spent_ms = lin.report.time_ms;
-    } else {
-      warm = detail::solveLogMultigridWarm(problem, options, initial, logScratch(ws));
-      if (warm.solution) return std::move(*warm.solution);
-    }
-    // Cold, by the default's own choice of path. After failed warm V-cycles the cold FMG is
-    // still worth its few cycles: a far-moved goal or a re-routed corridor leaves the old
-    // field a poor start, not the problem out of q-space's reach.
-    Solution cold = solveDefault(problem, withTimeSpent(options, warm.spent_ms), ws);
-    cold.report.note =
-        warm.why + ": solved cold" + (cold.report.note.empty() ? "" : "; " + cold.report.note);
-    cold.report.time_ms += warm.spent_ms;
-    return cold;
+    return solveBoxed(problem, options, &initial, ws);
   }
   Solution s = solveCold(problem, options, ws);
   s.report.note += std::string(s.report.note.empty() ? "" : "; ") + "method " +
@@ -269,9 +293,10 @@ using Clock = std::chrono::steady_clock;
 
 // time_ms: the whole call, whatever the solver family counted inside.
 template <class F>
-Solution timed(F&& run) {
+Solution timed(const Problem& problem, F&& run) {
   const auto t0 = Clock::now();
   Solution s = run();
+  if (s.report.box.width == 0) s.report.box = {{0, 0}, problem.width(), problem.height()};
   s.report.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
   return s;
 }
@@ -279,7 +304,7 @@ Solution timed(F&& run) {
 }  // namespace
 
 Solution solve(const Problem& problem, const SolverOptions& options) {
-  return timed([&] {
+  return timed(problem, [&] {
     options.validate();
     problem.validate();
     detail::SolverWorkspace ws;
@@ -288,7 +313,7 @@ Solution solve(const Problem& problem, const SolverOptions& options) {
 }
 
 Solution solve(const Problem& problem, const SolverOptions& options, const Field& initial) {
-  return timed([&] {
+  return timed(problem, [&] {
     options.validate();
     problem.validate();
     detail::SolverWorkspace ws;
@@ -305,14 +330,14 @@ Solver::Solver(Solver&&) noexcept = default;
 Solver& Solver::operator=(Solver&&) noexcept = default;
 
 Solution Solver::solve(const Problem& problem) {
-  return timed([&] {
+  return timed(problem, [&] {
     problem.validate();
     return solveCold(problem, options_, workspace_.get());
   });
 }
 
 Solution Solver::solve(const Problem& problem, const Field& initial) {
-  return timed([&] {
+  return timed(problem, [&] {
     problem.validate();
     return solveWarm(problem, options_, initial, workspace_.get());
   });
