@@ -7,6 +7,7 @@
 //   build/test/bench/bench_families --quick           the smaller sizes, one seed
 //   build/test/bench/bench_families --family cave     one family (cave, clutter, maze, rooms,
 //                                                     warehouse, paper, shared)
+//   build/test/bench/bench_families --max-size 1025   no generated map above 1025^2
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -48,12 +49,17 @@ double timeMs(F&& f) {
   return std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
 }
 
-std::vector<Case> cases(bool quick, int seeds, const std::string& only) {
+std::vector<Case> cases(bool quick, int seeds, int max_size, const std::string& only) {
   std::vector<Case> out;
   auto want = [&](const char* f) { return only.empty() || only == f; };
-  const std::vector<int> big = quick ? std::vector<int>{513, 1025} : std::vector<int>{1025, 2049};
+  auto upTo = [&](std::vector<int> sizes) {
+    std::erase_if(sizes, [&](int n) { return n > max_size; });
+    return sizes;
+  };
+  const std::vector<int> big =
+      upTo(quick ? std::vector<int>{513, 1025} : std::vector<int>{1025, 2049});
   const std::vector<int> all =
-      quick ? std::vector<int>{513, 1025} : std::vector<int>{513, 1025, 2049};
+      upTo(quick ? std::vector<int>{513, 1025} : std::vector<int>{513, 1025, 2049});
   for (int s = 1; s <= seeds; ++s) {
     const auto seed = static_cast<std::uint64_t>(s);
     const std::string ss = "-s" + std::to_string(s);
@@ -97,7 +103,7 @@ std::vector<Case> cases(bool quick, int seeds, const std::string& only) {
       }
     }
     if (want("paper")) {
-      for (int n : quick ? std::vector<int>{513} : std::vector<int>{513, 1025}) {
+      for (int n : upTo(quick ? std::vector<int>{513} : std::vector<int>{513, 1025})) {
         out.push_back({"paper", "random" + std::to_string(n) + ss,
                        [=] { return randomEnvironment({.width = n, .height = n, .seed = seed}); }});
       }
@@ -131,7 +137,7 @@ std::string whichPath(const SolveReport& r) {
 int main(int argc, char** argv) {
   CLI::App app{"hbvp default solver against Dijkstra and A* on map families"};
   bool quick = false;
-  int seeds = 2, repeat = 3;
+  int seeds = 2, repeat = 3, max_size = 2049;
   double limit_s = 60.0;
   std::string only;
   app.add_flag("--quick", quick, "smaller sizes, one seed");
@@ -139,6 +145,7 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeat, "runs per timing (median)")->check(CLI::Range(1, 100));
   app.add_option("--limit", limit_s, "time limit of one hbvp solve, seconds");
   app.add_option("--family", only, "one family only");
+  app.add_option("--max-size", max_size, "skip generated maps larger than this side, cells");
   CLI11_PARSE(app, argc, argv);
   if (quick) seeds = 1;
 
@@ -147,7 +154,7 @@ int main(int argc, char** argv) {
       "| family | map | size | path | cycles | hbvp ms | Dijkstra ms | A* ms | hbvp / Dijkstra | "
       "hbvp / A* | valid | rel. residual |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const Case& c : cases(quick, seeds, only)) {
+  for (const Case& c : cases(quick, seeds, max_size, only)) {
     Row row;
     row.family = c.family;
     row.name = c.name;

@@ -155,10 +155,10 @@ TEST(Cli, PlanOnATreeReportsTheExactPath) {
   EXPECT_NE(t.out.find("solve path: exact elimination"), std::string::npos) << t.out;
 }
 
-// The bundled arena2 with a goal in its middle: the q-space FMG's last cells are relaxed one by
-// one (MultigridOptions::leftover_relaxation), and both outputs say so.
+// The bundled arena2 with the demo's goal: the q-space FMG's last cells are relaxed one by one
+// (MultigridOptions::leftover_relaxation), and both outputs say so.
 TEST(Cli, PlanReportsTheLastCellsRelaxedOneByOne) {
-  const std::string args = "plan " + kArena + " --goal 100,100 --start 268,190";
+  const std::string args = "plan " + kArena + " --goal 1,112 --start 268,190";
   const testing::CliResult r = runCli(args + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);

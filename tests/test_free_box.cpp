@@ -39,6 +39,9 @@ TEST(FreeBox, BoxOfGoalsAndFreeCells) {
   EXPECT_EQ(*box, (CellBox{{120, 40}, 90, 70}));
   // Free cells on every edge: the whole map, no box.
   EXPECT_FALSE(detail::freeBox(makeProblem(inner(), {})).has_value());
+  // A box over half the map would cost about as much as it saves: none.
+  EXPECT_FALSE(detail::freeBox(makeProblem(onCanvas(inner(), 120, 100, 1, 1), {})).has_value());
+  EXPECT_TRUE(detail::freeBox(makeProblem(onCanvas(inner(), 130, 100, 1, 1), {})).has_value());
 }
 
 TEST(FreeBox, SameFieldAsTheBoxAlone) {

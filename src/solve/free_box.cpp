@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <vector>
+
+#include "solve/level_memory.hpp"
 
 namespace hbvp::detail {
 
@@ -21,8 +24,18 @@ std::optional<CellBox> freeBox(const Problem& pb) {
     y0 = std::min(y0, y);
     y1 = y;
   }
-  if (x1 < x0 || (x0 == 0 && y0 == 0 && x1 == w - 1 && y1 == h - 1)) return std::nullopt;
-  return CellBox{{x0, y0}, x1 - x0 + 1, y1 - y0 + 1};
+  if (x1 < x0) return std::nullopt;
+  const CellBox box{{x0, y0}, x1 - x0 + 1, y1 - y0 + 1};
+  // Cropping costs a copy of the problem and a second output field (measured 8 ns a map cell
+  // on small_mine, most of it the fresh field); inside the box the solver's row spans already
+  // skip the fixed row ends, so what it saves is the setup and first touch of the cells cut
+  // off (about 8 ns a cell). Only a box of at most half the map saves clearly more than it
+  // costs.
+  constexpr double kMaxShare = 0.5;
+  if (static_cast<double>(box.width) * box.height > kMaxShare * static_cast<double>(w) * h) {
+    return std::nullopt;
+  }
+  return box;
 }
 
 Problem cropProblem(const Problem& pb, const CellBox& box) {
@@ -51,12 +64,22 @@ Field cropField(const Field& f, const CellBox& box) {
 }
 
 Field embedField(const Field& inner, const CellBox& box, int width, int height) {
-  Field out{Grid<double>(width, height, -std::numeric_limits<double>::infinity())};
+  // Appended row by row into advised memory (level_memory.hpp): the output is written once.
+  constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+  std::vector<double> values =
+      outputValues(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  const auto w = static_cast<std::size_t>(width);
+  values.insert(values.end(), static_cast<std::size_t>(box.origin.y) * w, kNegInf);
   for (int y = 0; y < box.height; ++y) {
     const double* src = &inner.log_q(0, y);
-    std::copy(src, src + box.width, &out.log_q(box.origin.x, box.origin.y + y));
+    values.insert(values.end(), static_cast<std::size_t>(box.origin.x), kNegInf);
+    values.insert(values.end(), src, src + box.width);
+    values.insert(values.end(), static_cast<std::size_t>(width - box.origin.x - box.width),
+                  kNegInf);
   }
-  return out;
+  values.insert(values.end(), static_cast<std::size_t>(height - box.origin.y - box.height) * w,
+                kNegInf);
+  return Field{Grid<double>::fromValues(width, height, std::move(values))};
 }
 
 }  // namespace hbvp::detail

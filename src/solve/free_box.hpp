@@ -12,8 +12,9 @@
 
 namespace hbvp::detail {
 
-/// The bounding box of the goals and free cells of `problem`, or nothing when it is the whole
-/// map. A byte scan of each row from both ends.
+/// The bounding box of the goals and free cells of `problem`, or nothing when it covers more
+/// than half the map (cropping would cost about as much as it saves). A byte scan of each row
+/// from both ends.
 std::optional<CellBox> freeBox(const Problem& problem);
 /// The sub-problem on `box` (cells, direction field), same eps and direction.
 Problem cropProblem(const Problem& problem, const CellBox& box);
