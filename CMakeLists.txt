@@ -20,6 +20,9 @@ if(HBVP_SANITIZE)
   target_compile_options(hbvp_build_settings INTERFACE -fsanitize=address,undefined
                                                        -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(hbvp_build_settings INTERFACE -fsanitize=address,undefined)
+  # -O1 -g1, after the build type's -O2 -g: the sanitized build compiles in half the time, its
+  # tests run as fast, and the reports keep their line numbers.
+  target_compile_options(hbvp_build_settings INTERFACE -O1 -g1)
   # Uninitialised level arrays start as NaN (src/solve/level_memory.hpp): a read before write
   # shows up in the tests.
   target_compile_definitions(hbvp_build_settings INTERFACE HBVP_POISON_UNINITIALISED)

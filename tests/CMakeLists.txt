@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+include(GoogleTest)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # test oracle only (SparseLU)
 
 # One executable per component test file, so each can be built and run on its own.
@@ -16,8 +17,9 @@ foreach(src ${HBVP_TEST_SOURCES})
     target_compile_definitions(${name} PRIVATE HBVP_SANITIZED_BUILD=1)
   endif()
   add_dependencies(${name} hbvp)
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 900)
+  # One CTest test per GoogleTest case, listed when ctest runs: `ctest -j` then spreads the
+  # long suites (every shared map in the log-space and path tests) over the cores.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 900)
 endforeach()
 # test_level_kernels calls the vector helpers of every width (src/solve/simd.hpp) directly; as
 # in hbvp_core, GCC's note on the ABI of passing wide vectors does not apply to inlined code.
