@@ -7,7 +7,8 @@
 //   build/test/bench/bench_families --quick           the smaller sizes, one seed
 //   build/test/bench/bench_families --family cave     one family (cave, clutter, maze, rooms,
 //                                                     warehouse, paper, shared)
-//   build/test/bench/bench_families --max-size 1025   no generated map above 1025^2
+//   build/test/bench/bench_families --max-size 1025   no generated map above 1025^2 (and
+//                                                     --min-size N: none below N^2)
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -49,11 +50,12 @@ double timeMs(F&& f) {
   return std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
 }
 
-std::vector<Case> cases(bool quick, int seeds, int max_size, const std::string& only) {
+std::vector<Case> cases(bool quick, int seeds, int min_size, int max_size,
+                        const std::string& only) {
   std::vector<Case> out;
   auto want = [&](const char* f) { return only.empty() || only == f; };
   auto upTo = [&](std::vector<int> sizes) {
-    std::erase_if(sizes, [&](int n) { return n > max_size; });
+    std::erase_if(sizes, [&](int n) { return n < min_size || n > max_size; });
     return sizes;
   };
   const std::vector<int> big =
@@ -137,7 +139,7 @@ std::string whichPath(const SolveReport& r) {
 int main(int argc, char** argv) {
   CLI::App app{"hbvp default solver against Dijkstra and A* on map families"};
   bool quick = false;
-  int seeds = 2, repeat = 3, max_size = 2049;
+  int seeds = 2, repeat = 3, min_size = 0, max_size = 2049;
   double limit_s = 60.0;
   std::string only;
   app.add_flag("--quick", quick, "smaller sizes, one seed");
@@ -145,6 +147,7 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeat, "runs per timing (median)")->check(CLI::Range(1, 100));
   app.add_option("--limit", limit_s, "time limit of one hbvp solve, seconds");
   app.add_option("--family", only, "one family only");
+  app.add_option("--min-size", min_size, "skip generated maps smaller than this side, cells");
   app.add_option("--max-size", max_size, "skip generated maps larger than this side, cells");
   CLI11_PARSE(app, argc, argv);
   if (quick) seeds = 1;
@@ -154,7 +157,7 @@ int main(int argc, char** argv) {
       "| family | map | size | path | cycles | hbvp ms | Dijkstra ms | A* ms | hbvp / Dijkstra | "
       "hbvp / A* | valid | rel. residual |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const Case& c : cases(quick, seeds, max_size, only)) {
+  for (const Case& c : cases(quick, seeds, min_size, max_size, only)) {
     Row row;
     row.family = c.family;
     row.name = c.name;
