@@ -5,7 +5,6 @@
 // warehouses of racks and pallets. Same seed, same map, on every platform. Each map has one
 // goal, drawn uniformly from its largest 4-connected free region.
 #include <cstdint>
-#include <string_view>
 
 #include "hbvp/occupancy_map.hpp"
 
@@ -60,8 +59,9 @@ struct RoomsOptions {
 };
 OccupancyMap generateRooms(const RoomsOptions& options);
 
-/// An open warehouse: an outer wall; blocks of racks (rows `rack_depth` cells deep and
-/// `rack_length` long, split by cross aisles) with `aisle` cells between rows; and pallets,
+/// An open warehouse: an outer wall; right of a staging area a quarter of the width wide,
+/// racks in rows (`rack_depth` cells deep, `rack_length` long, cross aisles between them)
+/// with `aisle` cells between rows; and pallets,
 /// small boxes of 1-3 cells a side scattered over the aisles and the open floor, covering
 /// about `pallet_fraction` of it.
 struct WarehouseOptions {

@@ -7,39 +7,6 @@
 #include "hbvp/error.hpp"
 
 namespace hbvp {
-namespace detail {
-
-std::vector<Cell> largestFreeRegion(const Grid<Occupancy>& cells) {
-  Grid<std::uint8_t> seen(cells.width(), cells.height(), 0);
-  std::vector<Cell> best, current, stack;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (cells.values()[i] != Occupancy::Free || seen.values()[i] != 0) continue;
-    current.clear();
-    stack.assign(1, cells.cellAt(i));
-    seen.values()[i] = 1;
-    while (!stack.empty()) {
-      const Cell c = stack.back();
-      stack.pop_back();
-      current.push_back(c);
-      const Cell nbs[4] = {{c.x + 1, c.y}, {c.x - 1, c.y}, {c.x, c.y + 1}, {c.x, c.y - 1}};
-      for (Cell n : nbs) {
-        if (!cells.contains(n) || seen[n] != 0 || cells[n] != Occupancy::Free) continue;
-        seen[n] = 1;
-        stack.push_back(n);
-      }
-    }
-    if (current.size() > best.size()) best.swap(current);
-  }
-  return best;
-}
-
-void placeGoal(OccupancyMap& map, SplitMix64& rng, const char* generator) {
-  const std::vector<Cell> region = largestFreeRegion(map.cells);
-  if (region.empty()) throw InputError(std::string(generator) + ": no free cell left for the goal");
-  map.goals.assign(1, region[rng.next() % region.size()]);
-}
-
-}  // namespace detail
 
 void EnvironmentOptions::validate() const {
   auto bad = [](const std::string& field, const std::string& value, const std::string& rule) {
