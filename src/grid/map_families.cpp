@@ -264,19 +264,7 @@ OccupancyMap generateWarehouse(const WarehouseOptions& o) {
   std::int64_t floor = 0;
   for (const Occupancy c : map.cells.values()) floor += c == Occupancy::Free;
   const auto target = static_cast<std::int64_t>(o.pallet_fraction * static_cast<double>(floor));
-  std::int64_t covered = 0;
-  for (std::int64_t attempt = 0; covered < target && attempt < 64 * (target + 1); ++attempt) {
-    const int bw = rng.uniform(1, 3), bh = rng.uniform(1, 3);
-    const int x0 = rng.uniform(1, w - 2), y0 = rng.uniform(1, h - 2);
-    for (int y = y0; y < std::min(h - 1, y0 + bh); ++y) {
-      for (int x = x0; x < std::min(w - 1, x0 + bw); ++x) {
-        if (map.cells(x, y) == Occupancy::Free) {
-          map.cells(x, y) = Occupancy::Obstacle;
-          ++covered;
-        }
-      }
-    }
-  }
+  detail::scatterBlocks(map.cells, rng, target, 1, 3, 1, w - 1, 1, h - 1);
   detail::placeGoal(map, rng, "warehouse");
   return map;
 }

@@ -1,6 +1,7 @@
 // The shared pieces of the seeded map generators (map_random.hpp).
 #include "grid/map_random.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "hbvp/error.hpp"
@@ -30,6 +31,24 @@ std::vector<Cell> largestFreeRegion(const Grid<Occupancy>& cells) {
     if (current.size() > best.size()) best.swap(current);
   }
   return best;
+}
+
+void scatterBlocks(Grid<Occupancy>& cells, SplitMix64& rng, std::int64_t target, int min_side,
+                   int max_side, int x_begin, int x_end, int y_begin, int y_end) {
+  std::int64_t covered = 0;
+  // Bounded: each block adds at least one cell with positive probability; cap the attempts.
+  for (std::int64_t attempt = 0; covered < target && attempt < 64 * (target + 1); ++attempt) {
+    const int bw = rng.uniform(min_side, max_side), bh = rng.uniform(min_side, max_side);
+    const int x0 = rng.uniform(x_begin, x_end - 1), y0 = rng.uniform(y_begin, y_end - 1);
+    for (int y = y0; y < std::min(y_end, y0 + bh); ++y) {
+      for (int x = x0; x < std::min(x_end, x0 + bw); ++x) {
+        if (cells(x, y) == Occupancy::Free) {
+          cells(x, y) = Occupancy::Obstacle;
+          ++covered;
+        }
+      }
+    }
+  }
 }
 
 void placeGoal(OccupancyMap& map, SplitMix64& rng, const char* generator) {

@@ -33,6 +33,12 @@ class SplitMix64 {
 /// The cells of the largest 4-connected free region (empty when no cell is free).
 std::vector<Cell> largestFreeRegion(const Grid<Occupancy>& cells);
 
+/// Random rectangles of `min_side`..`max_side` cells a side, each at a uniform position in the
+/// columns [x_begin, x_end) and rows [y_begin, y_end) and clipped to them, until `target` free
+/// cells have become obstacles (or 64 (target + 1) rectangles were drawn).
+void scatterBlocks(Grid<Occupancy>& cells, SplitMix64& rng, std::int64_t target, int min_side,
+                   int max_side, int x_begin, int x_end, int y_begin, int y_end);
+
 /// Sets `map.goals` to one cell drawn uniformly from the largest free region, so that most of
 /// the free space is reachable. Throws InputError when no cell is free.
 void placeGoal(OccupancyMap& map, SplitMix64& rng, const char* generator);

@@ -33,20 +33,7 @@ OccupancyMap randomEnvironment(const EnvironmentOptions& o) {
   const int max_block = o.max_block ? o.max_block : std::max(3, std::min(o.width, o.height) / 12);
   const int lo = std::min(o.min_block, max_block);
   const auto target = static_cast<std::int64_t>(o.obstacle_fraction * o.width * o.height);
-  std::int64_t covered = 0;
-  // Bounded: each block adds at least one cell with positive probability; cap the attempts.
-  for (std::int64_t attempt = 0; covered < target && attempt < 64 * (target + 1); ++attempt) {
-    const int bw = rng.uniform(lo, max_block), bh = rng.uniform(lo, max_block);
-    const int x0 = rng.uniform(0, o.width - 1), y0 = rng.uniform(0, o.height - 1);
-    for (int y = y0; y < std::min(o.height, y0 + bh); ++y) {
-      for (int x = x0; x < std::min(o.width, x0 + bw); ++x) {
-        if (map.cells(x, y) == Occupancy::Free) {
-          map.cells(x, y) = Occupancy::Obstacle;
-          ++covered;
-        }
-      }
-    }
-  }
+  detail::scatterBlocks(map.cells, rng, target, lo, max_block, 0, o.width, 0, o.height);
   detail::placeGoal(map, rng, "environment");
   return map;
 }
