@@ -54,7 +54,7 @@ Problem randomProblem(int n) {
   return testing::problemOf(testing::randomBlockMap(n, n, 0.10, 4, 1));
 }
 
-// Issue 3's solve: paper mode with Galerkin levels to the paper's 1e-3, fresh each time.
+// The 513^2 target's solve: paper mode with Galerkin levels to the paper's 1e-3, fresh each time.
 void PaperSolve(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const Problem pb = randomProblem(n);

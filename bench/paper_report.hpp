@@ -143,7 +143,7 @@ inline void writeBenchmarksMd(const std::filesystem::path& file, const Report& r
       << timeCell(g, B, true) << " | " << timeCell(a, B, false) << " | " << timeCell(k, B, false)
       << " | " << factor(d, a) << " | " << factor(d, k) << " | " << percent(d, g, B) << " |\n";
   }
-  o << "\n### Targets of issue 6 (reported, not asserted)\n\n"
+  o << "\n### Targets (reported, not asserted)\n\n"
     << "| target | cells | HBVP paper (injected) | hbvp default |\n|---|---|---|---|\n";
   auto verdict = [](bool measured, bool met) {
     return measured ? (met ? std::string(" (met)") : std::string(" (not met)")) : std::string();
