@@ -191,6 +191,9 @@ TEST(Cli, PlanJsonAndOutputs) {
   // time_ms is the whole solve, its setup included.
   EXPECT_GT(j["solve"]["setup_ms"].get<double>(), 0.0);
   EXPECT_LE(j["solve"]["setup_ms"].get<double>(), j["solve"]["time_ms"].get<double>());
+  // arena2's free cells span almost all of it: the whole map is solved.
+  EXPECT_EQ(j["solve"]["box"],
+            nlohmann::json({{"x", 0}, {"y", 0}, {"width", 281}, {"height", 209}}));
   ASSERT_EQ(j["paths"].size(), 2u);
   for (const auto& p : j["paths"]) {
     EXPECT_TRUE(p["reached"].get<bool>()) << p["reason"];
