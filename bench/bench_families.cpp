@@ -7,6 +7,7 @@
 //   build/test/bench/bench_families --quick           the smaller sizes, one seed
 //   build/test/bench/bench_families --family cave     one family (cave, clutter, maze, rooms,
 //                                                     warehouse, paper, shared)
+//   build/test/bench/bench_families --pictures docs/images   one 257^2 picture of each family
 //   build/test/bench/bench_families --max-size 1025   no generated map above 1025^2 (and
 //                                                     --min-size N: none below N^2)
 #include <CLI/CLI.hpp>
@@ -22,6 +23,7 @@
 #include "../tests/shared_maps.hpp"
 #include "hbvp/environment.hpp"
 #include "hbvp/error.hpp"
+#include "hbvp/io/writers.hpp"
 #include "hbvp/map_families.hpp"
 #include "hbvp/path.hpp"
 #include "hbvp/search.hpp"
@@ -134,6 +136,36 @@ std::string whichPath(const SolveReport& r) {
   return "log-space";
 }
 
+// One 257^2 map of each family (seed 1), its field and the streamline from the reachable
+// cell farthest from the goal, as DIR/family_NAME.png.
+void writePictures(const std::string& dir) {
+  const int n = 257;
+  const std::vector<std::pair<std::string, OccupancyMap>> maps = {
+      {"cave", generateCave({.width = n, .height = n})},
+      {"clutter", generateClutter({.width = n, .height = n, .density = 0.2})},
+      {"maze", generateMaze({.width = n, .height = n, .corridor = 3})},
+      {"rooms", generateRooms({.width = n, .height = n})},
+      {"warehouse", generateWarehouse({.width = n, .height = n})},
+      {"paper", randomEnvironment({.width = n, .height = n})},
+  };
+  for (const auto& [name, map] : maps) {
+    const Problem pb = makeProblem(map, {});
+    const Solution sol = solve(pb);
+    const Grid<double> dist = dijkstraField(pb);
+    Cell far{};
+    double best = -1.0;
+    for (std::size_t i = 0; i < dist.size(); ++i) {
+      const double d = dist.values()[i];
+      if (std::isfinite(d) && d > best) best = d, far = dist.cellAt(i);
+    }
+    const StreamlineResult path = traceStreamline(pb, sol.field, centre(far));
+    const std::vector<io::RenderPath> paths = {{path.points, 0xffffff}};
+    const std::string file = dir + "/family_" + name + ".png";
+    io::writeFieldPng(file, pb, sol.field, paths, {.scale = 2});
+    std::printf("wrote %s\n", file.c_str());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -147,10 +179,17 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeat, "runs per timing (median)")->check(CLI::Range(1, 100));
   app.add_option("--limit", limit_s, "time limit of one hbvp solve, seconds");
   app.add_option("--family", only, "one family only");
+  std::string pictures;
+  app.add_option("--pictures", pictures,
+                 "write one picture of each family to this folder, and stop");
   app.add_option("--min-size", min_size, "skip generated maps smaller than this side, cells");
   app.add_option("--max-size", max_size, "skip generated maps larger than this side, cells");
   CLI11_PARSE(app, argc, argv);
   if (quick) seeds = 1;
+  if (!pictures.empty()) {
+    writePictures(pictures);
+    return 0;
+  }
 
   std::vector<Row> rows;
   std::printf(
