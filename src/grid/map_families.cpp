@@ -53,6 +53,21 @@ void fillRect(Grid<Occupancy>& g, int x0, int y0, int x1, int y1, Occupancy o) {
   }
 }
 
+// Square blocks of `side` cells behind walls 1 cell thick, block (i, j) with its top-left cell
+// at (1 + i pitch, 1 + j pitch): the corridors of a maze, the rooms of a floor plan. What the
+// lattice leaves at the right and bottom edges stays wall.
+struct Lattice {
+  int side, pitch, nx, ny;
+  Lattice(int side_cells, int width, int height)
+      : side(side_cells),
+        pitch(side_cells + 1),
+        nx((width - 1) / pitch),
+        ny((height - 1) / pitch) {}
+  void carve(Grid<Occupancy>& g, int i, int j) const {
+    fillRect(g, 1 + i * pitch, 1 + j * pitch, i * pitch + side, j * pitch + side, Occupancy::Free);
+  }
+};
+
 // Union-find over `n` items, for the rooms' spanning tree.
 struct Forest {
   std::vector<int> parent;
@@ -146,14 +161,10 @@ void MazeOptions::validate() const {
 OccupancyMap generateMaze(const MazeOptions& o) {
   o.validate();
   detail::SplitMix64 rng(o.seed);
-  const int c = o.corridor, pitch = c + 1;
-  const int nx = (o.width - 1) / pitch, ny = (o.height - 1) / pitch;
+  const Lattice lattice(o.corridor, o.width, o.height);
+  const int c = o.corridor, pitch = lattice.pitch, nx = lattice.nx, ny = lattice.ny;
   OccupancyMap map = filled(o.width, o.height, Occupancy::Obstacle);
-  // Lattice node (i, j) is the corridor block whose top-left cell is (1 + i pitch, 1 + j pitch).
-  auto carveNode = [&](int i, int j) {
-    fillRect(map.cells, 1 + i * pitch, 1 + j * pitch, i * pitch + c, j * pitch + c,
-             Occupancy::Free);
-  };
+  auto carveNode = [&](int i, int j) { lattice.carve(map.cells, i, j); };
   std::vector<std::uint8_t> visited(static_cast<std::size_t>(nx) * ny, 0);
   std::vector<std::pair<int, int>> stack{{rng.uniform(0, nx - 1), rng.uniform(0, ny - 1)}};
   visited[static_cast<std::size_t>(stack[0].second) * nx + stack[0].first] = 1;
@@ -200,14 +211,11 @@ void RoomsOptions::validate() const {
 OccupancyMap generateRooms(const RoomsOptions& o) {
   o.validate();
   detail::SplitMix64 rng(o.seed);
-  const int s = o.room, pitch = s + 1;
-  const int nx = (o.width - 1) / pitch, ny = (o.height - 1) / pitch;
+  const Lattice lattice(o.room, o.width, o.height);
+  const int s = o.room, pitch = lattice.pitch, nx = lattice.nx, ny = lattice.ny;
   OccupancyMap map = filled(o.width, o.height, Occupancy::Obstacle);
   for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      fillRect(map.cells, 1 + i * pitch, 1 + j * pitch, i * pitch + s, j * pitch + s,
-               Occupancy::Free);
-    }
+    for (int i = 0; i < nx; ++i) lattice.carve(map.cells, i, j);
   }
   // Walls between neighbouring rooms: (room, +x) and (room, +y).
   struct Wall {

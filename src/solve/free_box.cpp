@@ -26,11 +26,10 @@ std::optional<CellBox> freeBox(const Problem& pb) {
   }
   if (x1 < x0) return std::nullopt;
   const CellBox box{{x0, y0}, x1 - x0 + 1, y1 - y0 + 1};
-  // Cropping costs a copy of the problem and a second output field (measured 8 ns a map cell
-  // on small_mine, most of it the fresh field); inside the box the solver's row spans already
-  // skip the fixed row ends, so what it saves is the setup and first touch of the cells cut
-  // off (about 8 ns a cell). Only a box of at most half the map saves clearly more than it
-  // costs.
+  // Cropping costs a copy of the problem and a second output field, while inside the box the
+  // solver's row spans already skip the fixed row ends: it saves only the setup and first
+  // touch of the cells cut off, about as much a cell as the copies cost. Only a box of at most
+  // half the map saves clearly more than it costs (numerics.md, "The free cells' box first").
   constexpr double kMaxShare = 0.5;
   if (static_cast<double>(box.width) * box.height > kMaxShare * static_cast<double>(w) * h) {
     return std::nullopt;
