@@ -11,3 +11,4 @@ target_link_libraries(bench_paper PRIVATE CLI11::CLI11)  # its own main, with op
 # bench_simd switches the vector kernels' width, an internal setting (src/solve/simd.hpp).
 target_include_directories(bench_simd PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(bench_families PRIVATE CLI11::CLI11)  # its own main, with options
+target_link_libraries(bench_threads PRIVATE CLI11::CLI11)  # its own main, with options

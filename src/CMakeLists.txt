@@ -11,7 +11,10 @@ add_library(hbvp_core ${HBVP_CORE_SOURCES})
 add_library(hbvp::core ALIAS hbvp_core)
 target_include_directories(hbvp_core PUBLIC ${PROJECT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hbvp_core PUBLIC hbvp::build_settings)
+# OpenMP (GCC's libgomp) runs the row bands of the kernels on the solve's threads
+# (src/solve/parallel.hpp).
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+target_link_libraries(hbvp_core PUBLIC hbvp::build_settings PRIVATE OpenMP::OpenMP_CXX)
 # The vector kernels are compiled for AVX-512 and AVX2 too (src/solve/simd.hpp); without
 # contraction into FMA every width rounds as the baseline's does, so a solve gives the same
 # field and the same cycle count on every x86-64 machine (test_simd_widths).

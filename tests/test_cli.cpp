@@ -266,6 +266,33 @@ TEST(Cli, ScenRunsRows) {
   EXPECT_NEAR(ja["max_length_ratio"].get<double>(), 1.0, 1e-6);  // A* is optimal
 }
 
+TEST(Cli, ThreadsGiveTheSameOutput) {
+  // scen runs its goals on the threads, plan its starts; every number but the times is the same.
+  const std::string scen =
+      "scen " + kArena + " " + kSource + "/data/maps/arena2.map.scen --limit 40 --json";
+  auto strip = [](nlohmann::json j) {
+    for (const char* key : {"time_ms", "solve_time_ms"}) j.erase(key);
+    return j;
+  };
+  const testing::CliResult one = runCli(scen + " --threads 1");
+  const testing::CliResult three = runCli(scen + " --threads 3");
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_EQ(three.code, 0) << three.err;
+  EXPECT_EQ(strip(nlohmann::json::parse(one.out)), strip(nlohmann::json::parse(three.out)));
+  const std::string plan =
+      "plan " + kArena + " --goal 1,112 --start 268,190 --start 273,207 --start 110,60 --json";
+  const testing::CliResult p1 = runCli(plan + " --threads 1");
+  const testing::CliResult p3 = runCli(plan + " --threads 3");
+  ASSERT_EQ(p1.code, 0) << p1.err;
+  ASSERT_EQ(p3.code, 0) << p3.err;
+  const auto j1 = nlohmann::json::parse(p1.out), j3 = nlohmann::json::parse(p3.out);
+  EXPECT_EQ(j1["paths"], j3["paths"]);
+  EXPECT_EQ(j1["solve"]["threads"], 1);
+  EXPECT_EQ(j3["solve"]["threads"], 3);
+  EXPECT_EQ(j1["solve"]["max_relative_residual"], j3["solve"]["max_relative_residual"]);
+  expectUsageError(runCli(plan + " --threads -1"), "solver.threads = -1");
+}
+
 TEST(Cli, AnytimePlanStitchesLevels) {
   const testing::CliResult r =
       runCli("plan " + kArena + " --goal 130,100 --start 268,190 --anytime --speed 0.5 --json");

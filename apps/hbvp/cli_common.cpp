@@ -2,12 +2,16 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <mutex>
+#include <thread>
 
 #include "hbvp/error.hpp"
 #include "hbvp/io/map_reader.hpp"
@@ -101,6 +105,10 @@ void SolveArgs::add(CLI::App& app) {
   app.add_option("--alpha2", alpha2, "HBVP post-smoothing sweeps (paper: 4)");
   app.add_flag("--paper", paper, "HBVP exactly as the paper's Algorithms 1-2 (reproduction mode)");
   app.add_option("--time-limit", time_limit_s, "Stop a solve after this many seconds (0: none)");
+  app.add_option("--threads", threads,
+                 "Threads of the solve and of the per-start work (0: all hardware threads); "
+                 "the field is the same bits for any count")
+      ->capture_default_str();
 }
 
 SolverOptions SolveArgs::solverOptions() const {
@@ -120,6 +128,7 @@ SolverOptions SolveArgs::solverOptions() const {
   if (alpha1) o.multigrid.pre_smooth = *alpha1;
   if (alpha2) o.multigrid.post_smooth = *alpha2;
   o.time_limit_s = time_limit_s;
+  o.threads = threads;
   o.validate();
   return o;
 }
@@ -219,6 +228,7 @@ nlohmann::json toJson(const SolveReport& r) {
           {"tree_path", r.tree_path},
           {"local_relaxations", r.local_relaxations},
           {"warm_started", r.warm_started},
+          {"threads", r.threads},
           {"box",
            {{"x", r.box.origin.x},
             {"y", r.box.origin.y},
@@ -238,6 +248,43 @@ nlohmann::json pointJson(GridPoint p) {
 void printJson(const nlohmann::json& j) {
   // NaN/inf are not JSON; nlohmann writes them as null, which is what we want for "unknown".
   std::cout << j.dump(2) << '\n';
+}
+
+int workerCount(std::size_t n, int threads) {
+  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int t = threads <= 0 ? hw : threads;
+  return static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(t, 1)), std::max<std::size_t>(n, 1)));
+}
+
+void forEachIndex(std::size_t n, int threads, const std::function<void(std::size_t, int)>& fn) {
+  const int workers = workerCount(n, threads);
+  if (workers <= 1) {
+    for (std::size_t i = 0; i < n; ++i) fn(i, 0);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::mutex m;
+  std::size_t failed_at = n;
+  std::exception_ptr error;
+  auto work = [&](int worker) {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+      try {
+        fn(i, worker);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(m);
+        if (i < failed_at) {
+          failed_at = i;
+          error = std::current_exception();
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < workers; ++k) pool.emplace_back(work, k);
+  work(0);
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 Progress::Progress(std::string label) : label_(std::move(label)), enabled_(isatty(2) != 0) {}

@@ -3,6 +3,7 @@
 // JSON conversion. The CLI is a thin layer: every decision of substance lives in the library.
 #include <CLI/CLI.hpp>
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -36,6 +37,7 @@ struct SolveArgs {
   std::optional<int> alpha1, alpha2;
   bool paper = false;
   double time_limit_s = 0.0;
+  int threads = 0;  // 0: all hardware threads
   void add(CLI::App& app);
   bool isSearch() const { return method == "astar" || method == "dijkstra"; }
   SolverOptions solverOptions() const;
@@ -76,6 +78,14 @@ nlohmann::json cellJson(Cell c);
 nlohmann::json pointJson(GridPoint p);
 
 /// Progress lines on stderr, only when stderr is a terminal.
+/// fn(i, worker) for every i in [0, n), on up to `threads` threads (0: all hardware threads),
+/// each i once; `worker` in [0, workerCount(n, threads)) names the thread, for state it keeps
+/// across items. The caller keeps results by index, so the output does not depend on the count.
+/// An exception is rethrown after every thread has stopped (the one of the lowest i).
+void forEachIndex(std::size_t n, int threads, const std::function<void(std::size_t, int)>& fn);
+/// The threads forEachIndex runs n items on.
+int workerCount(std::size_t n, int threads);
+
 class Progress {
  public:
   explicit Progress(std::string label);

@@ -22,7 +22,7 @@ void addCheckCommand(CLI::App& parent, Action& run) {
     run = [args] {
       const Loaded in = load(args->map, args->solve);
       const Computed computed = computeField(in.problem, args->solve);
-      const ValidityReport v = checkValidity(in.problem, computed.field);
+      const ValidityReport v = checkValidity(in.problem, computed.field, args->solve.threads);
       nlohmann::json examples = nlohmann::json::array();
       for (Cell c : v.invalid_examples) examples.push_back(cellJson(c));
       if (args->json) {

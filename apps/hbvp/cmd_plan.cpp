@@ -93,11 +93,12 @@ int runPlan(const PlanArgs& a) {
   const Grid<double> clearance = starts.empty() ? Grid<double>{} : clearanceMap(in.problem);
   const std::optional<double> res =
       in.map.geometry ? std::optional<double>(in.map.geometry->resolution) : std::nullopt;
-  std::vector<PlannedPath> paths;
-  for (GridPoint s : starts) {
-    paths.push_back(
-        planPath(in.problem, computed.field, clearance, s, a.solve.method == "astar", res));
-  }
+  // The starts are independent: one per thread, kept in their order.
+  std::vector<PlannedPath> paths(starts.size());
+  forEachIndex(starts.size(), a.solve.threads, [&](std::size_t i, int) {
+    paths[i] =
+        planPath(in.problem, computed.field, clearance, starts[i], a.solve.method == "astar", res);
+  });
   std::vector<StitchedPath> stitched;
   for (GridPoint s : starts) {
     if (a.anytime) stitched.push_back(stitchPath(levels, s, stitch));

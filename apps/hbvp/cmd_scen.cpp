@@ -3,7 +3,10 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <mutex>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -42,32 +45,54 @@ int runScen(const ScenArgs& a) {
   po.unknown = a.map.unknown == "free" ? UnknownPolicy::Free : UnknownPolicy::Obstacle;
   po.perturbation = perturbation;
   const auto t0 = std::chrono::steady_clock::now();
-  long reached = 0, done = 0;
-  double ratio_sum = 0.0, ratio_max = 0.0, solve_ms = 0.0;
-  Grid<double> clearance;
+  // The goals are independent: one per thread (each thread's solves on one core), each thread
+  // with its own Solver, which reuses its levels from one goal to the next. Results are kept by
+  // row and summed in row order, so the output is the same for any thread count.
+  std::vector<std::pair<Cell, const std::vector<std::size_t>*>> goals;
+  for (const auto& [goal, members] : by_goal) goals.emplace_back(goal, &members);
+  const int workers = workerCount(goals.size(), a.solve.threads);
+  SolverOptions so;
+  if (!a.solve.isSearch()) {
+    so = a.solve.solverOptions();
+    if (workers > 1) so.threads = 1;
+  }
+  std::vector<std::optional<Solver>> solvers(static_cast<std::size_t>(workers));
+  // Path metrics: the clearance does not depend on the goal.
+  const Grid<double> clearance =
+      goals.empty() ? Grid<double>{}
+                    : clearanceMap(makeProblem(map, std::span<const Cell>(&goals[0].first, 1), po));
+  std::vector<std::optional<double>> ratio_of(rows.size());  // set where reached
+  std::vector<double> solve_ms_of(goals.size(), 0.0);
+  std::mutex progress_mutex;
+  long done = 0;
   Progress progress("scen");
-  // One Solver for every goal: same map, so each solve after the first reuses the levels and
-  // updates the coarse ones only around the two goal cells that changed.
-  std::optional<Solver> solver;
-  if (!a.solve.isSearch()) solver.emplace(a.solve.solverOptions());
-  for (const auto& [goal, members] : by_goal) {
-    const Problem problem = makeProblem(map, std::span<const Cell>(&goal, 1), po);
-    if (clearance.empty()) clearance = clearanceMap(problem);
+  forEachIndex(goals.size(), a.solve.threads, [&](std::size_t g, int worker) {
+    const Problem problem = makeProblem(map, std::span<const Cell>(&goals[g].first, 1), po);
+    std::optional<Solver>& solver = solvers[static_cast<std::size_t>(worker)];
+    if (!a.solve.isSearch() && !solver) solver.emplace(so);
     const Computed computed = computeField(problem, a.solve, solver ? &*solver : nullptr);
-    solve_ms += computed.time_ms;
-    for (std::size_t i : members) {
+    solve_ms_of[g] = computed.time_ms;
+    for (std::size_t i : *goals[g].second) {
       const io::ScenarioRow& r = rows[i];
       const PlannedPath p = planPath(problem, computed.field, clearance, centre(r.start),
                                      a.solve.method == "astar", std::nullopt);
       if (p.reached) {
-        ++reached;
-        const double ratio = r.optimal_length > 0 ? p.metrics.length_cells / r.optimal_length : 1.0;
-        ratio_sum += ratio;
-        ratio_max = std::max(ratio_max, ratio);
+        ratio_of[i] = r.optimal_length > 0 ? p.metrics.length_cells / r.optimal_length : 1.0;
       }
-      progress.update(++done, static_cast<long>(rows.size()));
     }
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    done += static_cast<long>(goals[g].second->size());
+    progress.update(done, static_cast<long>(rows.size()));
+  });
+  long reached = 0;
+  double ratio_sum = 0.0, ratio_max = 0.0, solve_ms = 0.0;
+  for (const std::optional<double>& ratio : ratio_of) {
+    if (!ratio) continue;
+    ++reached;
+    ratio_sum += *ratio;
+    ratio_max = std::max(ratio_max, *ratio);
   }
+  for (const double ms : solve_ms_of) solve_ms += ms;
   const double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const long n = static_cast<long>(rows.size());

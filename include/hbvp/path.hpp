@@ -77,8 +77,9 @@ struct ValidityReport {
   double valid_fraction = 1.0;
   std::vector<Cell> invalid_examples;  // up to 20
 };
-ValidityReport checkValidity(const Problem& problem, const Grid<double>& value);
+/// `threads`: 0 = all hardware threads; the report is the same for every count.
+ValidityReport checkValidity(const Problem& problem, const Grid<double>& value, int threads = 0);
 /// Same, on a BVP field (descent value -ln q).
-ValidityReport checkValidity(const Problem& problem, const Field& field);
+ValidityReport checkValidity(const Problem& problem, const Field& field, int threads = 0);
 
 }  // namespace hbvp

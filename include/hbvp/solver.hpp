@@ -98,6 +98,10 @@ struct SolverOptions {
   /// Method::Sor only: 0 uses the paper's omega = 4 / (2 + sqrt(4 - c^2)); a value in (0, 2)
   /// overrides it (the paper's value is tuned for eps = 0 and grows transiently for large eps).
   double sor_omega = 0.0;
+  /// Threads of the solve: 0 = all hardware threads. The field is the same bits for every
+  /// count. Solves running at once on several threads of the caller share the hardware
+  /// threads (a solve gets what the others left, at least its own thread).
+  int threads = 0;
   void validate() const;  // throws InputError naming field, value and rule
 };
 
@@ -139,6 +143,7 @@ struct SolveReport {
   /// bounding box of the goals and free cells (ln q = -inf outside it, where every cell is an
   /// obstacle). per_level's sizes are the box's levels.
   CellBox box;
+  int threads = 1;  // threads the solve ran on (SolverOptions::threads, within the budget)
   bool converged() const { return reason == StopReason::Converged; }
 };
 

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "multigrid/galerkin.hpp"
+#include "solve/parallel.hpp"
 #include "solve/relax.hpp"
 #include "solve/simd.hpp"
 
@@ -31,10 +32,10 @@ template <class V>
 // out(C) = sum of the 9 fine residuals around 2C, each weighted by the restriction slot that
 // maps it to C; a vector of coarse nodes at a time (fine columns split into even and odd).
 template <class V>
-[[gnu::always_inline]] inline void galerkinRestrictLanes(const double* r, std::ptrdiff_t fs,
-                                                         const GalerkinLevel& G,
-                                                         UninitialisedLevelArray<double>& out,
-                                                         int first, int last) {
+[[gnu::always_inline]] inline void galerkinRestrictRowsLanes(const double* r, std::ptrdiff_t fs,
+                                                             const GalerkinLevel& G,
+                                                             UninitialisedLevelArray<double>& out,
+                                                             int first, int last) {
   constexpr int kLanes = simd::kLanesIn<V>;
   const std::size_t n = G.padded();
   const float* t[kTransfer];
@@ -179,40 +180,59 @@ template <bool kFloor, class V>
 }
 
 template <class V>
-[[gnu::always_inline]] inline void prolongFloorLanes(const GalerkinLevel& G,
-                                                     const UninitialisedLevelArray<double>& e,
-                                                     double* u, std::ptrdiff_t fs, int fw, int fh,
-                                                     int first, int last,
-                                                     const std::vector<ColumnSpan>* live) {
+[[gnu::always_inline]] inline void prolongFloorRowsLanes(const GalerkinLevel& G,
+                                                         const UninitialisedLevelArray<double>& e,
+                                                         double* u, std::ptrdiff_t fs, int fw,
+                                                         int fh, int first, int last,
+                                                         const std::vector<ColumnSpan>* live) {
   prolongAddImpl<true, V>(G, e, u, fs, fw, fh, first, last, live);
 }
 
 template <class V>
-[[gnu::always_inline]] inline void galerkinProlongAddLanes(const GalerkinLevel& G,
-                                                           const UninitialisedLevelArray<double>& e,
-                                                           double* u, std::ptrdiff_t fs, int fw,
-                                                           int fh, int first, int last,
-                                                           const std::vector<ColumnSpan>* live) {
+[[gnu::always_inline]] inline void galerkinProlongAddRowsLanes(
+    const GalerkinLevel& G, const UninitialisedLevelArray<double>& e, double* u, std::ptrdiff_t fs,
+    int fw, int fh, int first, int last, const std::vector<ColumnSpan>* live) {
   prolongAddImpl<false, V>(G, e, u, fs, fw, fh, first, last, live);
 }
 
-HBVP_SIMD_KERNEL(void, prolongFloor,
+HBVP_SIMD_KERNEL(void, prolongFloorRows,
                  (const GalerkinLevel& G, const UninitialisedLevelArray<double>& e, double* u,
                   std::ptrdiff_t fs, int fw, int fh, int first, int last,
                   const std::vector<ColumnSpan>* live),
                  (G, e, u, fs, fw, fh, first, last, live))
-
-}  // namespace
-
-HBVP_SIMD_KERNEL(void, galerkinRestrict,
+HBVP_SIMD_KERNEL(void, galerkinRestrictRows,
                  (const double* r, std::ptrdiff_t fs, const GalerkinLevel& G,
                   UninitialisedLevelArray<double>& out, int first, int last),
                  (r, fs, G, out, first, last))
-HBVP_SIMD_KERNEL(void, galerkinProlongAdd,
+HBVP_SIMD_KERNEL(void, galerkinProlongAddRows,
                  (const GalerkinLevel& G, const UninitialisedLevelArray<double>& e, double* u,
                   std::ptrdiff_t fs, int fw, int fh, int first, int last,
                   const std::vector<ColumnSpan>* live),
                  (G, e, u, fs, fw, fh, first, last, live))
+
+// Each coarse row of R r, and each fine row of P e, is computed from the other level alone:
+// a band of rows per thread (parallel.hpp).
+void prolongFloor(const GalerkinLevel& G, const UninitialisedLevelArray<double>& e, double* u,
+                  std::ptrdiff_t fs, int fw, int fh, int first, int last,
+                  const std::vector<ColumnSpan>* live) {
+  forRows(std::max(first, 1), std::min(last, fh), static_cast<std::size_t>(fs),
+          [&](int, int, int lo, int hi) { prolongFloorRows(G, e, u, fs, fw, fh, lo, hi, live); });
+}
+
+}  // namespace
+
+void galerkinRestrict(const double* r, std::ptrdiff_t fs, const GalerkinLevel& G,
+                      UninitialisedLevelArray<double>& out, int first, int last) {
+  forRows(std::max(first, 1), std::min(last, G.h), static_cast<std::size_t>(4 * G.stride),
+          [&](int, int, int lo, int hi) { galerkinRestrictRows(r, fs, G, out, lo, hi); });
+}
+void galerkinProlongAdd(const GalerkinLevel& G, const UninitialisedLevelArray<double>& e, double* u,
+                        std::ptrdiff_t fs, int fw, int fh, int first, int last,
+                        const std::vector<ColumnSpan>* live) {
+  forRows(
+      std::max(first, 1), std::min(last, fh), static_cast<std::size_t>(fs),
+      [&](int, int, int lo, int hi) { galerkinProlongAddRows(G, e, u, fs, fw, fh, lo, hi, live); });
+}
 
 namespace {
 

@@ -11,9 +11,16 @@
 // a multiply-add and a multiply per node in sequence and was about a quarter of a default
 // solve on the 1000^2-class maps. The scan only reassociates the recurrence: |B| < 1, so it
 // changes u by rounding only.
+//
+// The smoother runs on one thread whatever SolverOptions::threads says: row y needs row y - 1
+// of the same sweep, so the only schedule with the serial bits is a wavefront (thread t takes
+// rows t, t + T, ..., each waiting for the row above to pass it). Built and measured on this
+// 2-core machine, it gained nothing at any publishing grain from 8 to 256 columns (the cache
+// lines of the row above cross cores on every row). The residual is parallel, by rows.
 #include <algorithm>
 
 #include "multigrid/galerkin.hpp"
+#include "solve/parallel.hpp"
 #include "solve/simd.hpp"
 
 namespace hbvp::detail {
@@ -190,16 +197,22 @@ template <class V>
 }
 
 template <class V>
-[[gnu::always_inline]] inline void galerkinResidualLanes(GalerkinLevel& L) {
+[[gnu::always_inline]] inline void galerkinResidualRowsLanes(GalerkinLevel& L, int lo, int hi) {
   const Planes c(L);
-  for (int y = 1; y <= L.h; ++y) residualRow<V>(L, c, y);
+  for (int y = lo; y <= hi; ++y) residualRow<V>(L, c, y);
 }
+
+HBVP_SIMD_KERNEL(void, galerkinResidualRows, (GalerkinLevel & L, int lo, int hi), (L, lo, hi))
 
 }  // namespace
 
 HBVP_SIMD_KERNEL(void, galerkinSmooth,
                  (GalerkinLevel & L, int sweeps, bool then_residual, int first, int last),
                  (L, sweeps, then_residual, first, last))
-HBVP_SIMD_KERNEL(void, galerkinResidual, (GalerkinLevel & L), (L))
+
+void galerkinResidual(GalerkinLevel& L) {
+  forRows(1, L.h, static_cast<std::size_t>(L.stride),
+          [&](int, int, int lo, int hi) { galerkinResidualRows(L, lo, hi); });
+}
 
 }  // namespace hbvp::detail

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "solve/parallel.hpp"
 #include "solve/simd.hpp"
 
 namespace hbvp::detail {
@@ -78,11 +79,12 @@ void buildHierarchy(const Problem& pb, const MultigridOptions& opt, std::vector<
 namespace {
 
 template <class V>
-[[gnu::always_inline]] inline void restrictResidualLanes(const QLevel& fine, QLevel& coarse) {
+[[gnu::always_inline]] inline void restrictRowsLanes(const QLevel& fine, QLevel& coarse, int lo,
+                                                     int hi) {
   constexpr int kLanes = simd::kLanesIn<V>;
   const double* r = fine.r.data();
   const std::ptrdiff_t s = fine.stride;
-  for (int J = 1; J <= coarse.h; ++J) {
+  for (int J = lo; J <= hi; ++J) {
     const double* mid = r + fine.at(0, 2 * J);
     auto v = [&](std::ptrdiff_t x) __attribute__((always_inline)) {
       return mid[x - s] + 2.0 * mid[x] + mid[x + s];
@@ -114,10 +116,11 @@ template <class V>
 // itself at even X. 2N fine nodes per step from N + 1 t values: the averages of neighbouring
 // t for the odd X, interleaved with t for the even X.
 template <class V>
-[[gnu::always_inline]] inline void prolongAddLanes(const QLevel& coarse, QLevel& fine) {
+[[gnu::always_inline]] inline void prolongRowsLanes(const QLevel& coarse, QLevel& fine, int lo,
+                                                    int hi) {
   constexpr int kLanes = simd::kLanesIn<V>;
   const double* e = coarse.u.data();
-  for (int Y = 1; Y <= fine.h; ++Y) {
+  for (int Y = lo; Y <= hi; ++Y) {
     // Fine row Y lies on coarse row Y/2 (even) or between rows (Y-1)/2 and (Y+1)/2 (odd).
     const double* ea = e + coarse.at(0, Y >> 1);
     const double* eb = e + coarse.at(0, (Y + 1) >> 1);
@@ -150,10 +153,23 @@ template <class V>
   }
 }
 
+HBVP_SIMD_KERNEL(void, restrictRows, (const QLevel& fine, QLevel& coarse, int lo, int hi),
+                 (fine, coarse, lo, hi))
+HBVP_SIMD_KERNEL(void, prolongRows, (const QLevel& coarse, QLevel& fine, int lo, int hi),
+                 (coarse, fine, lo, hi))
+
 }  // namespace
 
-HBVP_SIMD_KERNEL(void, restrictResidual, (const QLevel& fine, QLevel& coarse), (fine, coarse))
-HBVP_SIMD_KERNEL(void, prolongAdd, (const QLevel& coarse, QLevel& fine), (coarse, fine))
+// Each coarse row of the restriction, and each fine row of the interpolation, reads the other
+// level only: a band of rows per thread (parallel.hpp).
+void restrictResidual(const QLevel& fine, QLevel& coarse) {
+  forRows(1, coarse.h, static_cast<std::size_t>(4 * coarse.stride),
+          [&](int, int, int lo, int hi) { restrictRows(fine, coarse, lo, hi); });
+}
+void prolongAdd(const QLevel& coarse, QLevel& fine) {
+  forRows(1, fine.h, static_cast<std::size_t>(fine.stride),
+          [&](int, int, int lo, int hi) { prolongRows(coarse, fine, lo, hi); });
+}
 
 void prolongSolution(const QLevel& coarse, QLevel& fine) {
   const std::size_t n = fine.padded();

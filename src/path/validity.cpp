@@ -3,6 +3,8 @@
 // neighbour with the lowest value strictly below its own; ties: first in the fixed move order
 // of search/grid_moves.hpp), so the successor graph is a forest. Every cell is resolved once by
 // following successor pointers and writing the outcome back along the walked chain: O(cells).
+// The successors, most of the work (8 neighbours a cell), are found first by bands of rows on
+// the threads asked for; the walk, in cell order, is then the same on any count.
 #include <string>
 #include <vector>
 
@@ -10,6 +12,7 @@
 #include "hbvp/path.hpp"
 #include "hbvp/reachability.hpp"
 #include "search/grid_moves.hpp"
+#include "solve/parallel.hpp"
 
 namespace hbvp {
 namespace {
@@ -37,18 +40,39 @@ std::int64_t successor(const Problem& pb, const Grid<double>& value, int x, int 
 
 }  // namespace
 
-ValidityReport checkValidity(const Problem& problem, const Grid<double>& value) {
+ValidityReport checkValidity(const Problem& problem, const Grid<double>& value, int threads) {
   if (value.width() != problem.width() || value.height() != problem.height()) {
     throw InputError("validity: value grid is " + std::to_string(value.width()) + "x" +
                      std::to_string(value.height()) + " but the map is " +
                      std::to_string(problem.width()) + "x" + std::to_string(problem.height()));
   }
+  if (threads < 0) {
+    throw InputError("validity: threads = " + std::to_string(threads) +
+                     ": must be >= 0 (0 = all hardware threads)");
+  }
   const Grid<std::uint8_t> reach = reachableFromGoals(problem);
   const std::size_t n = problem.nodes.size();
+  const Node* nodes = problem.nodes.data();
+  // -1 on goals and cells not walked from (their successor is never asked for).
+  std::vector<std::int64_t> next(n);
+  {
+    const detail::ThreadScope scope(threads);
+    const int w = problem.width();
+    detail::forRows(0, problem.height() - 1, static_cast<std::size_t>(w),
+                    [&](int, int, int lo, int hi) {
+                      for (int y = lo; y <= hi; ++y) {
+                        for (int x = 0; x < w; ++x) {
+                          const std::size_t i = static_cast<std::size_t>(y) * w + x;
+                          next[i] = nodes[i] == Node::Free && reach.values()[i]
+                                        ? successor(problem, value, x, y)
+                                        : -1;
+                        }
+                      }
+                    });
+  }
   std::vector<std::uint8_t> state(n, kUnknown);
   std::vector<std::int64_t> chain;
   chain.reserve(1024);
-  const Node* nodes = problem.nodes.data();
 
   ValidityReport report;
   for (std::size_t i = 0; i < n; ++i) {
@@ -70,8 +94,7 @@ ValidityReport checkValidity(const Problem& problem, const Grid<double>& value) 
       }
       state[cur] = kOpen;
       chain.push_back(cur);
-      const Cell c = problem.nodes.cellAt(static_cast<std::size_t>(cur));
-      cur = successor(problem, value, c.x, c.y);
+      cur = next[static_cast<std::size_t>(cur)];
       if (cur < 0) break;
     }
     for (std::int64_t j : chain) state[j] = outcome;
@@ -89,10 +112,10 @@ ValidityReport checkValidity(const Problem& problem, const Grid<double>& value) 
   return report;
 }
 
-ValidityReport checkValidity(const Problem& problem, const Field& field) {
+ValidityReport checkValidity(const Problem& problem, const Field& field, int threads) {
   Grid<double> value(field.width(), field.height());
   for (std::size_t i = 0; i < value.size(); ++i) value.values()[i] = -field.log_q.values()[i];
-  return checkValidity(problem, value);
+  return checkValidity(problem, value, threads);
 }
 
 }  // namespace hbvp

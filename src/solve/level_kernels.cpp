@@ -4,11 +4,13 @@
 // cycle (per sweep, for GS and SOR). As scalar loops they were about a fifth of a default solve on
 // willow_garage (perf), much of it a running maximum that the compiler kept in memory.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 #include "solve/level_memory.hpp"
 #include "solve/norm_rows.hpp"
+#include "solve/parallel.hpp"
 #include "solve/relax.hpp"
 #include "solve/residual_row.hpp"
 #include "solve/simd.hpp"
@@ -26,17 +28,16 @@ template <class V, bool kUniform, bool kDrop>
 template <class V, bool kUniform>
 [[gnu::always_inline]] inline RelativeResidual relativeRows(const QLevel& L, double mark,
                                                             double above_mark,
-                                                            std::vector<int>* rows_above) {
+                                                            std::vector<int>* rows_above, int lo,
+                                                            int hi) {
   RelativeRows<V, kUniform> rows(L, mark, above_mark, rows_above);
-  for (int py = 1; py <= L.h; ++py) rows.row(py);
+  for (int py = lo; py <= hi; ++py) rows.row(py);
   return rows.result();
 }
 
 template <class V>
-[[gnu::always_inline]] inline void residualOfRowsLanes(QLevel& L, int first, int last,
+[[gnu::always_inline]] inline void residualOfBandLanes(QLevel& L, int first, int last,
                                                        double drop) {
-  first = std::max(first, 1);
-  last = std::min(last, L.h);
   if (drop > 0.0) {
     L.uniform ? residualRows<V, true, true>(L, first, last, drop)
               : residualRows<V, false, true>(L, first, last, drop);
@@ -55,17 +56,16 @@ template <class V>
 }
 
 template <class V>
-[[gnu::always_inline]] inline RelativeResidual relativeResidualLanes(const QLevel& L, double mark,
-                                                                     double above_mark,
-                                                                     std::vector<int>* rows_above) {
-  return L.uniform ? relativeRows<V, true>(L, mark, above_mark, rows_above)
-                   : relativeRows<V, false>(L, mark, above_mark, rows_above);
+[[gnu::always_inline]] inline RelativeResidual relativeResidualOfBandLanes(
+    const QLevel& L, double mark, double above_mark, std::vector<int>* rows_above, int lo, int hi) {
+  return L.uniform ? relativeRows<V, true>(L, mark, above_mark, rows_above, lo, hi)
+                   : relativeRows<V, false>(L, mark, above_mark, rows_above, lo, hi);
 }
 
 template <class V>
-[[gnu::always_inline]] inline double takeChangeLanes(QLevel& L) {
+[[gnu::always_inline]] inline double takeChangeOfBandLanes(QLevel& L, int lo, int hi) {
   ChangeRows<V> change(L);
-  change.nodes(0, static_cast<std::ptrdiff_t>(L.padded()));
+  change.nodes(lo * L.stride, (hi + 1) * L.stride);
   return change.result();
 }
 
@@ -174,8 +174,59 @@ template <class V>
 
 }  // namespace
 
-HBVP_SIMD_KERNEL(void, residualOfRows, (QLevel & L, int first, int last, double drop),
+HBVP_SIMD_KERNEL(void, residualOfBand, (QLevel & L, int first, int last, double drop),
                  (L, first, last, drop))
+HBVP_SIMD_KERNEL(RelativeResidual, relativeResidualOfBand,
+                 (const QLevel& L, double mark, double above_mark, std::vector<int>* rows_above,
+                  int lo, int hi),
+                 (L, mark, above_mark, rows_above, lo, hi))
+HBVP_SIMD_KERNEL(double, takeChangeOfBand, (QLevel & L, int lo, int hi), (L, lo, hi))
+
+// Rows are independent in these passes, and their norms combine by max, min and counts
+// (norm_rows.hpp: merge): a band of rows per thread (parallel.hpp), the same results.
+void residualOfRows(QLevel& L, int first, int last, double drop) {
+  forRows(std::max(first, 1), std::min(last, L.h), static_cast<std::size_t>(L.stride),
+          [&](int, int, int lo, int hi) { residualOfBand(L, lo, hi, drop); });
+}
+
+namespace {
+RelativeResidual relativeResidualOfRows(const QLevel& L, double mark, double above_mark,
+                                        std::vector<int>* rows_above, int first, int last) {
+  const int bands = bandsFor(first, last, static_cast<std::size_t>(L.stride));
+  if (bands == 1) return relativeResidualOfBand(L, mark, above_mark, rows_above, first, last);
+  std::array<CycleNorms, kMaxThreads> part;
+  std::array<std::vector<int>, kMaxThreads>& lists = bandRowLists();
+  forBands(first, last, bands, [&](int b, int, int lo, int hi) {
+    const auto k = static_cast<std::size_t>(b);
+    part[k].residual = relativeResidualOfBand(L, mark, above_mark,
+                                              rows_above != nullptr ? &lists[k] : nullptr, lo, hi);
+  });
+  return combine(part.data(), bands, lists.data(), rows_above).residual;
+}
+}  // namespace
+
+RelativeResidual relativeResidual(const QLevel& L, double mark, double above_mark,
+                                  std::vector<int>* rows_above) {
+  return relativeResidualOfRows(L, mark, above_mark, rows_above, 1, L.h);
+}
+
+namespace {
+double takeChangeOfRows(QLevel& L, int first, int last) {
+  const int bands = bandsFor(first, last, static_cast<std::size_t>(L.stride));
+  if (bands == 1) return takeChangeOfBand(L, first, last);
+  std::array<double, kMaxThreads> part{};
+  forBands(first, last, bands, [&](int b, int, int lo, int hi) {
+    part[static_cast<std::size_t>(b)] = takeChangeOfBand(L, lo, hi);
+  });
+  double m = part[0];
+  for (int b = 1; b < bands; ++b) m = maxOrNaN(m, part[static_cast<std::size_t>(b)]);
+  return m;
+}
+}  // namespace
+
+double takeChange(QLevel& L) {
+  return takeChangeOfRows(L, 0, L.h + 1);
+}
 
 void residual(QLevel& L) {
   residualOfRows(L, 1, L.h, 0.0);
@@ -203,10 +254,6 @@ void residualDroppingConverged(QLevel& L, double drop) {
   residualOfRows(L, 1, L.h, drop);
 }
 
-HBVP_SIMD_KERNEL(RelativeResidual, relativeResidual,
-                 (const QLevel& L, double mark, double above_mark, std::vector<int>* rows_above),
-                 (L, mark, above_mark, rows_above))
-HBVP_SIMD_KERNEL(double, takeChange, (QLevel & L), (L))
 HBVP_SIMD_KERNEL(Field, toField, (const QLevel& L), (L))
 HBVP_SIMD_KERNEL(void, startFromField, (QLevel & L, const Field& field), (L, field))
 

@@ -4,15 +4,58 @@
 // passes (level_kernels.cpp) and by the smoothing pass that ends with them
 // (redBlackSweepThenNorms, red_black_sweep.cpp), so that both give the same results.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 #include <vector>
 
+#include "solve/parallel.hpp"
 #include "solve/relax.hpp"
 #include "solve/simd.hpp"
 
 namespace hbvp::detail {
+
+/// The max of two norms where NaN wins (std::max drops a NaN second argument).
+inline double maxOrNaN(double a, double b) {
+  return std::isnan(a) || std::isnan(b) ? std::numeric_limits<double>::quiet_NaN() : std::max(a, b);
+}
+
+/// The relative residual of rows above those of `part`, with part's rows added (max, min and
+/// counts: the result does not depend on how the rows were split).
+inline void merge(RelativeResidual& into, const RelativeResidual& part) {
+  into.max = maxOrNaN(into.max, part.max);
+  into.underflowed += part.underflowed;
+  into.negative += part.negative;
+  into.above += part.above;
+  into.min_q = std::min(into.min_q, part.min_q);
+  into.active.first = std::min(into.active.first, part.active.first);
+  into.active.last = std::max(into.active.last, part.active.last);
+}
+
+/// The calling thread's row lists of a banded norm pass, one per band (kept, so that a pass
+/// allocates nothing once they have grown).
+inline std::array<std::vector<int>, kMaxThreads>& bandRowLists() {
+  thread_local std::array<std::vector<int>, kMaxThreads> lists;
+  return lists;
+}
+
+/// The norms of `bands` bands of rows, in band order; rows_above (if not null) gets their row
+/// lists in that order, which is row order.
+inline CycleNorms combine(const CycleNorms* part, int bands, const std::vector<int>* lists,
+                          std::vector<int>* rows_above) {
+  CycleNorms out{part[0].update, part[0].residual};
+  for (int b = 1; b < bands; ++b) {
+    out.update = maxOrNaN(out.update, part[b].update);
+    merge(out.residual, part[b].residual);
+  }
+  if (rows_above != nullptr) {
+    rows_above->clear();
+    for (int b = 0; b < bands; ++b)
+      rows_above->insert(rows_above->end(), lists[b].begin(), lists[b].end());
+  }
+  return out;
+}
 
 /// relativeResidual's sums, fed the rows 1..h in order (rows_above lists rows in that order,
 /// and `active` takes the first and last).

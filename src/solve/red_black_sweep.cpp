@@ -16,7 +16,20 @@
 // Per colour lane the arithmetic is the scalar kernel's, in the same order (neighbourSum,
 // minus u, plus f, times the mask), so both give the same result (hbvp_core is built without
 // contraction into FMA).
+//
+// On several threads (parallel.hpp) the rows are split into bands and each sweep is two passes:
+// every band's red rows, then its black rows but its first and last; and once every band is
+// done, those. A red row reads the black nodes of its own row and of the rows beside it, which
+// the first pass has not written (its band's black rows come after its red ones, the other
+// bands' edge rows in the second pass), and a black row inside a band reads red rows of its
+// band only. So every node sees what it sees in the serial sweep: the same bits, at one pass
+// over memory per sweep instead of one for all of them. The norms and the residual follow as
+// their own parallel passes.
+#include <algorithm>
+#include <array>
+
 #include "solve/norm_rows.hpp"
+#include "solve/parallel.hpp"
 #include "solve/relax.hpp"
 #include "solve/residual_row.hpp"
 #include "solve/simd.hpp"
@@ -149,51 +162,155 @@ template <class V>
   return rhs ? run.template operator()<false, true>() : run.template operator()<false, false>();
 }
 
+// Pass 0 of a banded sweep on rows lo..hi: the red rows, then the black rows but lo and hi;
+// pass 1: black rows lo and hi. With `norm`, max |change|.
+template <class V, bool kUniform, bool kRhs, bool kNorm>
+[[gnu::always_inline]] inline double bandPass(QLevel& L, int lo, int hi, int pass) {
+  const kernel::Weights<kUniform> w(L);
+  const simd::Weights<V, kUniform> vw(L);
+  double worst = 0.0;
+  const auto row = [&](int py, int colour) __attribute__((always_inline)) {
+    worst = std::max(worst, colourRow<V, kUniform, kRhs, kNorm>(L, w, vw, py, colour));
+  };
+  if (pass == 0) {
+    for (int py = lo; py <= hi; ++py) row(py, 0);
+    for (int py = lo + 1; py < hi; ++py) row(py, 1);
+  } else {
+    row(lo, 1);
+    if (hi > lo) row(hi, 1);
+  }
+  return worst;
+}
+
+template <class V>
+[[gnu::always_inline]] inline double redBlackBandPassLanes(QLevel& L, bool rhs, bool norm, int lo,
+                                                           int hi, int pass) {
+  auto run = [&]<bool kUniform, bool kRhs>() __attribute__((always_inline)) {
+    return norm ? bandPass<V, kUniform, kRhs, true>(L, lo, hi, pass)
+                : bandPass<V, kUniform, kRhs, false>(L, lo, hi, pass);
+  };
+  if (L.uniform) {
+    return rhs ? run.template operator()<true, true>() : run.template operator()<true, false>();
+  }
+  return rhs ? run.template operator()<false, true>() : run.template operator()<false, false>();
+}
+
 RowBand clip(RowBand band, const QLevel& L) {
   return {std::max(band.first, 1), std::min(band.last, L.h)};
 }
 
 template <class V>
-[[gnu::always_inline]] inline void redBlackSweepThenResidualLanes(QLevel& L, bool rhs, int sweeps,
-                                                                  double drop, RowBand band) {
+[[gnu::always_inline]] inline void redBlackSweepThenResidualSerialLanes(QLevel& L, bool rhs,
+                                                                        int sweeps, double drop,
+                                                                        RowBand band) {
   band = clip(band, L);
   L.uniform ? sweepThenResidual<V, true>(L, rhs, sweeps, drop, band)
             : sweepThenResidual<V, false>(L, rhs, sweeps, drop, band);
 }
 
 template <class V>
-[[gnu::always_inline]] inline CycleNorms redBlackSweepThenNormsLanes(QLevel& L, int sweeps,
-                                                                     double mark, double above_mark,
-                                                                     std::vector<int>* rows_above) {
+[[gnu::always_inline]] inline CycleNorms redBlackSweepThenNormsSerialLanes(
+    QLevel& L, int sweeps, double mark, double above_mark, std::vector<int>* rows_above) {
   return L.uniform ? sweepThenNorms<V, true>(L, sweeps, mark, above_mark, rows_above)
                    : sweepThenNorms<V, false>(L, sweeps, mark, above_mark, rows_above);
 }
 
 template <class V>
-[[gnu::always_inline]] inline double redBlackSweepLanes(QLevel& L, bool rhs, bool norm,
-                                                        int sweeps) {
+[[gnu::always_inline]] inline double redBlackSweepSerialLanes(QLevel& L, bool rhs, bool norm,
+                                                              int sweeps) {
   return sweepRows<V>(L, rhs, norm, sweeps, RowBand::all(L.h));
 }
 
 template <class V>
-[[gnu::always_inline]] inline void redBlackSweepRowsLanes(QLevel& L, bool rhs, int sweeps,
-                                                          RowBand band) {
+[[gnu::always_inline]] inline void redBlackSweepRowsSerialLanes(QLevel& L, bool rhs, int sweeps,
+                                                                RowBand band) {
   sweepRows<V>(L, rhs, false, sweeps, clip(band, L));
+}
+
+HBVP_SIMD_KERNEL(void, redBlackSweepThenResidualSerial,
+                 (QLevel & L, bool rhs, int sweeps, double drop, RowBand band),
+                 (L, rhs, sweeps, drop, band))
+HBVP_SIMD_KERNEL(CycleNorms, redBlackSweepThenNormsSerial,
+                 (QLevel & L, int sweeps, double mark, double above_mark,
+                  std::vector<int>* rows_above),
+                 (L, sweeps, mark, above_mark, rows_above))
+HBVP_SIMD_KERNEL(double, redBlackSweepSerial, (QLevel & L, bool rhs, bool norm, int sweeps),
+                 (L, rhs, norm, sweeps))
+HBVP_SIMD_KERNEL(void, redBlackSweepRowsSerial, (QLevel & L, bool rhs, int sweeps, RowBand band),
+                 (L, rhs, sweeps, band))
+HBVP_SIMD_KERNEL(double, redBlackBandPass,
+                 (QLevel & L, bool rhs, bool norm, int lo, int hi, int pass),
+                 (L, rhs, norm, lo, hi, pass))
+
+// The bands of a red-black pass over rows `band` of L (at least 2 rows each), 1: serial.
+int redBlackBands(const QLevel& L, RowBand band) {
+  band = clip(band, L);
+  return bandsFor(band.first, band.last, static_cast<std::size_t>(L.stride), 2);
+}
+
+// `sweeps` banded sweeps of rows `band` in one parallel region of up to `bands` threads, the
+// passes separated by barriers, then after(b, lo, hi) on each thread's band; with `norm`,
+// max |change| of the last sweep.
+template <class After>
+double bandedSweeps(QLevel& L, bool rhs, bool norm, int sweeps, RowBand band, int bands,
+                    After&& after) {
+  band = clip(band, L);
+  std::array<double, kMaxThreads> worst{};
+  forTeam(bands, [&](int b, int n, auto&& barrier) {
+    int lo = 0, hi = -1;
+    bandRows(band.first, band.last, b, n, lo, hi);
+    double& m = worst[static_cast<std::size_t>(b)];
+    for (int k = 0; k < sweeps; ++k) {
+      const bool last_norm = norm && k + 1 == sweeps;
+      m = std::max(m, redBlackBandPass(L, rhs, last_norm, lo, hi, 0));
+      barrier();
+      m = std::max(m, redBlackBandPass(L, rhs, last_norm, lo, hi, 1));
+      barrier();
+    }
+    after(b, lo, hi);
+  });
+  return *std::max_element(worst.begin(), worst.begin() + bands);
 }
 
 }  // namespace
 
-HBVP_SIMD_KERNEL(void, redBlackSweepThenResidual,
-                 (QLevel & L, bool rhs, int sweeps, double drop, RowBand band),
-                 (L, rhs, sweeps, drop, band))
-HBVP_SIMD_KERNEL(CycleNorms, redBlackSweepThenNorms,
-                 (QLevel & L, int sweeps, double mark, double above_mark,
-                  std::vector<int>* rows_above),
-                 (L, sweeps, mark, above_mark, rows_above))
-HBVP_SIMD_KERNEL(double, redBlackSweep, (QLevel & L, bool rhs, bool norm, int sweeps),
-                 (L, rhs, norm, sweeps))
-HBVP_SIMD_KERNEL(void, redBlackSweepRows, (QLevel & L, bool rhs, int sweeps, RowBand band),
-                 (L, rhs, sweeps, band))
+void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop, RowBand band) {
+  const int bands = redBlackBands(L, band);
+  if (bands == 1) return redBlackSweepThenResidualSerial(L, rhs, sweeps, drop, band);
+  bandedSweeps(L, rhs, false, sweeps, band, bands,
+               [&](int, int lo, int hi) { residualOfBand(L, lo, hi, drop); });
+}
+
+CycleNorms redBlackSweepThenNorms(QLevel& L, int sweeps, double mark, double above_mark,
+                                  std::vector<int>* rows_above) {
+  const int bands = redBlackBands(L, RowBand::all(L.h));
+  if (bands == 1) return redBlackSweepThenNormsSerial(L, sweeps, mark, above_mark, rows_above);
+  // Each band's norms, combined in band order (rows_above stays in row order).
+  std::array<CycleNorms, kMaxThreads> part;
+  std::array<std::vector<int>, kMaxThreads>& lists = bandRowLists();
+  int team = 1;
+  bandedSweeps(L, false, false, sweeps, RowBand::all(L.h), bands, [&](int b, int lo, int hi) {
+    const auto k = static_cast<std::size_t>(b);
+    if (b == 0) team = omp_get_num_threads();
+    // The ghost rows do not change, but takeChange covers them too.
+    part[k].update = takeChangeOfBand(L, lo == 1 ? 0 : lo, hi == L.h ? L.h + 1 : hi);
+    part[k].residual = relativeResidualOfBand(L, mark, above_mark,
+                                              rows_above != nullptr ? &lists[k] : nullptr, lo, hi);
+  });
+  return combine(part.data(), team, lists.data(), rows_above);
+}
+
+double redBlackSweep(QLevel& L, bool rhs, bool norm, int sweeps) {
+  const int bands = redBlackBands(L, RowBand::all(L.h));
+  if (bands == 1) return redBlackSweepSerial(L, rhs, norm, sweeps);
+  return bandedSweeps(L, rhs, norm, sweeps, RowBand::all(L.h), bands, [](int, int, int) {});
+}
+
+void redBlackSweepRows(QLevel& L, bool rhs, int sweeps, RowBand band) {
+  const int bands = redBlackBands(L, band);
+  if (bands == 1) return redBlackSweepRowsSerial(L, rhs, sweeps, band);
+  bandedSweeps(L, rhs, false, sweeps, band, bands, [](int, int, int) {});
+}
 
 void redBlackSweepThenResidual(QLevel& L, bool rhs, int sweeps, double drop) {
   redBlackSweepThenResidual(L, rhs, sweeps, drop, RowBand::all(L.h));

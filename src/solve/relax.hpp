@@ -256,6 +256,14 @@ RelativeResidual relativeResidual(const QLevel& L,
 /// NaN if any node changed by NaN.
 double takeChange(QLevel& L);
 
+/// The one-thread parts of residualOfRows, relativeResidual and takeChange on padded rows
+/// lo..hi (within the interior for the first two), for a caller that splits the rows over the
+/// threads of its own parallel region (red_black_sweep.cpp).
+void residualOfBand(QLevel& L, int lo, int hi, double drop);
+RelativeResidual relativeResidualOfBand(const QLevel& L, double mark, double above_mark,
+                                        std::vector<int>* rows_above, int lo, int hi);
+double takeChangeOfBand(QLevel& L, int lo, int hi);
+
 /// What a solution level's cycle ends with: its update norm (takeChange) and its relative
 /// residual.
 struct CycleNorms {

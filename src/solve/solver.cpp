@@ -12,6 +12,7 @@
 #include "logspace/log_residual.hpp"
 #include "solve/free_box.hpp"
 #include "solve/methods.hpp"
+#include "solve/threads.hpp"
 #include "solve/workspace.hpp"
 #include "util/format.hpp"
 
@@ -105,6 +106,10 @@ void SolverOptions::validate() const {
   if (!(sor_omega >= 0.0 && sor_omega < 2.0)) {
     throw InputError("solver.sor_omega = " + detail::formatNumber(sor_omega) +
                      ": must lie in (0, 2), or be 0 for the paper's omega");
+  }
+  if (threads < 0 || threads > detail::kMaxThreads) {
+    throw InputError("solver.threads = " + std::to_string(threads) + ": must lie in [0, " +
+                     std::to_string(detail::kMaxThreads) + "] (0 = all hardware threads)");
   }
   multigrid.validate();
 }
@@ -293,9 +298,11 @@ using Clock = std::chrono::steady_clock;
 
 // time_ms: the whole call, whatever the solver family counted inside.
 template <class F>
-Solution timed(const Problem& problem, F&& run) {
+Solution timed(const Problem& problem, const SolverOptions& options, F&& run) {
   const auto t0 = Clock::now();
+  const detail::ThreadScope threads(options.threads);
   Solution s = run();
+  s.report.threads = threads.threads();
   if (s.report.box.width == 0) s.report.box = {{0, 0}, problem.width(), problem.height()};
   s.report.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
   return s;
@@ -304,7 +311,7 @@ Solution timed(const Problem& problem, F&& run) {
 }  // namespace
 
 Solution solve(const Problem& problem, const SolverOptions& options) {
-  return timed(problem, [&] {
+  return timed(problem, options, [&] {
     options.validate();
     problem.validate();
     detail::SolverWorkspace ws;
@@ -313,7 +320,7 @@ Solution solve(const Problem& problem, const SolverOptions& options) {
 }
 
 Solution solve(const Problem& problem, const SolverOptions& options, const Field& initial) {
-  return timed(problem, [&] {
+  return timed(problem, options, [&] {
     options.validate();
     problem.validate();
     detail::SolverWorkspace ws;
@@ -330,14 +337,14 @@ Solver::Solver(Solver&&) noexcept = default;
 Solver& Solver::operator=(Solver&&) noexcept = default;
 
 Solution Solver::solve(const Problem& problem) {
-  return timed(problem, [&] {
+  return timed(problem, options_, [&] {
     problem.validate();
     return solveCold(problem, options_, workspace_.get());
   });
 }
 
 Solution Solver::solve(const Problem& problem, const Field& initial) {
-  return timed(problem, [&] {
+  return timed(problem, options_, [&] {
     problem.validate();
     return solveWarm(problem, options_, initial, workspace_.get());
   });
