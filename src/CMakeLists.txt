@@ -1,4 +1,4 @@
-# hbvp::core: the planner itself. Standard library only.
+# hbvp::core: the planner itself. The standard library and OpenMP (libgomp) only.
 file(GLOB HBVP_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/grid/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/solve/*.cpp
