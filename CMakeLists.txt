@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
-project(hbvp VERSION 0.1.0 LANGUAGES CXX)
+project(hbvp VERSION 0.2.0 LANGUAGES CXX)
+include(GNUInstallDirs)
 
 option(HBVP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HBVP_BUILD_BENCH "Build the Google Benchmark binaries" ON)
@@ -28,8 +29,31 @@ if(HBVP_SANITIZE)
   target_compile_definitions(hbvp_build_settings INTERFACE HBVP_POISON_UNINITIALISED)
 endif()
 
+# hbvp/version.hpp: the project's version, for the code that includes it.
+configure_file(include/hbvp/version.hpp.in ${PROJECT_BINARY_DIR}/include/hbvp/version.hpp @ONLY)
+
 add_subdirectory(src)
 add_subdirectory(apps)
+
+# The package: headers, libraries, the CLI, and hbvpConfig.cmake with the exported targets
+# hbvp::core, hbvp::io and hbvp::hbvp, so that find_package(hbvp 0.2) works from another
+# project (examples/cpp; scripts/test.sh installs to a temporary prefix and builds it).
+include(CMakePackageConfigHelpers)
+install(TARGETS hbvp_core hbvp_io hbvp_all EXPORT hbvpTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS hbvp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/hbvp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "*.in" EXCLUDE)
+install(FILES ${PROJECT_BINARY_DIR}/include/hbvp/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hbvp)
+set(HBVP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hbvp)
+install(EXPORT hbvpTargets NAMESPACE hbvp:: DESTINATION ${HBVP_CMAKE_DIR})
+configure_package_config_file(cmake/hbvpConfig.cmake.in ${PROJECT_BINARY_DIR}/hbvpConfig.cmake
+                              INSTALL_DESTINATION ${HBVP_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/hbvpConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/hbvpConfig.cmake ${PROJECT_BINARY_DIR}/hbvpConfigVersion.cmake
+        DESTINATION ${HBVP_CMAKE_DIR})
 
 if(HBVP_BUILD_TESTS)
   enable_testing()

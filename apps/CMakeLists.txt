@@ -1,4 +1,13 @@
 find_package(CLI11 REQUIRED)
-file(GLOB HBVP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hbvp/*.cpp)
-add_executable(hbvp ${HBVP_CLI_SOURCES})
-target_link_libraries(hbvp PRIVATE hbvp::core hbvp::io CLI11::CLI11)
+find_package(nlohmann_json 3 REQUIRED)
+# The command-line tool: one file per subcommand.
+add_executable(hbvp
+    hbvp/main.cpp
+    hbvp/cli_common.cpp
+    hbvp/cmd_check.cpp
+    hbvp/cmd_info.cpp
+    hbvp/cmd_plan.cpp
+    hbvp/cmd_replan.cpp
+    hbvp/cmd_scen.cpp)
+target_link_libraries(hbvp PRIVATE hbvp::build_settings hbvp::core hbvp::io CLI11::CLI11
+                                   nlohmann_json::nlohmann_json)

@@ -2,6 +2,8 @@
 # Quick start, part 2: install what is missing, build everything and run the test suite.
 #   scripts/test.sh             Release build, all tests (and the benchmarks are compiled)
 #   scripts/test.sh --sanitize  AddressSanitizer + UndefinedBehaviorSanitizer build, all tests
+# The Release run then installs hbvp to a temporary prefix and builds and runs examples/cpp
+# against it with find_package(hbvp), as a user's project would.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -16,3 +18,20 @@ else
 fi
 cmake --build "$dir" -j"$(nproc)"
 ctest --test-dir "$dir" --output-on-failure -j"$(nproc)"
+if [ "${1:-}" != "--sanitize" ]; then
+  prefix=$(mktemp -d)
+  trap 'rm -rf "$prefix"' EXIT
+  cmake --install "$dir" --prefix "$prefix/install" >/dev/null
+  cmake -S examples/cpp -B "$prefix/example" -DCMAKE_PREFIX_PATH="$prefix/install" >/dev/null
+  cmake --build "$prefix/example" -j"$(nproc)" >/dev/null
+  "$prefix/example/plan_map" data/maps/arena2.map 1 112 268 190
+  "$prefix/install/bin/hbvp" --version
+  # Bad input: exit 2 and one line.
+  status=0
+  "$prefix/example/plan_map" data/maps/arena2.map 1 112 0 0 2>"$prefix/err" || status=$?
+  if [ "$status" != 2 ] || [ "$(wc -l <"$prefix/err")" != 1 ]; then
+    echo "examples/cpp: a start on an obstacle gave exit $status and: $(cat "$prefix/err")" >&2
+    exit 1
+  fi
+  echo "examples/cpp: built against the installed package, ran, and rejected bad input"
+fi

@@ -2,14 +2,50 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # test oracle only (SparseLU)
 
+find_package(nlohmann_json 3 REQUIRED)
+
 # One executable per component test file, so each can be built and run on its own.
-file(GLOB HBVP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${HBVP_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+set(HBVP_TESTS
+    test_anytime
+    test_cli
+    test_default_solver
+    test_environment
+    test_free_box
+    test_galerkin
+    test_goal_relaxation
+    test_io_changes
+    test_io_fuzz
+    test_io_image
+    test_io_malformed
+    test_io_movingai
+    test_io_ros
+    test_io_writers
+    test_level_kernels
+    test_log_layers
+    test_log_tree
+    test_logspace
+    test_logspace_maps
+    test_map_families
+    test_path
+    test_path_maps
+    test_problem
+    test_replan
+    test_search
+    test_search_scen
+    test_simd_widths
+    test_solve_linear
+    test_solve_shared_maps
+    test_solver_reuse
+    test_threads
+    test_validity
+    test_validity_maps
+    test_worklist_relaxation)
+foreach(name ${HBVP_TESTS})
+  add_executable(${name} ${name}.cpp)
   # src/ too: a few tests check internal components (test_galerkin).
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(${name} PRIVATE hbvp::core hbvp::io GTest::gtest_main Eigen3::Eigen)
+  target_link_libraries(${name} PRIVATE hbvp::build_settings hbvp::core hbvp::io
+                                        GTest::gtest_main Eigen3::Eigen)
   target_compile_definitions(${name} PRIVATE HBVP_SHARED_DIR="${HBVP_SHARED_DIR}"
                                              HBVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              HBVP_CLI_PATH="$<TARGET_FILE:hbvp>")
@@ -24,3 +60,4 @@ endforeach()
 # test_level_kernels calls the vector helpers of every width (src/solve/simd.hpp) directly; as
 # in hbvp_core, GCC's note on the ABI of passing wide vectors does not apply to inlined code.
 target_compile_options(test_level_kernels PRIVATE -Wno-psabi)
+target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)

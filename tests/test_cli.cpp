@@ -11,6 +11,7 @@
 
 #include "cli_runner.hpp"
 #include "hbvp/io/writers.hpp"
+#include "hbvp/version.hpp"
 
 namespace hbvp {
 namespace {
@@ -62,6 +63,15 @@ TEST(Cli, HelpOnEverySubcommand) {
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
   }
+}
+
+TEST(Cli, VersionIsThePackageVersion) {
+  const testing::CliResult r = runCli("--version");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "hbvp " + std::string(hbvp::version()) + "\n");
+  EXPECT_EQ(std::string(hbvp::version()), std::to_string(HBVP_VERSION_MAJOR) + "." +
+                                              std::to_string(HBVP_VERSION_MINOR) + "." +
+                                              std::to_string(HBVP_VERSION_PATCH));
 }
 
 TEST(Cli, InfoJsonOnBundledMap) {

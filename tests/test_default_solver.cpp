@@ -97,6 +97,30 @@ TEST(DefaultSolver, UnderflowFallsBackToLogSpaceAndSaysSo) {
   EXPECT_LT(lowest, -1000.0);
 }
 
+TEST(SolveReport, BriefNamesThePathTheReasonAndTheNumbers) {
+  const Problem open = makeProblem(randomEnvironment({.width = 65, .height = 65, .seed = 3}),
+                                   std::span<const Cell>{});
+  SolverOptions one;
+  one.threads = 1;
+  const Solution s = solve(open, one);
+  const std::string b = s.report.brief();
+  EXPECT_EQ(b.rfind("hbvp: converged, q-space FMG, ", 0), 0u) << b;
+  EXPECT_NE(b.find(std::to_string(s.report.iterations) + " cycle"), std::string::npos) << b;
+  EXPECT_NE(b.find("on 1 thread"), std::string::npos) << b;
+  SolverOptions tree;  // a corridor is a tree: the exact elimination
+  const std::string t = solve(serpentine(10), tree).report.brief();
+  EXPECT_NE(t.find("exact elimination"), std::string::npos) << t;
+  SolverOptions no_tree;
+  no_tree.multigrid.tree_solve = false;
+  const std::string l = solve(serpentine(30), no_tree).report.brief();
+  EXPECT_NE(l.find("log-space multigrid"), std::string::npos) << l;
+  SolverOptions gs;
+  gs.method = Method::Gs;
+  gs.max_iterations = 3;
+  const std::string g = solve(open, gs).report.brief();
+  EXPECT_EQ(g.rfind("gs: iteration-limit, 3 sweeps", 0), 0u) << g;
+}
+
 TEST(DefaultSolver, LinearFirstOffOrUpdateCriterionUseLogSpace) {
   const Problem pb = environment(65, 0.0);
   SolverOptions off;

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "hbvp/error.hpp"
+#include "hbvp/version.hpp"
 
 namespace {
 
@@ -26,7 +27,7 @@ int fail(const std::string& message) {
 int main(int argc, char** argv) {
   CLI::App app{"hbvp: robot path planning with BVP potential fields solved by multigrid"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "hbvp 0.1.0");
+  app.set_version_flag("--version", "hbvp " + std::string(hbvp::version()));
   hbvp::cli::Action run;
   hbvp::cli::addInfoCommand(app, run);
   hbvp::cli::addPlanCommand(app, run);

@@ -145,6 +145,10 @@ struct SolveReport {
   CellBox box;
   int threads = 1;  // threads the solve ran on (SolverOptions::threads, within the budget)
   bool converged() const { return reason == StopReason::Converged; }
+  /// One line: the method, the path that produced the field, why it stopped, the iterations,
+  /// the relative residual, the time and the threads, e.g. "hbvp: converged, q-space FMG,
+  /// 5 cycles, max relative residual 9.5e-07, 152.1 ms on 2 threads".
+  std::string brief() const;
 };
 
 struct Solution {

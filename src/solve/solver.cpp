@@ -90,6 +90,23 @@ void MultigridOptions::validate() const {
   }
 }
 
+std::string SolveReport::brief() const {
+  const char* path = method != Method::Hbvp ? nullptr
+                     : tree_path            ? "exact elimination"
+                     : linear_path          ? "q-space FMG"
+                                            : "log-space multigrid";
+  const bool cycles = method == Method::Hbvp;
+  char line[256];
+  std::snprintf(
+      line, sizeof line, "%s: %s%s%s%s, %d %s, max relative residual %.2g, %.1f ms on %d %s",
+      std::string(toString(method)).c_str(), std::string(toString(reason)).c_str(),
+      path != nullptr ? ", " : "", path != nullptr ? path : "", warm_started ? " (warm start)" : "",
+      iterations,
+      cycles ? (iterations == 1 ? "cycle" : "cycles") : (iterations == 1 ? "sweep" : "sweeps"),
+      max_relative_residual, time_ms, threads, threads == 1 ? "thread" : "threads");
+  return line;
+}
+
 void SolverOptions::validate() const {
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
     throw InputError("solver.tolerance = " + detail::formatNumber(tolerance) +

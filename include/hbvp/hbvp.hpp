@@ -1,0 +1,21 @@
+#pragma once
+// Everything hbvp offers, in one include: the planner (hbvp::core) and its file formats
+// (hbvp::io). Link hbvp::hbvp.
+#include "hbvp/anytime.hpp"
+#include "hbvp/environment.hpp"
+#include "hbvp/error.hpp"
+#include "hbvp/field.hpp"
+#include "hbvp/geometry.hpp"
+#include "hbvp/grid.hpp"
+#include "hbvp/io/change_file.hpp"
+#include "hbvp/io/map_reader.hpp"
+#include "hbvp/io/writers.hpp"
+#include "hbvp/map_families.hpp"
+#include "hbvp/occupancy_map.hpp"
+#include "hbvp/path.hpp"
+#include "hbvp/problem.hpp"
+#include "hbvp/reachability.hpp"
+#include "hbvp/replan.hpp"
+#include "hbvp/search.hpp"
+#include "hbvp/solver.hpp"
+#include "hbvp/version.hpp"
