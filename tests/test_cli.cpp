@@ -276,6 +276,33 @@ TEST(Cli, ScenRunsRows) {
   EXPECT_NEAR(ja["max_length_ratio"].get<double>(), 1.0, 1e-6);  // A* is optimal
 }
 
+TEST(Cli, ASolveThatDidNotConvergeIsNoPlan) {
+  // SOR diverges at eps = 1 on arena2: exit 1, one line naming the method, the reason and the
+  // residuals, no path reported (none is "cut off from every goal").
+  for (const std::string& cmd :
+       {"plan " + kArena + " --goal 273,207 --method sor --epsilon 1 --start 268,190 --json",
+        "check " + kArena + " --goal 273,207 --method sor --epsilon 1",
+        "plan " + kArena + " --goal 273,207 --max-iterations 1 --tolerance 1e-12"}) {
+    SCOPED_TRACE(cmd);
+    const testing::CliResult r = runCli(cmd);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err.rfind("hbvp: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("max relative residual"), std::string::npos) << r.err;
+  }
+  EXPECT_NE(runCli("plan " + kArena + " --goal 273,207 --method sor --epsilon 1")
+                .err.find("sor did not converge (diverging)"),
+            std::string::npos);
+  const testing::CliResult scen =
+      runCli("scen " + kArena + " " + kSource +
+             "/data/maps/arena2.map.scen --limit 3 --max-iterations 1 --tolerance 1e-12");
+  EXPECT_EQ(scen.code, 1) << scen.out;
+  EXPECT_NE(scen.err.find("hbvp did not converge (iteration-limit)"), std::string::npos)
+      << scen.err;
+}
+
 TEST(Cli, ThreadsGiveTheSameOutput) {
   // scen runs its goals on the threads, plan its starts; every number but the times is the same.
   const std::string scen =

@@ -160,6 +160,17 @@ Loaded load(const MapArgs& a, const SolveArgs& s) {
   return out;
 }
 
+void requireConverged(const SolveReport& r) {
+  if (r.converged()) return;
+  char numbers[160];
+  std::snprintf(numbers, sizeof numbers,
+                " after %d %s: stopping norm %.3g (%s), max relative residual %.3g", r.iterations,
+                r.method == Method::Hbvp ? "cycles" : "sweeps", r.residual,
+                std::string(toString(r.criterion)).c_str(), r.max_relative_residual);
+  throw Error(std::string(toString(r.method)) + " did not converge (" +
+              std::string(toString(r.reason)) + ")" + numbers + "; no plan");
+}
+
 Computed computeField(const Problem& problem, const SolveArgs& args, Solver* solver) {
   Computed c;
   if (args.isSearch()) {
@@ -179,6 +190,7 @@ Computed computeField(const Problem& problem, const SolveArgs& args, Solver* sol
     return c;
   }
   Solution sol = solver != nullptr ? solver->solve(problem) : solve(problem, args.solverOptions());
+  requireConverged(sol.report);
   c.field = std::move(sol.field);
   c.solve = toJson(sol.report);
   c.time_ms = sol.report.time_ms;

@@ -58,6 +58,9 @@ struct Computed {
   nlohmann::json solve;  // the "solve" JSON object
   double time_ms = 0.0;
 };
+/// Throws hbvp::Error (exit 1: "hbvp: error: ...") naming the method, why it stopped and its
+/// residuals when `report` did not converge: a field that did not converge is never a plan.
+void requireConverged(const SolveReport& report);
 /// `solver` (optional): a Solver kept across calls on maps of one size (hbvp scen solves once
 /// per goal: the levels are updated around the moved goal instead of rebuilt).
 Computed computeField(const Problem& problem, const SolveArgs& args, Solver* solver = nullptr);

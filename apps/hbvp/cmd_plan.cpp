@@ -83,6 +83,7 @@ int runPlan(const PlanArgs& a) {
     AnytimeOptions ao;
     ao.solver = a.solve.solverOptions();
     levels = solveAnytime(in.problem, ao);
+    requireConverged(levels.back().report);  // the finest level's field is the plan
     computed.field = levels.back().field;
     computed.solve = toJson(levels.back().report);
     computed.time_ms = levels.back().ready_ms;

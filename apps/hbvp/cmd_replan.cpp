@@ -56,7 +56,8 @@ int runReplan(const ReplanArgs& a) {
   Replanner planner(in.map, goals, po, so);
 
   auto stepJson = [&](const SolveReport& report) {
-    const ValidityReport v = checkValidity(planner.problem(), planner.field());
+    requireConverged(report);  // a step whose re-solve failed is not a plan
+    const ValidityReport v = checkValidity(planner.problem(), planner.field(), a.solve.threads);
     nlohmann::json j = {{"solve", toJson(report)},
                         {"reachable_cells", v.reachable_cells},
                         {"valid_cells", v.valid_cells},
