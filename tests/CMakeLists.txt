@@ -10,6 +10,7 @@ set(HBVP_TESTS
     test_cli
     test_default_solver
     test_environment
+    test_field_hashes
     test_free_box
     test_galerkin
     test_goal_relaxation
