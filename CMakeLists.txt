@@ -24,7 +24,7 @@ if(HBVP_SANITIZE)
   # -O1 -g1, after the build type's -O2 -g: the sanitized build compiles in half the time, its
   # tests run as fast, and the reports keep their line numbers.
   target_compile_options(hbvp_build_settings INTERFACE -O1 -g1)
-  # Uninitialised level arrays start as NaN (src/solve/level_memory.hpp): a read before write
+  # Uninitialised level arrays start as NaN (src/kernels/level_memory.hpp): a read before write
   # shows up in the tests.
   target_compile_definitions(hbvp_build_settings INTERFACE HBVP_POISON_UNINITIALISED)
 endif()

@@ -18,7 +18,7 @@ foreach(name ${HBVP_BENCHES})
 endforeach()
 # Their own mains, with options (bench_paper writes JSON too).
 target_link_libraries(bench_paper PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
-# bench_simd switches the vector kernels' width, an internal setting (src/solve/simd.hpp).
+# bench_simd switches the vector kernels' width, an internal setting (src/kernels/simd.hpp).
 target_include_directories(bench_simd PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(bench_families PRIVATE CLI11::CLI11)
 target_link_libraries(bench_threads PRIVATE CLI11::CLI11)

@@ -1,4 +1,4 @@
-// The vector kernels at each width this CPU runs (src/solve/simd.hpp: 8 lanes with AVX-512,
+// The vector kernels at each width this CPU runs (src/kernels/simd.hpp: 8 lanes with AVX-512,
 // 4 with AVX2, 2 with SSE2), side by side in one process: every round solves once at each
 // width in turn, so the widths share the machine's state (the VM's speed drifts between
 // processes and over minutes). Counters: the median per width, ms_8, ms_4, ms_2 (ns per cell
@@ -17,7 +17,7 @@
 #include "../tests/solve_support.hpp"
 #include "hbvp/solver.hpp"
 #include "paper_common.hpp"
-#include "solve/simd.hpp"
+#include "kernels/simd.hpp"
 
 namespace {
 

@@ -68,7 +68,7 @@ inline void writePerformanceMd(const std::filesystem::path& file, const Report& 
        "(read + write) and the free-node mask, 24 B/cell (red-black too: black row y - 1 is "
        "relaxed right after red row y, one pass over memory). The red-black sweep, the residual, "
        "the transfers and the norms run on vectors of 8, 4 or 2 nodes, compiled for AVX-512, AVX2 "
-       "and the baseline, the widest the CPU has (src/solve/simd.hpp). V-cycles: paper mode, 8 "
+       "and the baseline, the widest the CPU has (src/kernels/simd.hpp). V-cycles: paper mode, 8 "
        "cycles "
        "on the "
        "finest level, its `LevelReport::time_ms` / (cycles x fine cells), the coarse levels "

@@ -1,5 +1,13 @@
 # hbvp::core: the planner itself. The standard library and OpenMP (libgomp) only.
-# Sources are listed, one folder per line group, so that a new file is a reviewed change.
+# Sources are listed, not globbed. The folders in the order of their dependencies, each
+# including only those before it (grid and util: the vocabulary everything uses):
+#   kernels/    vector and thread primitives, level memory
+#   qspace/     the q-space levels, their sweeps and passes, the stationary solvers
+#   multigrid/  Algorithms 1-2, Galerkin coarse levels, the q-space FMG
+#   logspace/   the log-space solvers (LogGs, the log-space multigrid)
+#   exact/      direct eliminations on trees of cells and of corridors
+#   solver/     solve() and Solver, the default's strategy, the free cells' box, the workspace
+#   path/, search/, plan/   streamlines and validity, graph search, anytime and replanning
 add_library(hbvp_core
     grid/map_families.cpp
     grid/map_random.cpp
@@ -7,23 +15,19 @@ add_library(hbvp_core
     grid/problem.cpp
     grid/random_environment.cpp
     grid/reachability.cpp
-    solve/free_box.cpp
-    solve/gauss_seidel.cpp
-    solve/level_kernels.cpp
-    solve/level_memory.cpp
-    solve/parallel.cpp
-    solve/q_level.cpp
-    solve/red_black_sweep.cpp
-    solve/simd_lanes.cpp
-    solve/solver.cpp
-    solve/sor.cpp
-    solve/stationary.cpp
-    solve/worklist_relaxation.cpp
-    solve/workspace.cpp
+    kernels/level_memory.cpp
+    kernels/parallel.cpp
+    kernels/simd_lanes.cpp
+    qspace/level_kernels.cpp
+    qspace/q_level.cpp
+    qspace/red_black_sweep.cpp
+    qspace/stationary.cpp
+    qspace/worklist_relaxation.cpp
     multigrid/banded_lu.cpp
     multigrid/fmg_linear.cpp
     multigrid/galerkin_cycle.cpp
     multigrid/galerkin_fit.cpp
+    multigrid/galerkin_reuse.cpp
     multigrid/galerkin_rows.cpp
     multigrid/galerkin_setup.cpp
     multigrid/galerkin_smooth.cpp
@@ -32,14 +36,17 @@ add_library(hbvp_core
     logspace/log_bands.cpp
     logspace/log_common.cpp
     logspace/log_gauss_seidel.cpp
-    logspace/log_layers.cpp
     logspace/log_march.cpp
     logspace/log_multigrid.cpp
     logspace/log_residual.cpp
-    logspace/log_tree.cpp
     logspace/w_amg.cpp
     logspace/w_krylov.cpp
     logspace/w_system.cpp
+    exact/log_layers.cpp
+    exact/log_tree.cpp
+    solver/free_box.cpp
+    solver/solver.cpp
+    solver/strategy.cpp
     path/clearance.cpp
     path/metrics.cpp
     path/streamline.cpp
@@ -60,12 +67,12 @@ target_include_directories(hbvp_core
                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # OpenMP (GCC's libgomp) runs the row bands of the kernels on the solve's threads
-# (src/solve/parallel.hpp). Warnings and sanitizers stay with this build (BUILD_INTERFACE):
+# (src/kernels/parallel.hpp). Warnings and sanitizers stay with this build (BUILD_INTERFACE):
 # an installed hbvp imposes neither on its users.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(hbvp_core PRIVATE $<BUILD_INTERFACE:hbvp::build_settings>
                                         OpenMP::OpenMP_CXX)
-# The vector kernels are compiled for AVX-512 and AVX2 too (src/solve/simd.hpp); without
+# The vector kernels are compiled for AVX-512 and AVX2 too (src/kernels/simd.hpp); without
 # contraction into FMA every width rounds as the baseline's does, so a solve gives the same
 # field and the same cycle count on every x86-64 machine (test_simd_widths).
 # -Wno-psabi: the vector helpers are always inlined, so the ABI for passing 32- and 64-byte

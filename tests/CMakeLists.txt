@@ -58,7 +58,10 @@ foreach(name ${HBVP_TESTS})
   # long suites (every shared map in the log-space and path tests) over the cores.
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 900)
 endforeach()
-# test_level_kernels calls the vector helpers of every width (src/solve/simd.hpp) directly; as
+# test_level_kernels calls the vector helpers of every width (src/kernels/simd.hpp) directly; as
 # in hbvp_core, GCC's note on the ABI of passing wide vectors does not apply to inlined code.
 target_compile_options(test_level_kernels PRIVATE -Wno-psabi)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+# The layout: no folder of src/ includes one above it.
+add_test(NAME Layout.NoFolderIncludesOneAboveIt
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh)

@@ -3,8 +3,8 @@
 // coarse correction, 4 sweeps) on Galerkin levels, driven by the tests without the solver's
 // FMG start, give-up rules or positivity handling of the start: for comparing cycle shapes.
 #include "multigrid/galerkin.hpp"
-#include "solve/q_level.hpp"
-#include "solve/relax.hpp"
+#include "qspace/q_level.hpp"
+#include "qspace/relax.hpp"
 
 namespace hbvp::testing {
 

@@ -11,8 +11,8 @@
 #include "hbvp/path.hpp"
 #include "hbvp/reachability.hpp"
 #include "hbvp/solver.hpp"
-#include "solve/methods.hpp"
-#include "solve/q_level.hpp"
+#include "multigrid/fmg.hpp"
+#include "qspace/q_level.hpp"
 #include "solve_oracle.hpp"
 #include "test_field_checks.hpp"
 #include "test_logspace_util.hpp"
@@ -142,7 +142,7 @@ TEST(DefaultSolver, PerturbedFieldsAreCompleteOnEitherPath) {
   }
 }
 
-// The drift's exponential factored out (solve/q_level.hpp, Gauge): u = q / g.
+// The drift's exponential factored out (qspace/q_level.hpp, Gauge): u = q / g.
 TEST(DefaultSolver, SymmetricGaugeOnlyForAUniformDriftWithinRange) {
   Problem pb = environment(65, 0.0);
   EXPECT_FALSE(detail::symmetricGauge(pb));  // eps = 0: already symmetric

@@ -1,5 +1,5 @@
 // The default solver works on the bounding box of the goals and free cells
-// (src/solve/free_box.hpp): the same field as the box solved on its own, -inf outside, and the
+// (src/solver/free_box.hpp): the same field as the box solved on its own, -inf outside, and the
 // box in the report.
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include "hbvp/map_families.hpp"
 #include "hbvp/path.hpp"
 #include "hbvp/solver.hpp"
-#include "solve/free_box.hpp"
+#include "solver/free_box.hpp"
 
 namespace hbvp {
 namespace {

@@ -11,7 +11,7 @@
 #include "galerkin_driver.hpp"
 #include "hbvp/solver.hpp"
 #include "multigrid/galerkin.hpp"
-#include "solve/q_level.hpp"
+#include "qspace/q_level.hpp"
 #include "solve_oracle.hpp"
 #include "solve_support.hpp"
 

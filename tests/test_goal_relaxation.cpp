@@ -12,7 +12,7 @@
 #include "hbvp/error.hpp"
 #include "hbvp/solver.hpp"
 #include "multigrid/goal_relaxation.hpp"
-#include "solve/q_level.hpp"
+#include "qspace/q_level.hpp"
 #include "solve_support.hpp"
 
 namespace hbvp {

@@ -1,4 +1,4 @@
-// The vector kernels of a QLevel (solve/red_black_sweep.cpp, solve/level_kernels.cpp) against
+// The vector kernels of a QLevel (qspace/red_black_sweep.cpp, qspace/level_kernels.cpp) against
 // plain scalar loops, on levels whose rows are shorter than, equal to and longer than one
 // vector, with uniform and per-node stencils, with and without a right-hand side. Core tests:
 // no files on disk.
@@ -17,8 +17,8 @@
 #include "hbvp/reachability.hpp"
 #include "logspace/log_residual.hpp"
 #include "multigrid/hierarchy.hpp"
-#include "solve/relax.hpp"
-#include "solve/simd.hpp"
+#include "qspace/relax.hpp"
+#include "kernels/simd.hpp"
 #include "solve_support.hpp"
 
 namespace hbvp {

@@ -1,4 +1,4 @@
-// The layer solver (src/logspace/log_layers.cpp): free space shaped as a tree of corridors
+// The layer solver (src/exact/log_layers.cpp): free space shaped as a tree of corridors
 // several cells wide, solved exactly by block elimination along breadth-first layers, in log
 // space. Checked against Eigen's SparseLU where q is representable and by its residual where
 // q lies far below double's range; open maps are rejected; the default solver takes this path
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "hbvp/solver.hpp"
-#include "logspace/log_layers.hpp"
+#include "exact/log_layers.hpp"
 #include "solve_oracle.hpp"
 #include "solve_support.hpp"
 #include "test_field_checks.hpp"

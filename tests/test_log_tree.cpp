@@ -1,4 +1,4 @@
-// The exact tree solver (src/logspace/log_tree.cpp): free space without loops (perfect mazes)
+// The exact tree solver (src/exact/log_tree.cpp): free space without loops (perfect mazes)
 // solved by elimination along the tree, in log space. Checked against Eigen's SparseLU where q
 // is representable, and against closed forms of 1-wide corridors where q lies far below
 // double's range; loops are rejected; the default solver takes this path and says so.
@@ -12,7 +12,7 @@
 
 #include "hbvp/reachability.hpp"
 #include "hbvp/solver.hpp"
-#include "logspace/log_tree.hpp"
+#include "exact/log_tree.hpp"
 #include "solve_oracle.hpp"
 #include "test_field_checks.hpp"
 #include "test_logspace_util.hpp"

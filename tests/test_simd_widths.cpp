@@ -1,4 +1,4 @@
-// The vector kernels run on 8, 4 or 2 lanes (AVX-512, AVX2, SSE2; src/solve/simd.hpp), and
+// The vector kernels run on 8, 4 or 2 lanes (AVX-512, AVX2, SSE2; src/kernels/simd.hpp), and
 // every width must give the same field bit for bit, with the same iteration counts: each lane
 // does the scalar code's operations in its order, and the one scan across lanes (the Galerkin
 // smoother's) always spans 8 nodes. Every width that this CPU runs is solved in this process
@@ -15,7 +15,7 @@
 #include "hbvp/environment.hpp"
 #include "hbvp/replan.hpp"
 #include "hbvp/solver.hpp"
-#include "solve/simd.hpp"
+#include "kernels/simd.hpp"
 #include "solve_support.hpp"
 #include "test_mazes.hpp"
 

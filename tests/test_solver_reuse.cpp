@@ -1,4 +1,4 @@
-// hbvp::Solver keeps its levels between solves (solve/workspace.hpp). Reusing them must not
+// hbvp::Solver keeps its levels between solves (solver/workspace.hpp). Reusing them must not
 // change a single bit of the result, whatever the sequence of map sizes, and the report's
 // time must cover the setup. Core tests: no files on disk.
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 
 #include "hbvp/error.hpp"
 #include "hbvp/solver.hpp"
-#include "solve/level_memory.hpp"
+#include "kernels/level_memory.hpp"
 #include "solve_support.hpp"
 
 namespace hbvp {

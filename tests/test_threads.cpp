@@ -16,13 +16,13 @@
 #include "hbvp/problem.hpp"
 #include "hbvp/solver.hpp"
 #include "shared_maps.hpp"
-#include "solve/threads.hpp"
+#include "kernels/threads.hpp"
 
 namespace hbvp {
 namespace {
 
 // The passes split their rows over the threads only on levels of half a million nodes or more
-// (solve/threads.hpp); here on every level of 4096 nodes or more, so that the small maps and
+// (kernels/threads.hpp); here on every level of 4096 nodes or more, so that the small maps and
 // the coarse levels run the parallel passes too.
 class SmallLevelsInParallel : public ::testing::Environment {
  public:

@@ -1,4 +1,4 @@
-// Work-list relaxation of the solution level (solve/worklist_relaxation.hpp) and its use at the
+// Work-list relaxation of the solution level (qspace/worklist_relaxation.hpp) and its use at the
 // end of the default solver's q-space cycles (MultigridOptions::leftover_relaxation). Core
 // tests: no files on disk.
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "hbvp/solver.hpp"
-#include "solve/q_level.hpp"
-#include "solve/relax.hpp"
-#include "solve/worklist_relaxation.hpp"
+#include "qspace/q_level.hpp"
+#include "qspace/relax.hpp"
+#include "qspace/worklist_relaxation.hpp"
 #include "solve_support.hpp"
 
 namespace hbvp {

@@ -1,5 +1,5 @@
 #include "logspace/log_common.hpp"
-#include "solve/level_memory.hpp"
+#include "kernels/level_memory.hpp"
 #include "util/worst.hpp"
 
 namespace hbvp::detail {

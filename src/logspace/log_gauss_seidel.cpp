@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "logspace/log_common.hpp"
-#include "solve/methods.hpp"
+#include "logspace/logspace.hpp"
 
 namespace hbvp::detail {
 namespace {

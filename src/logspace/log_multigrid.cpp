@@ -19,7 +19,7 @@
 #include "logspace/log_bands.hpp"
 #include "logspace/log_common.hpp"
 #include "logspace/log_workspace.hpp"
-#include "solve/methods.hpp"
+#include "logspace/logspace.hpp"
 
 namespace hbvp::detail {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "solve/simd.hpp"
+#include "kernels/simd.hpp"
 #include "util/worst.hpp"
 
 namespace hbvp::detail {

@@ -8,14 +8,13 @@
 #include <string>
 
 #include "multigrid/attempt_monitor.hpp"
+#include "multigrid/fmg.hpp"
 #include "multigrid/galerkin.hpp"
 #include "multigrid/goal_relaxation.hpp"
 #include "multigrid/hierarchy.hpp"
-#include "solve/methods.hpp"
-#include "solve/relax.hpp"
-#include "solve/stationary.hpp"
-#include "solve/worklist_relaxation.hpp"
-#include "solve/workspace.hpp"
+#include "qspace/relax.hpp"
+#include "qspace/stationary.hpp"
+#include "qspace/worklist_relaxation.hpp"
 #include "util/format.hpp"
 
 namespace hbvp::detail {
@@ -38,7 +37,7 @@ class LinearFmg {
   /// `ws` (may be null): the levels are built in its buffers (Galerkin levels updated around
   /// the cells that changed since its last problem, where few did) and handed back by the
   /// destructor. `gauge` (Galerkin levels only, may be null): solve for u = q / g.
-  LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt, SolverWorkspace* ws,
+  LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt, FmgScratch* ws,
             const Gauge* gauge = nullptr)
       : opt_(opt), ws_(ws), attempt_(attempt), start_(Clock::now()) {
     const MultigridOptions& mg = opt.multigrid;
@@ -496,7 +495,7 @@ class LinearFmg {
   static constexpr double kCoarsestTolerance = 1e-14;
 
   const SolverOptions& opt_;
-  SolverWorkspace* ws_ = nullptr;  // holds the levels between solves (may be null)
+  FmgScratch* ws_ = nullptr;  // holds the levels between solves (may be null)
   std::vector<QLevel> levels_;     // only the finest with Galerkin coarse levels
   std::optional<GalerkinHierarchy> galerkin_;
   std::vector<double> coarse_ms_;
@@ -527,7 +526,7 @@ bool withinTime(const SolverOptions& o, double spent_ms) {
 }  // namespace
 
 Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options,
-                              SolverWorkspace* ws) {
+                              FmgScratch* ws) {
   LinearFmg fmg(problem, options, false, ws);  // every level and scratch array (in ws's)
   return fmg.run();
 }
@@ -561,7 +560,7 @@ SolverOptions attemptOptions(const SolverOptions& options, MultigridOptions::Coa
 }  // namespace
 
 Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
-                            const Field* initial, SolverWorkspace* ws, const Gauge* gauge) {
+                            const Field* initial, FmgScratch* ws, const Gauge* gauge) {
   // Galerkin levels first: 2-5x fewer cycles than dilated masks on the shared maps.
   const SolverOptions galerkin = attemptOptions(options, MultigridOptions::CoarseMask::Galerkin);
   LinearFmg fmg(problem, galerkin, true, ws, gauge);

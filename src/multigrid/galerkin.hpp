@@ -15,8 +15,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "solve/q_level.hpp"
-#include "solve/relax.hpp"
+#include "qspace/q_level.hpp"
+#include "qspace/relax.hpp"
 
 namespace hbvp::detail {
 

@@ -4,9 +4,9 @@
 #include <chrono>
 
 #include "multigrid/galerkin.hpp"
-#include "solve/parallel.hpp"
-#include "solve/relax.hpp"
-#include "solve/simd.hpp"
+#include "kernels/parallel.hpp"
+#include "qspace/relax.hpp"
+#include "kernels/simd.hpp"
 
 namespace hbvp::detail {
 

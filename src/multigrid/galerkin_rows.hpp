@@ -11,7 +11,7 @@
 #include <utility>
 
 #include "multigrid/galerkin.hpp"
-#include "solve/simd.hpp"
+#include "kernels/simd.hpp"
 
 namespace hbvp::detail::galerkin_rows {
 

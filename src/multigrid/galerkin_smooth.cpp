@@ -20,8 +20,8 @@
 #include <algorithm>
 
 #include "multigrid/galerkin.hpp"
-#include "solve/parallel.hpp"
-#include "solve/simd.hpp"
+#include "kernels/parallel.hpp"
+#include "kernels/simd.hpp"
 
 namespace hbvp::detail {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 
-#include "solve/relax.hpp"
+#include "qspace/relax.hpp"
 
 namespace hbvp::detail {
 

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "solve/parallel.hpp"
-#include "solve/simd.hpp"
+#include "kernels/parallel.hpp"
+#include "kernels/simd.hpp"
 
 namespace hbvp::detail {
 namespace {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "hbvp/solver.hpp"
-#include "solve/q_level.hpp"
+#include "qspace/q_level.hpp"
 
 namespace hbvp::detail {
 

@@ -12,7 +12,7 @@
 #include "hbvp/path.hpp"
 #include "hbvp/reachability.hpp"
 #include "search/grid_moves.hpp"
-#include "solve/parallel.hpp"
+#include "kernels/parallel.hpp"
 
 namespace hbvp {
 namespace {

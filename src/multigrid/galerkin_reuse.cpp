@@ -1,6 +1,6 @@
-// The levels a Solver keeps between solves (workspace.hpp): rebuilt in place, or updated
-// around the cells that changed.
-#include "solve/workspace.hpp"
+// The Galerkin levels the q-space FMG keeps between solves (fmg.hpp, FmgScratch): rebuilt in
+// place, or updated around the cells that changed.
+#include "multigrid/fmg.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -46,7 +46,7 @@ std::optional<CoarseBox> changedRows(const QLevel& old, const Problem& pb, const
 
 }  // namespace
 
-void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, SolverWorkspace* ws,
+void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, FmgScratch* ws,
                          QLevel& fine, std::optional<GalerkinHierarchy>& galerkin,
                          const Gauge* gauge) {
   std::optional<CoarseBox> changed;
@@ -75,7 +75,7 @@ void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, SolverWo
   }
 }
 
-void returnGalerkinLevels(SolverWorkspace& ws, QLevel& fine,
+void returnGalerkinLevels(FmgScratch& ws, QLevel& fine,
                           std::optional<GalerkinHierarchy>& galerkin) {
   ws.fine = std::move(fine);
   ws.galerkin = std::move(galerkin);

@@ -28,11 +28,12 @@
 #include <algorithm>
 #include <array>
 
-#include "solve/norm_rows.hpp"
-#include "solve/parallel.hpp"
-#include "solve/relax.hpp"
-#include "solve/residual_row.hpp"
-#include "solve/simd.hpp"
+#include "qspace/norm_rows.hpp"
+#include "kernels/parallel.hpp"
+#include "qspace/relax.hpp"
+#include "qspace/residual_row.hpp"
+#include "kernels/simd.hpp"
+#include "qspace/simd_weights.hpp"
 
 namespace hbvp::detail {
 namespace {

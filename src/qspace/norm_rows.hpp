@@ -10,9 +10,10 @@
 #include <limits>
 #include <vector>
 
-#include "solve/parallel.hpp"
-#include "solve/relax.hpp"
-#include "solve/simd.hpp"
+#include "kernels/parallel.hpp"
+#include "qspace/relax.hpp"
+#include "kernels/simd.hpp"
+#include "qspace/simd_weights.hpp"
 
 namespace hbvp::detail {
 

@@ -1,4 +1,4 @@
-#include "logspace/log_layers.hpp"
+#include "exact/log_layers.hpp"
 
 #include <algorithm>
 #include <array>
@@ -7,9 +7,9 @@
 
 #include "logspace/log_common.hpp"
 #include "logspace/log_residual.hpp"
-#include "logspace/log_tree.hpp"
-#include "solve/level_memory.hpp"
-#include "solve/simd.hpp"
+#include "exact/log_tree.hpp"
+#include "kernels/level_memory.hpp"
+#include "kernels/simd.hpp"
 
 namespace hbvp::detail {
 namespace {

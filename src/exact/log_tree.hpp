@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "hbvp/solver.hpp"
-#include "solve/level_memory.hpp"
+#include "kernels/level_memory.hpp"
 
 namespace hbvp::detail {
 
@@ -55,7 +55,7 @@ struct PaddedTree {
 
 /// Arrays of one tree solve, kept by a Solver between solves. Cells are indices into the map
 /// padded by one obstacle ring, so neighbour k of c is c + offset[k] without bounds checks.
-/// Level arrays (huge pages, solve/level_memory.hpp): a first `hbvp plan` on a maze otherwise
+/// Level arrays (huge pages, kernels/level_memory.hpp): a first `hbvp plan` on a maze otherwise
 /// spends most of its solve in small-page faults. Position arrays are reserved for every cell
 /// up front, so that they never grow by reallocation.
 struct TreeScratch {

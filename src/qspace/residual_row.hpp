@@ -6,8 +6,9 @@
 #include <cmath>
 #include <cstddef>
 
-#include "solve/relax.hpp"
-#include "solve/simd.hpp"
+#include "qspace/relax.hpp"
+#include "kernels/simd.hpp"
+#include "qspace/simd_weights.hpp"
 
 namespace hbvp::detail {
 

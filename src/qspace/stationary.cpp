@@ -1,4 +1,5 @@
-#include "solve/stationary.hpp"
+// The stationary solvers (BVP-GS and BVP-SOR of the paper) and the iteration loop they share.
+#include "qspace/stationary.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -62,6 +63,20 @@ Solution runStationary(const Problem& problem, const SolverOptions& options, Ord
   Solution sol{toField(L), std::move(rep)};
   sol.report.max_relative_residual = maxRelativeResidual(L);
   return sol;
+}
+
+// BVP-GS: Gauss-Seidel on eq. (2), lexicographic (the paper's) or red-black (vectorisable).
+Solution solveGaussSeidel(const Problem& problem, const SolverOptions& options) {
+  const Order order = options.method == Method::GsRedBlack ? Order::RedBlack : Order::Lexicographic;
+  return runStationary(problem, options, order, 1.0);
+}
+
+// BVP-SOR: eq. (3), lexicographic sweeps with the paper's omega = 4 / (2 + sqrt(4 - c^2)),
+// c = cos(pi/m) + cos(pi/n), m x n the grid size.
+Solution solveSor(const Problem& problem, const SolverOptions& options) {
+  const double w = options.sor_omega;  // range checked by SolverOptions::validate
+  const double omega = w > 0.0 ? w : paperSorOmega(problem.width(), problem.height());
+  return runStationary(problem, options, Order::Lexicographic, omega);
 }
 
 }  // namespace hbvp::detail

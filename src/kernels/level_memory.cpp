@@ -1,4 +1,4 @@
-#include "solve/level_memory.hpp"
+#include "kernels/level_memory.hpp"
 
 #include <cstdint>
 #include <cstdlib>

@@ -1,4 +1,4 @@
-#include "solve/q_level.hpp"
+#include "qspace/q_level.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "hbvp/reachability.hpp"
-#include "solve/relax.hpp"
+#include "qspace/relax.hpp"
 #include "util/worst.hpp"
 
 namespace hbvp::detail {

@@ -1,8 +1,8 @@
-#include "solve/worklist_relaxation.hpp"
+#include "qspace/worklist_relaxation.hpp"
 
 #include <cmath>
 
-#include "solve/relax.hpp"
+#include "qspace/relax.hpp"
 
 namespace hbvp::detail {
 namespace {

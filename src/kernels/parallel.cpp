@@ -1,5 +1,5 @@
 // The process's budget of threads (parallel.hpp).
-#include "solve/threads.hpp"
+#include "kernels/threads.hpp"
 
 #include <algorithm>
 #include <atomic>

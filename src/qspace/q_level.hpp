@@ -13,7 +13,7 @@
 
 #include "hbvp/field.hpp"
 #include "hbvp/problem.hpp"
-#include "solve/level_memory.hpp"
+#include "kernels/level_memory.hpp"
 
 namespace hbvp::detail {
 

@@ -11,8 +11,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "solve/level_memory.hpp"
-#include "solve/q_level.hpp"
+#include "kernels/level_memory.hpp"
+#include "qspace/q_level.hpp"
 
 namespace hbvp::detail {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "solve/simd.hpp"
+#include "kernels/simd.hpp"
 
 namespace hbvp::detail::simd {
 namespace {

@@ -1,11 +1,11 @@
 // The free cells' bounding box (free_box.hpp).
-#include "solve/free_box.hpp"
+#include "solver/free_box.hpp"
 
 #include <algorithm>
 #include <limits>
 #include <vector>
 
-#include "solve/level_memory.hpp"
+#include "kernels/level_memory.hpp"
 
 namespace hbvp::detail {
 

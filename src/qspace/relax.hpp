@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <limits>
 
-#include "solve/q_level.hpp"
+#include "qspace/q_level.hpp"
 
 namespace hbvp::detail {
 

@@ -12,7 +12,7 @@
 #include <algorithm>
 #include <cstddef>
 
-#include "solve/threads.hpp"
+#include "kernels/threads.hpp"
 
 namespace hbvp::detail {
 

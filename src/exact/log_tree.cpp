@@ -1,4 +1,4 @@
-#include "logspace/log_tree.hpp"
+#include "exact/log_tree.hpp"
 
 #include <algorithm>
 #include <array>
@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "logspace/log_common.hpp"
-#include "solve/level_memory.hpp"
+#include "kernels/level_memory.hpp"
 #include "util/worst.hpp"
 
 namespace hbvp::detail {

@@ -23,7 +23,7 @@
 #include <optional>
 
 #include "hbvp/solver.hpp"
-#include "solve/level_memory.hpp"
+#include "kernels/level_memory.hpp"
 
 namespace hbvp::detail {
 

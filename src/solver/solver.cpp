@@ -1,0 +1,192 @@
+#include "hbvp/solver.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "hbvp/error.hpp"
+#include "kernels/threads.hpp"
+#include "logspace/log_residual.hpp"
+#include "solver/strategy.hpp"
+#include "solver/workspace.hpp"
+#include "util/format.hpp"
+
+namespace hbvp {
+std::string_view toString(Method m) {
+  switch (m) {
+    case Method::Hbvp:
+      return "hbvp";
+    case Method::Sor:
+      return "sor";
+    case Method::Gs:
+      return "gs";
+    case Method::GsRedBlack:
+      return "gs-rb";
+    case Method::LogGs:
+      return "loggs";
+  }
+  return "?";
+}
+
+Method parseMethod(std::string_view name) {
+  for (Method m : {Method::Hbvp, Method::Sor, Method::Gs, Method::GsRedBlack, Method::LogGs}) {
+    if (toString(m) == name) return m;
+  }
+  throw InputError("solver.method = '" + std::string(name) +
+                   "': must be one of hbvp, sor, gs, gs-rb, loggs");
+}
+
+std::string_view toString(StopCriterion c) {
+  return c == StopCriterion::UpdateMaxNorm ? "update-max-norm" : "relative-residual";
+}
+
+std::string_view toString(StopReason r) {
+  switch (r) {
+    case StopReason::Converged:
+      return "converged";
+    case StopReason::IterationLimit:
+      return "iteration-limit";
+    case StopReason::TimeLimit:
+      return "time-limit";
+    case StopReason::Diverging:
+      return "diverging";
+  }
+  return "?";
+}
+
+namespace {
+
+// Throws "multigrid.NAME = V: must lie in [LO, HI]" (plus `unit`) unless LO <= V <= HI.
+void requireRange(const char* name, int value, int lo, int hi, const char* unit = "") {
+  if (value < lo || value > hi) {
+    throw InputError(std::string("multigrid.") + name + " = " + std::to_string(value) +
+                     ": must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" +
+                     unit);
+  }
+}
+
+}  // namespace
+
+void MultigridOptions::validate() const {
+  requireRange("pre_smooth", pre_smooth, 0, 100);
+  requireRange("post_smooth", post_smooth, 0, 100);
+  if (pre_smooth + post_smooth == 0) {
+    throw InputError("multigrid: pre_smooth + post_smooth must be at least 1");
+  }
+  if (max_cycles < 1) {
+    throw InputError("multigrid.max_cycles = " + std::to_string(max_cycles) + ": must be >= 1");
+  }
+  requireRange("goal_sweeps", goal_sweeps, 0, 100);
+  requireRange("goal_radius", goal_radius, 1, 64, " cells");
+  requireRange("coarse_sweeps", coarse_sweeps, 0, 100);
+  if (coarsest_cells < 2) {
+    throw InputError("multigrid.coarsest_cells = " + std::to_string(coarsest_cells) +
+                     ": must be >= 2");
+  }
+}
+
+std::string SolveReport::brief() const {
+  const char* path = method != Method::Hbvp ? nullptr
+                     : tree_path            ? "exact elimination"
+                     : linear_path          ? "q-space FMG"
+                                            : "log-space multigrid";
+  const bool cycles = method == Method::Hbvp;
+  char line[256];
+  std::snprintf(
+      line, sizeof line, "%s: %s%s%s%s, %d %s, max relative residual %.2g, %.1f ms on %d %s",
+      std::string(toString(method)).c_str(), std::string(toString(reason)).c_str(),
+      path != nullptr ? ", " : "", path != nullptr ? path : "", warm_started ? " (warm start)" : "",
+      iterations,
+      cycles ? (iterations == 1 ? "cycle" : "cycles") : (iterations == 1 ? "sweep" : "sweeps"),
+      max_relative_residual, time_ms, threads, threads == 1 ? "thread" : "threads");
+  return line;
+}
+
+void SolverOptions::validate() const {
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
+    throw InputError("solver.tolerance = " + detail::formatNumber(tolerance) +
+                     ": must be a finite number > 0");
+  }
+  if (max_iterations < 1) {
+    throw InputError("solver.max_iterations = " + std::to_string(max_iterations) +
+                     ": must be >= 1");
+  }
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) {
+    throw InputError("solver.time_limit_s = " + detail::formatNumber(time_limit_s) +
+                     ": must be a finite number >= 0 (0 = no limit)");
+  }
+  if (!(sor_omega >= 0.0 && sor_omega < 2.0)) {
+    throw InputError("solver.sor_omega = " + detail::formatNumber(sor_omega) +
+                     ": must lie in (0, 2), or be 0 for the paper's omega");
+  }
+  if (threads < 0 || threads > detail::kMaxThreads) {
+    throw InputError("solver.threads = " + std::to_string(threads) + ": must lie in [0, " +
+                     std::to_string(detail::kMaxThreads) + "] (0 = all hardware threads)");
+  }
+  multigrid.validate();
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// time_ms: the whole call, whatever the solver family counted inside.
+template <class F>
+Solution timed(const Problem& problem, const SolverOptions& options, F&& run) {
+  const auto t0 = Clock::now();
+  const detail::ThreadScope threads(options.threads);
+  Solution s = run();
+  s.report.threads = threads.threads();
+  if (s.report.box.width == 0) s.report.box = {{0, 0}, problem.width(), problem.height()};
+  s.report.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
+  return s;
+}
+
+}  // namespace
+
+Solution solve(const Problem& problem, const SolverOptions& options) {
+  return timed(problem, options, [&] {
+    options.validate();
+    problem.validate();
+    detail::SolverWorkspace ws;
+    return detail::solveCold(problem, options, &ws);
+  });
+}
+
+Solution solve(const Problem& problem, const SolverOptions& options, const Field& initial) {
+  return timed(problem, options, [&] {
+    options.validate();
+    problem.validate();
+    detail::SolverWorkspace ws;
+    return detail::solveWarm(problem, options, initial, &ws);
+  });
+}
+
+Solver::Solver(SolverOptions options)
+    : options_(std::move(options)), workspace_(std::make_unique<detail::SolverWorkspace>()) {
+  options_.validate();
+}
+Solver::~Solver() = default;
+Solver::Solver(Solver&&) noexcept = default;
+Solver& Solver::operator=(Solver&&) noexcept = default;
+
+Solution Solver::solve(const Problem& problem) {
+  return timed(problem, options_, [&] {
+    problem.validate();
+    return detail::solveCold(problem, options_, workspace_.get());
+  });
+}
+
+Solution Solver::solve(const Problem& problem, const Field& initial) {
+  return timed(problem, options_, [&] {
+    problem.validate();
+    return detail::solveWarm(problem, options_, initial, workspace_.get());
+  });
+}
+
+double maxRelativeResidual(const Problem& problem, const Field& field) {
+  return detail::logRelativeResidual(problem, field.log_q);
+}
+
+}  // namespace hbvp

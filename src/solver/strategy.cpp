@@ -1,0 +1,205 @@
+// The default solver's strategy (Method::Hbvp, paper_mode = false), and the dispatch of every
+// method: the free cells' box first, then an exact elimination where free space is a tree
+// (of cells or of corridors), else the q-space FMG, for eps > 0 a second q-space attempt for
+// u = q / g, and the log-space multigrid where q leaves double's range (docs/numerics.md).
+#include "solver/strategy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "exact/log_layers.hpp"
+#include "exact/log_tree.hpp"
+#include "hbvp/error.hpp"
+#include "logspace/logspace.hpp"
+#include "multigrid/fmg.hpp"
+#include "qspace/stationary.hpp"
+#include "solver/free_box.hpp"
+#include "solver/workspace.hpp"
+#include "util/format.hpp"
+
+namespace hbvp::detail {
+namespace {
+
+// True when every finite ln q of `f` is far above double's underflow (ln 1e-300 = -690.8):
+// then q itself is representable and a q-space solve can start from it.
+bool withinDoubleRange(const Field& f) {
+  for (const double l : f.log_q.values()) {
+    if (std::isfinite(l) && l < -690.0) return false;
+  }
+  return true;
+}
+
+// A q-space attempt's field is kept only when it meets the stopping rule the log-space path
+// would have met.
+bool meetsTolerance(const Solution& s, const SolverOptions& options) {
+  return s.report.converged() && s.report.max_relative_residual <= options.tolerance;
+}
+
+// `options` with `spent_ms` taken off a time limit (none stays none); at least 1 ms is left.
+SolverOptions withTimeSpent(const SolverOptions& options, double spent_ms) {
+  SolverOptions rest = options;
+  if (options.time_limit_s > 0.0) {
+    rest.time_limit_s = std::max(options.time_limit_s - 1e-3 * spent_ms, 1e-3);
+  }
+  return rest;
+}
+
+// Why a q-space attempt was not kept.
+std::string whyNotKept(const SolveReport& r) {
+  if (!r.note.empty()) return r.note;
+  return "q-space FMG stopped (" + std::string(toString(r.reason)) + ", relative residual " +
+         formatNumber(r.max_relative_residual) + ")";
+}
+
+FmgScratch* fmgScratch(SolverWorkspace* ws) {
+  return ws != nullptr ? &ws->fmg : nullptr;
+}
+
+LogScratch* logScratch(SolverWorkspace* ws) {
+  return ws != nullptr ? &ws->log : nullptr;
+}
+
+// Free space shaped as a tree of cells (perfect mazes: O(n)) or of corridors (mazes with wide
+// corridors: elimination along breadth-first layers): an exact solve. nullopt elsewhere.
+std::optional<Solution> solveTree(const Problem& problem, const SolverOptions& options,
+                                  SolverWorkspace* ws) {
+  if (!options.multigrid.tree_solve) return std::nullopt;
+  TreeScratch local_tree;
+  std::optional<Solution> s = solveLogTree(problem, options, ws != nullptr ? ws->tree : local_tree);
+  if (s) return s;
+  LayerScratch local_layers;
+  return solveLogLayers(problem, options, ws != nullptr ? ws->layers : local_layers);
+}
+
+// The default Method::Hbvp: the exact tree solve where free space is a tree; else the q-space
+// FMG where it reaches the tolerance (open maps, where q stays far above underflow: measured
+// 3-6x faster than log space), else the log-space solver. Each field meets the same stopping
+// rule; the report says which path made it.
+Solution solveDefault(const Problem& problem, const SolverOptions& options, SolverWorkspace* ws) {
+  if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
+  if (!options.multigrid.linear_first || options.criterion != StopCriterion::RelativeResidual) {
+    return solveLogMultigrid(problem, options, logScratch(ws));
+  }
+  Solution fast = solveLinearAttempt(problem, options, nullptr, fmgScratch(ws));
+  if (meetsTolerance(fast, options)) {
+    fast.report.linear_path = true;
+    return fast;
+  }
+  if (fast.report.reason == StopReason::TimeLimit) return fast;  // no time left for log space
+  std::string why = whyNotKept(fast.report);
+  double spent_ms = fast.report.time_ms;
+  // With a drift (eps > 0), q falls exponentially against it, which the q-space cycles can
+  // neither represent (underflow) nor converge on in relative terms. The same FMG on u = q / g
+  // (q_level.hpp, Gauge) solves the same problem with a symmetric operator, an absorption in
+  // place of the drift. It is the second try, so every map that converged in q keeps that
+  // field (8room_000 at eps = 1 underflows in u instead).
+  if (const std::optional<Gauge> gauge = symmetricGauge(problem)) {
+    Solution gauged = solveLinearAttempt(problem, withTimeSpent(options, spent_ms), nullptr,
+                                         fmgScratch(ws), &*gauge);
+    gauged.report.time_ms += spent_ms;
+    const bool kept = meetsTolerance(gauged, options);
+    if (kept || gauged.report.reason == StopReason::TimeLimit) {
+      gauged.report.linear_path = kept;
+      gauged.report.note = why +
+                           (kept ? ": solved for u = q / g, the drift's exponential g factored out"
+                                 : "; the attempt for u = q / g hit the time limit") +
+                           (gauged.report.note.empty() ? "" : "; " + gauged.report.note);
+      return gauged;
+    }
+    why += "; for u = q / g, " + whyNotKept(gauged.report);
+    spent_ms = gauged.report.time_ms;
+  }
+  Solution slow = solveLogMultigrid(problem, withTimeSpent(options, spent_ms), logScratch(ws));
+  slow.report.note =
+      why + ": solved in log space" + (slow.report.note.empty() ? "" : "; " + slow.report.note);
+  slow.report.time_ms += spent_ms;
+  return slow;
+}
+
+// The default solver warm-started from `initial` (same size as `problem`).
+Solution solveDefaultWarm(const Problem& problem, const SolverOptions& options,
+                          const Field& initial, SolverWorkspace* ws) {
+  // An exact solve costs less than any warm start.
+  if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
+  WarmAttempt warm;
+  if (options.multigrid.linear_first && options.criterion == StopCriterion::RelativeResidual &&
+      withinDoubleRange(initial)) {
+    // The previous field is representable as q: V-cycles from it, as the cold solve would
+    // have taken the q-space path too. (A log-space warm start costs about as much as a
+    // cold log-space solve on open maps, where the q-space path is 5-10x faster.)
+    Solution lin = solveLinearAttempt(problem, options, &initial, fmgScratch(ws));
+    if (meetsTolerance(lin, options)) {
+      lin.report.linear_path = true;
+      lin.report.warm_started = true;
+      return lin;
+    }
+    warm.why = "warm start: " + whyNotKept(lin.report);
+    warm.spent_ms = lin.report.time_ms;
+  } else {
+    warm = solveLogMultigridWarm(problem, options, initial, logScratch(ws));
+    if (warm.solution) return std::move(*warm.solution);
+  }
+  // Cold, by the default's own choice of path. After failed warm V-cycles the cold FMG is
+  // still worth its few cycles: a far-moved goal or a re-routed corridor leaves the old
+  // field a poor start, not the problem out of q-space's reach.
+  Solution cold = solveDefault(problem, withTimeSpent(options, warm.spent_ms), ws);
+  cold.report.note =
+      warm.why + ": solved cold" + (cold.report.note.empty() ? "" : "; " + cold.report.note);
+  cold.report.time_ms += warm.spent_ms;
+  return cold;
+}
+
+// The default solver on the free cells' bounding box (free_box.hpp), cold or from `initial`.
+Solution solveBoxed(const Problem& problem, const SolverOptions& options, const Field* initial,
+                    SolverWorkspace* ws) {
+  const std::optional<CellBox> box = freeBox(problem);
+  if (!box) {
+    return initial != nullptr ? solveDefaultWarm(problem, options, *initial, ws)
+                              : solveDefault(problem, options, ws);
+  }
+  const Problem inner = cropProblem(problem, *box);
+  Solution s = initial != nullptr ? solveDefaultWarm(inner, options, cropField(*initial, *box), ws)
+                                  : solveDefault(inner, options, ws);
+  s.field = embedField(s.field, *box, problem.width(), problem.height());
+  s.report.box = *box;
+  return s;
+}
+
+}  // namespace
+
+Solution solveCold(const Problem& problem, const SolverOptions& options, SolverWorkspace* ws) {
+  switch (options.method) {
+    case Method::Gs:
+    case Method::GsRedBlack:
+      return solveGaussSeidel(problem, options);
+    case Method::Sor:
+      return solveSor(problem, options);
+    case Method::LogGs:
+      return solveLogGs(problem, options);
+    case Method::Hbvp:
+      return options.multigrid.paper_mode ? solveMultigridLinear(problem, options, fmgScratch(ws))
+                                          : solveBoxed(problem, options, nullptr, ws);
+  }
+  throw InputError("solver.method: unknown value");
+}
+
+Solution solveWarm(const Problem& problem, const SolverOptions& options, const Field& initial,
+                   SolverWorkspace* ws) {
+  if (initial.width() != problem.width() || initial.height() != problem.height()) {
+    throw InputError("solve: initial field is " + std::to_string(initial.width()) + "x" +
+                     std::to_string(initial.height()) + ", the problem " +
+                     std::to_string(problem.width()) + "x" + std::to_string(problem.height()));
+  }
+  if (options.method == Method::Hbvp && !options.multigrid.paper_mode) {
+    return solveBoxed(problem, options, &initial, ws);
+  }
+  Solution s = solveCold(problem, options, ws);
+  s.report.note += std::string(s.report.note.empty() ? "" : "; ") + "method " +
+                   std::string(toString(options.method)) + " has no warm start: solved cold";
+  return s;
+}
+
+}  // namespace hbvp::detail
