@@ -131,9 +131,7 @@ struct Row {
 };
 
 std::string whichPath(const SolveReport& r) {
-  if (r.tree_path) return "exact";
-  if (r.linear_path) return "q-space";
-  return "log-space";
+  return std::string(toString(r.path));
 }
 
 // One 257^2 map of each family (seed 1), its field and the streamline from the reachable

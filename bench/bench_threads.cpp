@@ -165,9 +165,8 @@ int main(int argc, char** argv) {
         }
       }
     }
-    const char* path = first.report.tree_path     ? "exact elimination"
-                       : first.report.linear_path ? "q-space FMG"
-                                                  : "log space";
+    const std::string path_name(toString(first.report.path));
+    const char* path = path_name.c_str();
     for (std::size_t k = 0; k < counts.size(); ++k) {
       std::printf("| %s | %zu | %s | %d | %.1f | %.2fx | %.1f | %.2fx | %.1f | %.2fx |\n",
                   c.name.c_str(), map.cells.size(), path, counts[k], median(fresh[k]),

@@ -156,13 +156,12 @@ TEST(Cli, PlanOnATreeReportsTheExactPath) {
   const testing::CliResult r = runCli("plan " + maze + " --goal 1,1 --start 1,3 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_TRUE(j["solve"]["tree_path"].get<bool>());
-  EXPECT_FALSE(j["solve"]["linear_path"].get<bool>());
+  EXPECT_EQ(j["solve"]["path"], "exact-tree");
   EXPECT_TRUE(j["solve"]["converged"].get<bool>());
   EXPECT_TRUE(j["paths"][0]["reached"].get<bool>()) << j["paths"][0]["reason"];
   const testing::CliResult t = runCli("plan " + maze + " --goal 1,1 --start 1,3");
   ASSERT_EQ(t.code, 0) << t.err;
-  EXPECT_NE(t.out.find("solve path: exact elimination"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("solve path: exact-tree"), std::string::npos) << t.out;
 }
 
 // The bundled arena2 with the demo's goal: the q-space FMG's last cells are relaxed one by one
@@ -172,14 +171,14 @@ TEST(Cli, PlanReportsTheLastCellsRelaxedOneByOne) {
   const testing::CliResult r = runCli(args + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_TRUE(j["solve"]["linear_path"].get<bool>());
+  EXPECT_EQ(j["solve"]["path"], "q-space");
   EXPECT_TRUE(j["solve"]["converged"].get<bool>());
   const long long local = j["solve"]["local_relaxations"].get<long long>();
   EXPECT_GT(local, 0);
   EXPECT_LE(j["solve"]["max_relative_residual"].get<double>(), 1e-6);
   const testing::CliResult t = runCli(args);
   ASSERT_EQ(t.code, 0) << t.err;
-  EXPECT_NE(t.out.find("solve path: q-space FMG, its last cells relaxed one by one (" +
+  EXPECT_NE(t.out.find("solve path: q-space, its last cells relaxed one by one (" +
                        std::to_string(local) + " updates)"),
             std::string::npos)
       << t.out;
@@ -194,10 +193,19 @@ TEST(Cli, PlanJsonAndOutputs) {
                                       png + " --field " + npy + " --csv " + csv);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"method", "levels", "iterations", "residual", "time_ms", "converged"}) {
+  for (const char* key : {"method", "path", "attempts", "levels", "iterations", "residual",
+                          "time_ms", "converged", "threads"}) {
     EXPECT_TRUE(j["solve"].contains(key)) << key;
   }
   EXPECT_TRUE(j["solve"]["converged"].get<bool>());
+  // arena2 converges in q space at the first attempt.
+  EXPECT_EQ(j["solve"]["path"], "q-space");
+  ASSERT_EQ(j["solve"]["attempts"].size(), 1u);
+  const auto& attempt = j["solve"]["attempts"][0];
+  EXPECT_EQ(attempt["path"], "q-space");
+  EXPECT_TRUE(attempt["kept"].get<bool>());
+  EXPECT_EQ(attempt["reason"], "converged");
+  EXPECT_EQ(attempt["iterations"], j["solve"]["iterations"]);
   // time_ms is the whole solve, its setup included.
   EXPECT_GT(j["solve"]["setup_ms"].get<double>(), 0.0);
   EXPECT_LE(j["solve"]["setup_ms"].get<double>(), j["solve"]["time_ms"].get<double>());

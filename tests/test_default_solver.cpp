@@ -60,7 +60,9 @@ TEST(DefaultSolver, OpenEnvironmentsTakeTheLinearPathAndAgreeWithLogSpace) {
     SCOPED_TRACE("n = " + std::to_string(n));
     const Problem pb = environment(n, 0.0);
     const Solution fast = solve(pb);
-    EXPECT_TRUE(fast.report.linear_path) << fast.report.note;
+    EXPECT_EQ(fast.report.path, SolvePath::QSpaceFmg) << fast.report.note;
+    ASSERT_EQ(fast.report.attempts.size(), 1u);
+    EXPECT_TRUE(fast.report.attempts[0].kept);
     EXPECT_FALSE(fast.report.warm_started);
     EXPECT_EQ(fast.report.method, Method::Hbvp);
     EXPECT_GE(fast.report.levels, 3);
@@ -69,7 +71,7 @@ TEST(DefaultSolver, OpenEnvironmentsTakeTheLinearPathAndAgreeWithLogSpace) {
     SolverOptions log_only;
     log_only.multigrid.linear_first = false;
     const Solution slow = solve(pb, log_only);
-    EXPECT_FALSE(slow.report.linear_path);
+    EXPECT_EQ(slow.report.path, SolvePath::LogSpace);
     expectComplete(pb, slow);
     // Two fields with relative residuals <= 1e-6 differ by little in ln q.
     double worst = 0.0;
@@ -86,9 +88,15 @@ TEST(DefaultSolver, UnderflowFallsBackToLogSpaceAndSaysSo) {
   SolverOptions so;
   so.multigrid.tree_solve = false;  // a corridor is a tree (test_log_tree)
   const Solution s = solve(pb, so);
-  EXPECT_FALSE(s.report.linear_path);
-  EXPECT_NE(s.report.note.find("underflow"), std::string::npos) << s.report.note;
-  EXPECT_NE(s.report.note.find("log space"), std::string::npos) << s.report.note;
+  // The attempts say so: the q-space FMG first, not kept (q underflowed), then log space.
+  EXPECT_EQ(s.report.path, SolvePath::LogSpace);
+  ASSERT_GE(s.report.attempts.size(), 2u);
+  EXPECT_EQ(s.report.attempts.front().path, SolvePath::QSpaceFmg);
+  EXPECT_FALSE(s.report.attempts.front().kept);
+  EXPECT_NE(s.report.attempts.front().why.find("underflow"), std::string::npos)
+      << s.report.attempts.front().why;
+  EXPECT_EQ(s.report.attempts.back().path, SolvePath::LogSpace);
+  EXPECT_TRUE(s.report.attempts.back().kept);
   expectComplete(pb, s);
   // The far end lies far below double's range: ln q < -709.
   double lowest = 0.0;
@@ -104,33 +112,33 @@ TEST(SolveReport, BriefNamesThePathTheReasonAndTheNumbers) {
   one.threads = 1;
   const Solution s = solve(open, one);
   const std::string b = s.report.brief();
-  EXPECT_EQ(b.rfind("hbvp: converged, q-space FMG, ", 0), 0u) << b;
+  EXPECT_EQ(b.rfind("hbvp: converged, q-space, ", 0), 0u) << b;
   EXPECT_NE(b.find(std::to_string(s.report.iterations) + " cycle"), std::string::npos) << b;
   EXPECT_NE(b.find("on 1 thread"), std::string::npos) << b;
   SolverOptions tree;  // a corridor is a tree: the exact elimination
   const std::string t = solve(serpentine(10), tree).report.brief();
-  EXPECT_NE(t.find("exact elimination"), std::string::npos) << t;
+  EXPECT_NE(t.find("exact-tree"), std::string::npos) << t;
   SolverOptions no_tree;
   no_tree.multigrid.tree_solve = false;
   const std::string l = solve(serpentine(30), no_tree).report.brief();
-  EXPECT_NE(l.find("log-space multigrid"), std::string::npos) << l;
+  EXPECT_NE(l.find("log-space"), std::string::npos) << l;
   SolverOptions gs;
   gs.method = Method::Gs;
   gs.max_iterations = 3;
   const std::string g = solve(open, gs).report.brief();
-  EXPECT_EQ(g.rfind("gs: iteration-limit, 3 sweeps", 0), 0u) << g;
+  EXPECT_EQ(g.rfind("gs: iteration-limit, stationary, 3 sweeps", 0), 0u) << g;
 }
 
 TEST(DefaultSolver, LinearFirstOffOrUpdateCriterionUseLogSpace) {
   const Problem pb = environment(65, 0.0);
   SolverOptions off;
   off.multigrid.linear_first = false;
-  EXPECT_FALSE(solve(pb, off).report.linear_path);
+  EXPECT_EQ(solve(pb, off).report.path, SolvePath::LogSpace);
   SolverOptions update;
   update.criterion = StopCriterion::UpdateMaxNorm;
   update.tolerance = 1e-9;
   const Solution s = solve(pb, update);
-  EXPECT_FALSE(s.report.linear_path);
+  EXPECT_EQ(s.report.path, SolvePath::LogSpace);
   EXPECT_TRUE(s.report.converged());
 }
 
@@ -217,8 +225,12 @@ TEST(DefaultSolver, DriftThatDefeatsTheQSpaceAttemptIsSolvedForU) {
   // 2026-12-17); the FMG on u = q / g converges, so the log-space solver is not needed.
   const Problem pb = environment(513, 1.0);
   const Solution s = solve(pb);
-  EXPECT_TRUE(s.report.linear_path) << s.report.note;
-  EXPECT_NE(s.report.note.find("u = q / g"), std::string::npos) << s.report.note;
+  EXPECT_EQ(s.report.path, SolvePath::GaugedQSpaceFmg) << s.report.note;
+  ASSERT_EQ(s.report.attempts.size(), 2u);
+  EXPECT_EQ(s.report.attempts[0].path, SolvePath::QSpaceFmg);
+  EXPECT_FALSE(s.report.attempts[0].kept);
+  EXPECT_TRUE(s.report.attempts[1].kept);
+  EXPECT_LE(s.report.attempts[0].time_ms + s.report.attempts[1].time_ms, s.report.time_ms);
   expectComplete(pb, s);
 }
 
@@ -230,7 +242,7 @@ TEST(DefaultSolver, WarmStartKeepsThePathOfTheColdSolve) {
   OccupancyMap m = randomEnvironment(eo);
   const Problem before = makeProblem(m, {});
   const Solution first = solve(before);
-  ASSERT_TRUE(first.report.linear_path);
+  ASSERT_EQ(first.report.path, SolvePath::QSpaceFmg);
   int changed = 0;  // a 5x5 obstacle on free cells near the centre
   for (int y = 60; y < 65; ++y)
     for (int x = 60; x < 65; ++x)
@@ -242,7 +254,9 @@ TEST(DefaultSolver, WarmStartKeepsThePathOfTheColdSolve) {
   const Problem after = makeProblem(m, {});
   const Solution warm = solve(after, {}, first.field);
   EXPECT_TRUE(warm.report.warm_started) << warm.report.note;
-  EXPECT_TRUE(warm.report.linear_path);
+  EXPECT_EQ(warm.report.path, SolvePath::QSpaceFmg);
+  ASSERT_EQ(warm.report.attempts.size(), 1u);
+  EXPECT_TRUE(warm.report.attempts[0].warm);
   expectComplete(after, warm);
   const Solution cold = solve(after);
   double worst = 0.0;
@@ -259,7 +273,7 @@ TEST(DefaultSolver, WarmStartKeepsThePathOfTheColdSolve) {
   no_tree.multigrid.tree_solve = false;
   const Solution m0 = solve(maze, no_tree);
   const Solution m1 = solve(maze, no_tree, m0.field);
-  EXPECT_FALSE(m1.report.linear_path);
+  EXPECT_EQ(m1.report.path, SolvePath::LogSpace);
   EXPECT_TRUE(m1.report.warm_started) << m1.report.note;
   expectComplete(maze, m1);
 }

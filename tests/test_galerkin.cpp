@@ -579,7 +579,7 @@ TEST(Galerkin, CoarseSweepsSetTheCoarseLevelsOnly) {
   const Solution plain = solve(pb, d);
   d.multigrid.coarse_sweeps = 7;
   const Solution seven = solve(pb, d);
-  ASSERT_TRUE(plain.report.linear_path);
+  ASSERT_EQ(plain.report.path, SolvePath::QSpaceFmg);
   EXPECT_EQ(plain.field.log_q.values(), seven.field.log_q.values());
 
   d.multigrid.coarse_sweeps = -1;

@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "hbvp/reachability.hpp"
+#include "kernels/simd.hpp"
 #include "logspace/log_residual.hpp"
 #include "multigrid/hierarchy.hpp"
 #include "qspace/relax.hpp"
-#include "kernels/simd.hpp"
 #include "solve_support.hpp"
 
 namespace hbvp {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "hbvp/solver.hpp"
 #include "exact/log_layers.hpp"
+#include "hbvp/solver.hpp"
 #include "solve_oracle.hpp"
 #include "solve_support.hpp"
 #include "test_field_checks.hpp"
@@ -32,7 +32,7 @@ std::optional<Solution> layers(const Problem& pb, const SolverOptions& so = {}) 
 
 void expectExactField(const Problem& pb, const Solution& s) {
   EXPECT_TRUE(s.report.converged());
-  EXPECT_TRUE(s.report.tree_path);
+  EXPECT_EQ(s.report.path, SolvePath::ExactLayers);
   EXPECT_LE(s.report.max_relative_residual, 1e-11);
   // The solver's one-exp-per-pair residual is the library's one-exp-per-neighbour one.
   EXPECT_NEAR(s.report.max_relative_residual, maxRelativeResidual(pb, s.field), 1e-13);
@@ -138,14 +138,14 @@ TEST(LogLayers, DefaultSolverTakesItAndSaysSo) {
   const Solution cold = solve(pb);
   expectExactField(pb, cold);
   EXPECT_NE(cold.report.note.find("breadth-first layers"), std::string::npos) << cold.report.note;
-  EXPECT_FALSE(cold.report.linear_path);
+
   const Solution warm = solve(pb, SolverOptions{}, cold.field);
-  EXPECT_TRUE(warm.report.tree_path);
+  EXPECT_EQ(warm.report.path, SolvePath::ExactLayers);
   EXPECT_EQ(warm.field.log_q.values(), cold.field.log_q.values());
   SolverOptions iterative;
   iterative.multigrid.tree_solve = false;
   const Solution it = solve(pb, iterative);
-  EXPECT_FALSE(it.report.tree_path);
+  EXPECT_NE(it.report.path, SolvePath::ExactLayers);
   EXPECT_LE(it.report.max_relative_residual, iterative.tolerance);
   // A RelativeResidual tolerance below rounding level leaves the map to the iterative paths.
   SolverOptions tight;

@@ -10,9 +10,9 @@
 #include <optional>
 #include <vector>
 
+#include "exact/log_tree.hpp"
 #include "hbvp/reachability.hpp"
 #include "hbvp/solver.hpp"
-#include "exact/log_tree.hpp"
 #include "solve_oracle.hpp"
 #include "test_field_checks.hpp"
 #include "test_logspace_util.hpp"
@@ -182,8 +182,8 @@ TEST(LogTree, TheDefaultSolverTakesItAndSaysSo) {
   const Problem pb = withGoals(perfectMaze(30, 20, 7), {{31, 21}}, 1.0);
   const Solution s = solve(pb);
   EXPECT_NE(s.report.note.find("tree"), std::string::npos) << s.report.note;
-  EXPECT_TRUE(s.report.tree_path);
-  EXPECT_FALSE(s.report.linear_path);
+  EXPECT_EQ(s.report.path, SolvePath::ExactTree);
+
   expectExactField(pb, s);
   // A kept Solver, cold and warm, gives the same field bit for bit.
   Solver solver{SolverOptions{}};
@@ -195,7 +195,7 @@ TEST(LogTree, TheDefaultSolverTakesItAndSaysSo) {
   SolverOptions off;
   off.multigrid.tree_solve = false;
   const Solution it = solve(pb, off);
-  EXPECT_FALSE(it.report.tree_path);
+  EXPECT_NE(it.report.path, SolvePath::ExactTree);
   EXPECT_EQ(it.report.note.find("tree"), std::string::npos) << it.report.note;
   EXPECT_TRUE(it.report.converged());
   for (std::size_t i = 0; i < pb.nodes.size(); ++i) {

@@ -44,9 +44,9 @@ SolveReport checkMap(const std::string& name, const OccupancyMap& map, double ep
   const Solution s = solve(pb, so);
   std::printf("%s eps %g: %.1f ms, %s, %s\n", name.c_str(), eps, s.report.time_ms,
               std::string(toString(s.report.reason)).c_str(),
-              s.report.linear_path ? "q-space FMG" : "log space");
+              std::string(toString(s.report.path)).c_str());
   if (!so.multigrid.linear_first) {
-    EXPECT_FALSE(s.report.linear_path);
+    EXPECT_EQ(s.report.path, SolvePath::LogSpace);
   }
   EXPECT_TRUE(s.report.converged()) << toString(s.report.reason);
   // Validity twice: the library's check and the test's own local-maximum oracle.
@@ -59,7 +59,7 @@ SolveReport checkMap(const std::string& name, const OccupancyMap& map, double ep
   testutil::expectInfExactlyAtCutCells(pb, s.field);
   // Issue 3 (e): every cycle of the log-space polish contracts. (The q-space path stops
   // on the max-norm of the relative residual, which is not monotone in its first cycles.)
-  if (!s.report.linear_path) {
+  if (s.report.path != SolvePath::QSpaceFmg) {
     for (std::size_t i = 1; i < s.report.history.size(); ++i) {
       EXPECT_LT(s.report.history[i], s.report.history[i - 1]) << "cycle " << i;
     }
@@ -94,7 +94,7 @@ TEST_P(SharedMapField, DefaultComplete) {
   // (nav2_warehouse stalled at 3e-4 and needed dilated-mask cycles before converged nodes
   // left the coarse correction, fmg_linear.cpp kDropBelow).
   if (!needsFallback(GetParam())) {
-    EXPECT_TRUE(r.linear_path);
+    EXPECT_EQ(r.path, SolvePath::QSpaceFmg);
     EXPECT_EQ(r.note, "");
   }
   if (isSmall(GetParam())) checkMap(GetParam(), map, 1.0, SolverOptions{});

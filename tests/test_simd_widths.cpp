@@ -29,7 +29,7 @@ struct Outcome {
   std::vector<double> log_q;
   std::vector<int> iterations;
   std::vector<double> residuals;
-  std::vector<bool> paths;  // linear_path, tree_path per solve
+  std::vector<SolvePath> paths;  // per solve
 };
 
 // `pb`: the problem solved, for the exported field's residual in log space (simd::exp).
@@ -38,8 +38,7 @@ void record(Outcome& out, const Problem& pb, const Solution& s) {
   out.iterations.push_back(s.report.iterations);
   out.residuals.push_back(s.report.max_relative_residual);
   out.residuals.push_back(maxRelativeResidual(pb, s.field));
-  out.paths.push_back(s.report.linear_path);
-  out.paths.push_back(s.report.tree_path);
+  out.paths.push_back(s.report.path);
 }
 
 // Restores the widest width however a test ends.
@@ -118,7 +117,9 @@ TEST(SimdWidths, DefaultSolverInMazes) {
       for (double eps : {0.0, 1.0}) {
         const Problem pb = testutil::withGoals(m, {Cell{1, 1}}, eps);
         const Solution s = solve(pb);
-        EXPECT_TRUE(s.report.tree_path) << k;
+        EXPECT_TRUE(s.report.path == SolvePath::ExactTree ||
+                    s.report.path == SolvePath::ExactLayers)
+            << k;
         record(out, pb, s);
       }
     }

@@ -30,7 +30,7 @@ void expectSameField(const Solution& a, const Solution& b) {
   EXPECT_EQ(0, std::memcmp(x.data(), y.data(), x.size() * sizeof(double)));
   EXPECT_EQ(a.report.iterations, b.report.iterations);
   EXPECT_EQ(a.report.reason, b.report.reason);
-  EXPECT_EQ(a.report.linear_path, b.report.linear_path);
+  EXPECT_EQ(a.report.path, b.report.path);
 }
 
 SolverOptions galerkinPaper() {
@@ -71,7 +71,7 @@ TEST(SolverReuse, SameFieldsAsFreshSolvesAcrossMapSizes) {
       expectSameField(fresh, reused);
       if (!o.multigrid.paper_mode && o.multigrid.linear_first) {
         // The default took the q-space path, the one that uses the workspace.
-        EXPECT_TRUE(reused.report.linear_path) << reused.report.note;
+        EXPECT_EQ(reused.report.path, SolvePath::QSpaceFmg) << reused.report.note;
       }
     }
   }

@@ -15,8 +15,8 @@
 #include "hbvp/path.hpp"
 #include "hbvp/problem.hpp"
 #include "hbvp/solver.hpp"
-#include "shared_maps.hpp"
 #include "kernels/threads.hpp"
+#include "shared_maps.hpp"
 
 namespace hbvp {
 namespace {
@@ -51,7 +51,8 @@ void expectSameForAnyThreadCount(const Problem& problem, SolverOptions options) 
     EXPECT_EQ(one.report.iterations, s.report.iterations);
     EXPECT_TRUE(sameBits(one.report.history, s.report.history));
     EXPECT_EQ(one.report.reason, s.report.reason);
-    EXPECT_EQ(one.report.linear_path, s.report.linear_path);
+    EXPECT_EQ(one.report.path, s.report.path);
+    EXPECT_EQ(one.report.attempts.size(), s.report.attempts.size());
     EXPECT_EQ(one.report.local_relaxations, s.report.local_relaxations);
     EXPECT_EQ(std::memcmp(&one.report.max_relative_residual, &s.report.max_relative_residual,
                           sizeof(double)),

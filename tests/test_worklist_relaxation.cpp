@@ -131,7 +131,7 @@ TEST(LeftoverRelaxation, EndsSolvesEarlyOnlyWhereEveryCellMeetsTheTolerance) {
       const Solution b = solve(pb, off);
       ASSERT_TRUE(a.report.converged() && b.report.converged()) << "seed " << seed;
       EXPECT_LE(a.report.max_relative_residual, tolerance) << "seed " << seed;
-      EXPECT_EQ(a.report.linear_path, b.report.linear_path);
+      EXPECT_EQ(a.report.path, b.report.path);
       if (a.report.local_relaxations > 0) {
         ++finished;
         EXPECT_LT(a.report.iterations, b.report.iterations) << "seed " << seed;

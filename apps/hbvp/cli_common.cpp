@@ -219,6 +219,17 @@ Vec2 parseVec2(const std::string& text, const std::string& what) {
 
 nlohmann::json toJson(const SolveReport& r) {
   nlohmann::json levels = nlohmann::json::array();
+  nlohmann::json attempts = nlohmann::json::array();
+  for (const SolveAttempt& t : r.attempts) {
+    attempts.push_back({{"path", std::string(toString(t.path))},
+                        {"warm", t.warm},
+                        {"reason", std::string(toString(t.reason))},
+                        {"kept", t.kept},
+                        {"iterations", t.iterations},
+                        {"max_relative_residual", t.max_relative_residual},
+                        {"time_ms", t.time_ms},
+                        {"why", t.why}});
+  }
   for (const LevelReport& l : r.per_level) {
     levels.push_back({{"width", l.width},
                       {"height", l.height},
@@ -236,8 +247,8 @@ nlohmann::json toJson(const SolveReport& r) {
           {"setup_ms", r.setup_ms},
           {"converged", r.converged()},
           {"reason", std::string(toString(r.reason))},
-          {"linear_path", r.linear_path},
-          {"tree_path", r.tree_path},
+          {"path", std::string(toString(r.path))},
+          {"attempts", attempts},
           {"local_relaxations", r.local_relaxations},
           {"warm_started", r.warm_started},
           {"threads", r.threads},

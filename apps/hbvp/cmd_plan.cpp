@@ -166,10 +166,9 @@ int runPlan(const PlanArgs& a) {
                 s["method"].get<std::string>().c_str(), s["levels"].get<int>(),
                 s["iterations"].get<int>(), s["residual"].get<double>(), computed.time_ms,
                 s["reason"].get<std::string>().c_str());
-    if (a.solve.method == "hbvp" && !a.solve.paper && s.contains("linear_path")) {
-      const char* path = s["tree_path"].get<bool>()     ? "exact elimination"
-                         : s["linear_path"].get<bool>() ? "q-space FMG"
-                                                        : "log space";
+    if (a.solve.method == "hbvp" && !a.solve.paper && s.contains("path")) {
+      const std::string path_name = s["path"].get<std::string>();
+      const char* path = path_name.c_str();
       const long long local = s.value("local_relaxations", 0LL);
       if (local > 0) {
         std::printf("solve path: %s, its last cells relaxed one by one (%lld updates)\n", path,

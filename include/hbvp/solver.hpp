@@ -30,6 +30,21 @@ std::string_view toString(StopCriterion c);
 enum class StopReason { Converged, IterationLimit, TimeLimit, Diverging };
 std::string_view toString(StopReason r);
 
+/// The solver that produced a field (SolveReport::path), or that an attempt ran.
+enum class SolvePath {
+  Stationary,       // Method::Gs, GsRedBlack, Sor: sweeps on the finest grid
+  LogGs,            // Method::LogGs
+  PaperFmg,         // Method::Hbvp with paper_mode: Algorithms 1-2
+  ExactTree,        // default: elimination along the tree of free cells (perfect mazes)
+  ExactLayers,      // default: block elimination along breadth-first layers (trees of corridors)
+  QSpaceFmg,        // default: the q-space FMG with Galerkin coarse levels
+  GaugedQSpaceFmg,  // default, eps > 0: the same FMG for u = q / g (the drift factored out)
+  LogSpace,         // default: the log-space multigrid, where q leaves double's range
+};
+/// "stationary", "loggs", "paper-fmg", "exact-tree", "exact-layers", "q-space",
+/// "q-space-gauged", "log-space".
+std::string_view toString(SolvePath p);
+
 /// Options of the multigrid (HBVP) solver, Algorithms 1-2.
 struct MultigridOptions {
   int pre_smooth = 3;   // alpha_1: relaxations before restriction
@@ -114,6 +129,18 @@ struct LevelReport {
 };
 
 /// Why and how a solve stopped. Data, not a bool.
+/// One try of a solve (SolveReport::attempts).
+struct SolveAttempt {
+  SolvePath path = SolvePath::Stationary;
+  bool warm = false;  // from an initial field
+  StopReason reason = StopReason::IterationLimit;
+  bool kept = false;  // its field is the solution's
+  int iterations = 0;
+  double max_relative_residual = 0.0;
+  double time_ms = 0.0;
+  std::string why;  // why it stopped short, or was not kept (empty when kept as converged)
+};
+
 struct SolveReport {
   Method method = Method::Hbvp;
   StopCriterion criterion = StopCriterion::RelativeResidual;
@@ -129,13 +156,12 @@ struct SolveReport {
   /// Free-text caveat, e.g. why a relative residual could not be reached (q underflow).
   std::string note;
   bool warm_started = false;  // solved from an initial field (replanning), not from scratch
-  /// Default Method::Hbvp: the field is the q-space FMG's (MultigridOptions::linear_first),
-  /// not the log-space solver's.
-  bool linear_path = false;
-  /// Default Method::Hbvp: the field is an exact elimination's (MultigridOptions::tree_solve):
-  /// along the tree of free cells, or along the breadth-first layers where free space is a
-  /// tree of corridors (`note` says which).
-  bool tree_path = false;
+  /// The solver whose field this is.
+  SolvePath path = SolvePath::Stationary;
+  /// Every attempt in the order they ran, the last the one whose field this is: the default
+  /// solver tries the exact eliminations (where free space is a tree), the q-space FMG, for
+  /// eps > 0 the gauged FMG, then the log-space multigrid, and a warm start before them.
+  std::vector<SolveAttempt> attempts;
   /// Default Method::Hbvp, q-space FMG: Gauss-Seidel updates of single cells that took the last
   /// cells above the tolerance below it after the final cycle (0: the cycles alone met it).
   long long local_relaxations = 0;
@@ -145,8 +171,8 @@ struct SolveReport {
   CellBox box;
   int threads = 1;  // threads the solve ran on (SolverOptions::threads, within the budget)
   bool converged() const { return reason == StopReason::Converged; }
-  /// One line: the method, the path that produced the field, why it stopped, the iterations,
-  /// the relative residual, the time and the threads, e.g. "hbvp: converged, q-space FMG,
+  /// One line: the method, why it stopped, the path that produced the field, the iterations,
+  /// the relative residual, the time and the threads, e.g. "hbvp: converged, q-space,
   /// 5 cycles, max relative residual 9.5e-07, 152.1 ms on 2 threads".
   std::string brief() const;
 };

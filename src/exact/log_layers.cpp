@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstddef>
 
-#include "logspace/log_common.hpp"
-#include "logspace/log_residual.hpp"
 #include "exact/log_tree.hpp"
 #include "kernels/level_memory.hpp"
 #include "kernels/simd.hpp"
+#include "logspace/log_common.hpp"
+#include "logspace/log_residual.hpp"
 
 namespace hbvp::detail {
 namespace {
@@ -461,7 +461,7 @@ std::optional<Solution> solveLogLayers(const Problem& problem, const SolverOptio
   for (std::size_t g = 0; g + 1 < s.group_at.size(); ++g) {
     largest = std::max<std::size_t>(largest, s.group_at[g + 1] - s.group_at[g]);
   }
-  if (!exactReport(sol.report, options, worst, clock.ms(), w, h,
+  if (!exactReport(sol.report, SolvePath::ExactLayers, options, worst, clock.ms(), w, h,
                    "solved exactly by elimination along the " +
                        std::to_string(s.layer.empty() ? 0 : s.layer.back()) +
                        " breadth-first layers from the goals (" + std::to_string(s.parent.size()) +

@@ -6,8 +6,8 @@
 #include <cstddef>
 #include <utility>
 
-#include "logspace/log_common.hpp"
 #include "kernels/level_memory.hpp"
+#include "logspace/log_common.hpp"
 #include "util/worst.hpp"
 
 namespace hbvp::detail {
@@ -163,7 +163,7 @@ std::optional<Solution> solveLogTree(const Problem& problem, const SolverOptions
       }
     }
   }
-  if (!exactReport(sol.report, options, worst, clock.ms(), w, h,
+  if (!exactReport(sol.report, SolvePath::ExactTree, options, worst, clock.ms(), w, h,
                    "the free cells reachable from the goals form a tree: solved exactly by "
                    "elimination along it, in log space")) {
     return std::nullopt;
@@ -171,15 +171,15 @@ std::optional<Solution> solveLogTree(const Problem& problem, const SolverOptions
   return sol;
 }
 
-bool exactReport(SolveReport& rep, const SolverOptions& options, double worst, double time_ms,
-                 int width, int height, std::string note) {
+bool exactReport(SolveReport& rep, SolvePath path, const SolverOptions& options, double worst,
+                 double time_ms, int width, int height, std::string note) {
   rep.method = Method::Hbvp;
   rep.criterion = options.criterion;
   rep.max_relative_residual = worst;
   const bool by_residual = options.criterion == StopCriterion::RelativeResidual;
   if (by_residual && !(worst <= options.tolerance)) return false;
   rep.reason = StopReason::Converged;
-  rep.tree_path = true;
+  rep.path = path;
   rep.residual = by_residual ? worst : 0.0;  // exact: no update left
   rep.history = {rep.residual};
   rep.time_ms = time_ms;

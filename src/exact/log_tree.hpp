@@ -71,8 +71,8 @@ struct TreeScratch {
 /// The report of an exact elimination (this solver or the layer solver, log_layers.hpp) whose
 /// field has relative residual `worst`; false when a RelativeResidual tolerance is not met
 /// (the field is then not kept).
-bool exactReport(SolveReport& rep, const SolverOptions& options, double worst, double time_ms,
-                 int width, int height, std::string note);
+bool exactReport(SolveReport& rep, SolvePath path, const SolverOptions& options, double worst,
+                 double time_ms, int width, int height, std::string note);
 
 /// The field of `problem` when its reachable free cells form a forest whose trees each touch a
 /// goal (every reachable cell does), with a report that says so; nullopt when a loop of free

@@ -49,6 +49,7 @@ Solution solveLogGs(const Problem& problem, const SolverOptions& options) {
   }
   SolveReport rep;
   rep.method = Method::LogGs;
+  rep.path = SolvePath::LogGs;
   rep.criterion = options.criterion;
   rep.levels = 1;
   // The relative residual costs about one sweep, so it is evaluated every kCheck sweeps (and

@@ -56,6 +56,7 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
 
   SolveReport rep;
   rep.method = Method::Hbvp;
+  rep.path = SolvePath::LogSpace;
   rep.criterion = options.criterion;
   rep.levels = amg.levels();
   rep.reason = StopReason::IterationLimit;

@@ -495,8 +495,8 @@ class LinearFmg {
   static constexpr double kCoarsestTolerance = 1e-14;
 
   const SolverOptions& opt_;
-  FmgScratch* ws_ = nullptr;  // holds the levels between solves (may be null)
-  std::vector<QLevel> levels_;     // only the finest with Galerkin coarse levels
+  FmgScratch* ws_ = nullptr;    // holds the levels between solves (may be null)
+  std::vector<QLevel> levels_;  // only the finest with Galerkin coarse levels
   std::optional<GalerkinHierarchy> galerkin_;
   std::vector<double> coarse_ms_;
   Order order_ = Order::RedBlack;
@@ -528,7 +528,9 @@ bool withinTime(const SolverOptions& o, double spent_ms) {
 Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options,
                               FmgScratch* ws) {
   LinearFmg fmg(problem, options, false, ws);  // every level and scratch array (in ws's)
-  return fmg.run();
+  Solution s = fmg.run();
+  s.report.path = SolvePath::PaperFmg;
+  return s;
 }
 
 namespace {
@@ -566,6 +568,7 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   LinearFmg fmg(problem, galerkin, true, ws, gauge);
   Solution s = fmg.run(initial);
   s.report.method = Method::Hbvp;
+  s.report.path = gauge != nullptr ? SolvePath::GaugedQSpaceFmg : SolvePath::QSpaceFmg;
   // Their corrections can stall in the tail of q, where dilated-mask V-cycles, whose coarse
   // levels see no tail at all, still converge. Near the tolerance (nav2_warehouse once stalled
   // at a relative residual of 3e-4 after 51 cycles) they continue from the field reached so
@@ -587,6 +590,7 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   LinearFmg dil(problem, dilated, true, ws);
   Solution t = dil.run(&s.field);
   t.report.method = Method::Hbvp;
+  t.report.path = SolvePath::QSpaceFmg;
   t.report.time_ms += s.report.time_ms;
   t.report.note = s.report.note + "; dilated-mask V-cycles from its field" +
                   (t.report.note.empty() ? "" : ": " + t.report.note);

@@ -15,6 +15,7 @@ Solution runStationary(const Problem& problem, const SolverOptions& options, Ord
   SolveReport rep;
   rep.setup_ms = std::chrono::duration<double>(Clock::now() - t_setup).count() * 1e3;
   rep.method = options.method;
+  rep.path = SolvePath::Stationary;
   rep.criterion = options.criterion;
   rep.levels = 1;
   rep.history.reserve(static_cast<std::size_t>(std::min(options.max_iterations, 1 << 16)));

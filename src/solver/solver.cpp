@@ -41,6 +41,28 @@ std::string_view toString(StopCriterion c) {
   return c == StopCriterion::UpdateMaxNorm ? "update-max-norm" : "relative-residual";
 }
 
+std::string_view toString(SolvePath p) {
+  switch (p) {
+    case SolvePath::Stationary:
+      return "stationary";
+    case SolvePath::LogGs:
+      return "loggs";
+    case SolvePath::PaperFmg:
+      return "paper-fmg";
+    case SolvePath::ExactTree:
+      return "exact-tree";
+    case SolvePath::ExactLayers:
+      return "exact-layers";
+    case SolvePath::QSpaceFmg:
+      return "q-space";
+    case SolvePath::GaugedQSpaceFmg:
+      return "q-space-gauged";
+    case SolvePath::LogSpace:
+      return "log-space";
+  }
+  return "?";
+}
+
 std::string_view toString(StopReason r) {
   switch (r) {
     case StopReason::Converged:
@@ -87,17 +109,12 @@ void MultigridOptions::validate() const {
 }
 
 std::string SolveReport::brief() const {
-  const char* path = method != Method::Hbvp ? nullptr
-                     : tree_path            ? "exact elimination"
-                     : linear_path          ? "q-space FMG"
-                                            : "log-space multigrid";
   const bool cycles = method == Method::Hbvp;
   char line[256];
   std::snprintf(
-      line, sizeof line, "%s: %s%s%s%s, %d %s, max relative residual %.2g, %.1f ms on %d %s",
+      line, sizeof line, "%s: %s, %s%s, %d %s, max relative residual %.2g, %.1f ms on %d %s",
       std::string(toString(method)).c_str(), std::string(toString(reason)).c_str(),
-      path != nullptr ? ", " : "", path != nullptr ? path : "", warm_started ? " (warm start)" : "",
-      iterations,
+      std::string(toString(path)).c_str(), warm_started ? " (warm start)" : "", iterations,
       cycles ? (iterations == 1 ? "cycle" : "cycles") : (iterations == 1 ? "sweep" : "sweeps"),
       max_relative_residual, time_ms, threads, threads == 1 ? "thread" : "threads");
   return line;
@@ -138,6 +155,11 @@ Solution timed(const Problem& problem, const SolverOptions& options, F&& run) {
   const detail::ThreadScope threads(options.threads);
   Solution s = run();
   s.report.threads = threads.threads();
+  if (s.report.attempts.empty()) {  // a method with one path: it is the only attempt
+    const SolveReport& r = s.report;
+    s.report.attempts.push_back({r.path, r.warm_started, r.reason, true, r.iterations,
+                                 r.max_relative_residual, r.time_ms, r.note});
+  }
   if (s.report.box.width == 0) s.report.box = {{0, 0}, problem.width(), problem.height()};
   s.report.time_ms = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
   return s;

@@ -54,6 +54,21 @@ std::string whyNotKept(const SolveReport& r) {
          formatNumber(r.max_relative_residual) + ")";
 }
 
+// The attempt a sub-solve's report describes; `why`: why it was not kept (its note if kept).
+SolveAttempt attemptOf(const SolveReport& r, bool kept, bool warm, std::string why = {}) {
+  return {r.path,       warm,
+          r.reason,     kept,
+          r.iterations, r.max_relative_residual,
+          r.time_ms,    kept ? r.note : std::move(why)};
+}
+
+// `s` with `before` (the attempts that ran first, in order) ahead of its own.
+Solution& after(std::vector<SolveAttempt> before, Solution& s) {
+  before.insert(before.end(), s.report.attempts.begin(), s.report.attempts.end());
+  s.report.attempts = std::move(before);
+  return s;
+}
+
 FmgScratch* fmgScratch(SolverWorkspace* ws) {
   return ws != nullptr ? &ws->fmg : nullptr;
 }
@@ -69,9 +84,12 @@ std::optional<Solution> solveTree(const Problem& problem, const SolverOptions& o
   if (!options.multigrid.tree_solve) return std::nullopt;
   TreeScratch local_tree;
   std::optional<Solution> s = solveLogTree(problem, options, ws != nullptr ? ws->tree : local_tree);
-  if (s) return s;
-  LayerScratch local_layers;
-  return solveLogLayers(problem, options, ws != nullptr ? ws->layers : local_layers);
+  if (!s) {
+    LayerScratch local_layers;
+    s = solveLogLayers(problem, options, ws != nullptr ? ws->layers : local_layers);
+  }
+  if (s) s->report.attempts = {attemptOf(s->report, true, false)};
+  return s;
 }
 
 // The default Method::Hbvp: the exact tree solve where free space is a tree; else the q-space
@@ -81,15 +99,19 @@ std::optional<Solution> solveTree(const Problem& problem, const SolverOptions& o
 Solution solveDefault(const Problem& problem, const SolverOptions& options, SolverWorkspace* ws) {
   if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
   if (!options.multigrid.linear_first || options.criterion != StopCriterion::RelativeResidual) {
-    return solveLogMultigrid(problem, options, logScratch(ws));
+    Solution s = solveLogMultigrid(problem, options, logScratch(ws));
+    s.report.attempts = {attemptOf(s.report, true, false)};
+    return s;
   }
   Solution fast = solveLinearAttempt(problem, options, nullptr, fmgScratch(ws));
-  if (meetsTolerance(fast, options)) {
-    fast.report.linear_path = true;
+  const bool fast_kept = meetsTolerance(fast, options);
+  // Kept, or no time left for another path (its field, not converged, is what there is).
+  if (fast_kept || fast.report.reason == StopReason::TimeLimit) {
+    fast.report.attempts = {attemptOf(fast.report, true, false)};
     return fast;
   }
-  if (fast.report.reason == StopReason::TimeLimit) return fast;  // no time left for log space
   std::string why = whyNotKept(fast.report);
+  std::vector<SolveAttempt> tried = {attemptOf(fast.report, false, false, why)};
   double spent_ms = fast.report.time_ms;
   // With a drift (eps > 0), q falls exponentially against it, which the q-space cycles can
   // neither represent (underflow) nor converge on in relative terms. The same FMG on u = q / g
@@ -99,20 +121,24 @@ Solution solveDefault(const Problem& problem, const SolverOptions& options, Solv
   if (const std::optional<Gauge> gauge = symmetricGauge(problem)) {
     Solution gauged = solveLinearAttempt(problem, withTimeSpent(options, spent_ms), nullptr,
                                          fmgScratch(ws), &*gauge);
-    gauged.report.time_ms += spent_ms;
     const bool kept = meetsTolerance(gauged, options);
     if (kept || gauged.report.reason == StopReason::TimeLimit) {
-      gauged.report.linear_path = kept;
+      gauged.report.attempts = {attemptOf(gauged.report, true, false)};
+      after(std::move(tried), gauged);
+      gauged.report.time_ms += spent_ms;
       gauged.report.note = why +
                            (kept ? ": solved for u = q / g, the drift's exponential g factored out"
                                  : "; the attempt for u = q / g hit the time limit") +
                            (gauged.report.note.empty() ? "" : "; " + gauged.report.note);
       return gauged;
     }
+    tried.push_back(attemptOf(gauged.report, false, false, whyNotKept(gauged.report)));
     why += "; for u = q / g, " + whyNotKept(gauged.report);
-    spent_ms = gauged.report.time_ms;
+    spent_ms += gauged.report.time_ms;
   }
   Solution slow = solveLogMultigrid(problem, withTimeSpent(options, spent_ms), logScratch(ws));
+  slow.report.attempts = {attemptOf(slow.report, true, false)};
+  after(std::move(tried), slow);
   slow.report.note =
       why + ": solved in log space" + (slow.report.note.empty() ? "" : "; " + slow.report.note);
   slow.report.time_ms += spent_ms;
@@ -125,6 +151,7 @@ Solution solveDefaultWarm(const Problem& problem, const SolverOptions& options,
   // An exact solve costs less than any warm start.
   if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
   WarmAttempt warm;
+  std::vector<SolveAttempt> warm_tried;
   if (options.multigrid.linear_first && options.criterion == StopCriterion::RelativeResidual &&
       withinDoubleRange(initial)) {
     // The previous field is representable as q: V-cycles from it, as the cold solve would
@@ -132,20 +159,31 @@ Solution solveDefaultWarm(const Problem& problem, const SolverOptions& options,
     // cold log-space solve on open maps, where the q-space path is 5-10x faster.)
     Solution lin = solveLinearAttempt(problem, options, &initial, fmgScratch(ws));
     if (meetsTolerance(lin, options)) {
-      lin.report.linear_path = true;
       lin.report.warm_started = true;
+      lin.report.attempts = {attemptOf(lin.report, true, true)};
       return lin;
     }
     warm.why = "warm start: " + whyNotKept(lin.report);
     warm.spent_ms = lin.report.time_ms;
+    warm_tried.push_back(attemptOf(lin.report, false, true, warm.why));
   } else {
     warm = solveLogMultigridWarm(problem, options, initial, logScratch(ws));
-    if (warm.solution) return std::move(*warm.solution);
+    if (warm.solution) {
+      warm.solution->report.attempts = {attemptOf(warm.solution->report, true, true)};
+      return std::move(*warm.solution);
+    }
+    SolveAttempt failed;
+    failed.path = SolvePath::LogSpace;
+    failed.warm = true;
+    failed.time_ms = warm.spent_ms;
+    failed.why = warm.why;
+    warm_tried.push_back(std::move(failed));
   }
   // Cold, by the default's own choice of path. After failed warm V-cycles the cold FMG is
   // still worth its few cycles: a far-moved goal or a re-routed corridor leaves the old
   // field a poor start, not the problem out of q-space's reach.
   Solution cold = solveDefault(problem, withTimeSpent(options, warm.spent_ms), ws);
+  after(std::move(warm_tried), cold);
   cold.report.note =
       warm.why + ": solved cold" + (cold.report.note.empty() ? "" : "; " + cold.report.note);
   cold.report.time_ms += warm.spent_ms;
