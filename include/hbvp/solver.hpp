@@ -83,22 +83,20 @@ struct MultigridOptions {
   /// correction leave their largest error next to it. `goal_sweeps` Gauss-Seidel sweeps over
   /// the free cells within `goal_radius` cells of the goal follow each FMG interpolation and
   /// precede each coarse-grid correction of the solution levels. 0: none. Goal regions whose
-  /// boundary has more than 64 cells get none. 32 sweeps: with 8, half of the random 513^2
-  /// maps took a third cycle to the paper's criterion (docs/solvers.md).
+  /// boundary has more than 64 cells get none (docs/solvers.md says why 32).
   int goal_sweeps = 32;
   int goal_radius = 8;  // cells (Chebyshev distance)
   /// Paper mode only, with Galerkin coarse levels: Gauss-Seidel sweeps before and after the
   /// coarse-grid correction on each coarse level (alpha_1 and alpha_2 stay on the level being
-  /// solved). 0: alpha_1 and alpha_2 on every level, Algorithm 2 as written. 2: on the random
-  /// maps of seeds 1-8 at 257^2-1025^2 the same 2 cycles to the paper's criterion as with 3
-  /// and 4, in 8-10% less time (docs/solvers.md).
+  /// solved). 0: alpha_1 and alpha_2 on every level, Algorithm 2 as written (docs/solvers.md
+  /// measures the choice of 2).
   int coarse_sweeps = 2;
   /// Default mode only (the q-space attempt): after a fine cycle that leaves only a few cells
   /// at or above the tolerance, relax those cells one by one, queueing each neighbour an update
   /// pushes over it (adaptive relaxation), and stop there if every cell then meets the
-  /// tolerance; otherwise undo the updates and cycle on. The last shortfall of a cycle is
-  /// often a few dozen cells: cycles to 1e-3 on large_mine 15 -> 5, willow_garage 3 -> 2
-  /// (docs/numerics.md, "The last cells relaxed one by one"). false: cycles only.
+  /// tolerance; otherwise undo the updates and cycle on. The last shortfall of a cycle is often
+  /// a few dozen cells (docs/numerics.md, "The last cells relaxed one by one"). false: cycles
+  /// only.
   bool leftover_relaxation = true;
   void validate() const;  // throws InputError naming field, value and rule
 };
@@ -196,8 +194,7 @@ struct SolverWorkspace;
 /// A solver that keeps its levels, operators' storage and scratch arrays between solves, for
 /// a robot that re-solves maps of one size at a fixed rate: every solve after the first runs
 /// in memory it has already touched, where solve() pays the first-touch page faults of fresh
-/// memory each time (most of the setup of one solve on the machine measured, see
-/// docs/solvers.md), and updates its Galerkin coarse levels only around the cells that changed
+/// memory each time (docs/solvers.md), and updates its Galerkin coarse levels only around the cells that changed
 /// since its last problem. Results are those of solve(), bit for bit. Not thread-safe: one
 /// per thread.
 class Solver {
