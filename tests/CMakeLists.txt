@@ -41,6 +41,14 @@ set(HBVP_TESTS
     test_validity
     test_validity_maps
     test_worklist_relaxation)
+set(HBVP_MAP_TESTS
+    test_field_hashes
+    test_logspace_maps
+    test_path_maps
+    test_search_scen
+    test_solve_shared_maps
+    test_threads
+    test_validity_maps)
 foreach(name ${HBVP_TESTS})
   add_executable(${name} ${name}.cpp)
   # src/ too: a few tests check internal components (test_galerkin).
@@ -56,7 +64,14 @@ foreach(name ${HBVP_TESTS})
   add_dependencies(${name} hbvp)
   # One CTest test per GoogleTest case, listed when ctest runs: `ctest -j` then spreads the
   # long suites (every shared map in the log-space and path tests) over the cores.
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 900)
+  # Labels: `maps` for the suites that solve every shared map (seconds to minutes; under the
+  # sanitizers they keep the small maps), `unit` for the rest (`ctest -L unit`: a minute).
+  if(name IN_LIST HBVP_MAP_TESTS)
+    set(label maps)
+  else()
+    set(label unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 900 LABELS ${label})
 endforeach()
 # test_level_kernels calls the vector helpers of every width (src/kernels/simd.hpp) directly; as
 # in hbvp_core, GCC's note on the ABI of passing wide vectors does not apply to inlined code.
@@ -65,3 +80,4 @@ target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 # The layout: no folder of src/ includes one above it.
 add_test(NAME Layout.NoFolderIncludesOneAboveIt
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh)
+set_tests_properties(Layout.NoFolderIncludesOneAboveIt PROPERTIES LABELS unit)
