@@ -17,5 +17,7 @@
 #include "hbvp/reachability.hpp"
 #include "hbvp/replan.hpp"
 #include "hbvp/search.hpp"
+#include "hbvp/solve_options.hpp"
+#include "hbvp/solve_report.hpp"
 #include "hbvp/solver.hpp"
 #include "hbvp/version.hpp"
