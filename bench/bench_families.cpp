@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "../tests/shared_maps.hpp"
+#include "bench_timing.hpp"
 #include "hbvp/environment.hpp"
 #include "hbvp/error.hpp"
 #include "hbvp/io/writers.hpp"
@@ -32,25 +33,14 @@
 namespace {
 
 using namespace hbvp;
-using Clock = std::chrono::steady_clock;
 
 struct Case {
   std::string family, name;
   std::function<OccupancyMap()> make;
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-template <class F>
-double timeMs(F&& f) {
-  const auto t0 = Clock::now();
-  f();
-  return std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
-}
+using bench::median;
+using bench::timeMs;
 
 std::vector<Case> cases(bool quick, int seeds, int min_size, int max_size,
                         const std::string& only) {

@@ -16,8 +16,8 @@
 #include "../tests/shared_maps.hpp"
 #include "../tests/solve_support.hpp"
 #include "hbvp/solver.hpp"
-#include "paper_common.hpp"
 #include "kernels/simd.hpp"
+#include "paper_common.hpp"
 
 namespace {
 

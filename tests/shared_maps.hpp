@@ -4,6 +4,7 @@
 // row; epic PNGs their goal pixels (grey 255); ROS maps the free cell nearest the centre of
 // the free cells' bounding box. Shared by tests and benchmarks.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -97,6 +98,14 @@ inline OccupancyMap loadSharedMap(const SharedMap& m) {
     map.goals = {goal};
   }
   return map;
+}
+
+/// A map's name as a GoogleTest parameter name (letters, digits and '_').
+inline std::string testName(std::string s) {
+  for (char& ch : s) {
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  }
+  return s;
 }
 
 inline OccupancyMap loadSharedMap(const std::string& name) {

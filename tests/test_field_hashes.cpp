@@ -92,13 +92,7 @@ INSTANTIATE_TEST_SUITE_P(SharedMaps, FieldHash,
                          ::testing::ValuesIn(testing::sharedMapNames({testing::MapKind::MovingAi,
                                                                       testing::MapKind::Epic,
                                                                       testing::MapKind::Ros})),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n) {
-                             if (c == '-') c = '_';
-                           }
-                           return n;
-                         });
+                         [](const auto& info) { return testing::testName(info.param); });
 
 }  // namespace
 }  // namespace hbvp

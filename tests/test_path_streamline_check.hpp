@@ -11,6 +11,7 @@
 #include "hbvp/path.hpp"
 #include "hbvp/reachability.hpp"
 #include "hbvp/search.hpp"
+#include "shared_maps.hpp"
 #include "test_path_support.hpp"
 
 namespace hbvp::testing {
@@ -87,12 +88,6 @@ inline int checkRandomStreamlines(const std::string& name, const Problem& pb, co
   }
   std::printf("%s: %d/%d reached, %ld points\n", name.c_str(), reached, n, points);
   return reached;
-}
-
-inline std::string testName(std::string s) {
-  for (char& ch : s)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return s;
 }
 
 }  // namespace hbvp::testing

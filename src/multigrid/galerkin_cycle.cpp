@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <chrono>
 
-#include "multigrid/galerkin.hpp"
 #include "kernels/parallel.hpp"
-#include "qspace/relax.hpp"
 #include "kernels/simd.hpp"
+#include "multigrid/galerkin.hpp"
+#include "qspace/relax.hpp"
 
 namespace hbvp::detail {
 

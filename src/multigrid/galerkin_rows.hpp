@@ -10,8 +10,8 @@
 #include <type_traits>
 #include <utility>
 
-#include "multigrid/galerkin.hpp"
 #include "kernels/simd.hpp"
+#include "multigrid/galerkin.hpp"
 
 namespace hbvp::detail::galerkin_rows {
 

@@ -19,9 +19,9 @@
 // lines of the row above cross cores on every row). The residual is parallel, by rows.
 #include <algorithm>
 
-#include "multigrid/galerkin.hpp"
 #include "kernels/parallel.hpp"
 #include "kernels/simd.hpp"
+#include "multigrid/galerkin.hpp"
 
 namespace hbvp::detail {
 namespace {

@@ -11,8 +11,8 @@
 #include "hbvp/error.hpp"
 #include "hbvp/path.hpp"
 #include "hbvp/reachability.hpp"
-#include "search/grid_moves.hpp"
 #include "kernels/parallel.hpp"
+#include "search/grid_moves.hpp"
 
 namespace hbvp {
 namespace {
