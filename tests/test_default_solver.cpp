@@ -287,5 +287,43 @@ TEST(DefaultSolver, TimeLimitStopsTheAttempt) {
   for (const double l : s.field.log_q.values()) ASSERT_FALSE(std::isnan(l));
 }
 
+// SolverOptions::interrupt stops every path at its next poll, and the report says so: the
+// q-space FMG (a paper-like map), the log-space solver (a map whose q underflows), the
+// stationary sweeps and a Solver; polls before the stop run the solve as without the hook.
+TEST(DefaultSolver, InterruptStopsEveryPath) {
+  struct Case {
+    const char* what;
+    Problem problem;
+    Method method;
+    bool linear_first = true;
+  };
+  SolverOptions no_tree;
+  no_tree.multigrid.tree_solve = false;
+  const std::vector<Case> cases = {{"q-space", environment(257, 0.0), Method::Hbvp},
+                                   {"log-space", serpentine(30), Method::Hbvp, false},
+                                   {"gs", environment(129, 0.0), Method::Gs}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    int polls = 0;
+    SolverOptions so = no_tree;
+    so.method = c.method;
+    so.multigrid.linear_first = c.linear_first;
+    so.interrupt = [&polls] { return ++polls >= 2; };
+    const Solution s = solve(c.problem, so);
+    EXPECT_EQ(s.report.reason, StopReason::Interrupted) << s.report.brief();
+    EXPECT_FALSE(s.report.converged());
+    EXPECT_NE(s.report.note.find("interrupted"), std::string::npos) << s.report.note;
+    EXPECT_GE(polls, 2);
+    for (const double l : s.field.log_q.values()) ASSERT_FALSE(std::isnan(l));
+  }
+  // A hook that never stops changes nothing, bit for bit.
+  SolverOptions never;
+  never.interrupt = [] { return false; };
+  const Problem pb = environment(257, 0.0);
+  EXPECT_EQ(solve(pb, never).field.log_q, solve(pb).field.log_q);
+  Solver solver(never);
+  EXPECT_TRUE(solver.solve(pb).report.converged());
+}
+
 }  // namespace
 }  // namespace hbvp

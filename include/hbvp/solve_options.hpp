@@ -1,6 +1,7 @@
 #pragma once
 // The options of a solve (Ceres-style Options): the method, the stopping rule, and each
 // method's settings, with validate() naming the field, the value and the rule broken.
+#include <functional>
 #include <string_view>
 
 namespace hbvp {
@@ -92,6 +93,15 @@ struct SolverOptions {
   /// count. Solves running at once on several threads of the caller share the hardware
   /// threads (a solve gets what the others left, at least its own thread).
   int threads = 0;
+  /// Polled between sweeps, cycles, bands and attempts (at least every few ms of solving):
+  /// returning true stops the solve, whose report then says StopReason::Interrupted. Empty:
+  /// never. The Python bindings stop on Ctrl-C this way.
+  std::function<bool()> interrupt;
+  /// True when `elapsed_s` (seconds since the solve began) is past time_limit_s, or
+  /// `interrupt` asks to stop.
+  bool stopRequested(double elapsed_s) const {
+    return (time_limit_s > 0.0 && elapsed_s >= time_limit_s) || (interrupt && interrupt());
+  }
   void validate() const;  // throws InputError naming field, value and rule
 };
 

@@ -11,7 +11,8 @@
 
 namespace hbvp {
 
-enum class StopReason { Converged, IterationLimit, TimeLimit, Diverging };
+/// Interrupted: SolverOptions::interrupt asked to stop.
+enum class StopReason { Converged, IterationLimit, TimeLimit, Diverging, Interrupted };
 std::string_view toString(StopReason r);
 
 /// The solver that produced a field (SolveReport::path), or that an attempt ran.

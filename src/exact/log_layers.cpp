@@ -280,7 +280,8 @@ template <class V, int kM, int kB>
 // is not positive (cannot happen for eps < 2: M is an M-matrix), or past the time limit.
 template <class V>
 [[gnu::always_inline]] inline bool eliminateLanes(const PaddedTree& T, LayerScratch& s,
-                                                  const Stopwatch& clock, double time_limit_ms) {
+                                                  const Stopwatch& clock,
+                                                  const SolverOptions& options) {
   constexpr std::size_t kLanes = simd::kLanesIn<V>;
   const std::size_t groups = s.parent.size();
   s.x.resize(s.x_at[groups] + kLanes);
@@ -292,7 +293,7 @@ template <class V>
   const std::size_t cap = whole(kMaxLayerGroup);
   std::vector<double> M(kMaxLayerGroup * cap), B(kMaxLayerGroup * cap), X(kMaxLayerGroup * cap);
   for (std::size_t g = groups; g-- > 0;) {
-    if (time_limit_ms > 0.0 && g % 1024 == 0 && clock.ms() > time_limit_ms) return false;
+    if (g % 1024 == 0 && options.stopRequested(1e-3 * clock.ms())) return false;
     const std::uint32_t* cells = s.members.data() + s.group_at[g];
     const std::size_t m = s.group_at[g + 1] - s.group_at[g];
     const std::size_t pn = (s.x_at[g + 1] - s.x_at[g]) / m;
@@ -423,8 +424,8 @@ template <class V>
 
 HBVP_SIMD_KERNEL(bool, eliminate,
                  (const PaddedTree& T, LayerScratch& s, const Stopwatch& clock,
-                  double time_limit_ms),
-                 (T, s, clock, time_limit_ms))
+                  const SolverOptions& options),
+                 (T, s, clock, options))
 HBVP_SIMD_KERNEL(void, logOfV, (LayerScratch & s), (s))
 
 }  // namespace
@@ -436,7 +437,7 @@ std::optional<Solution> solveLogLayers(const Problem& problem, const SolverOptio
   const PaddedTree T(problem);
   layersFromGoals(T, s);
   if (s.order.empty() || !groupLayers(T, s) || !collectGroups(s) ||
-      !eliminate(T, s, clock, 1e3 * options.time_limit_s) || !substitute(s)) {
+      !eliminate(T, s, clock, options) || !substitute(s)) {
     return std::nullopt;
   }
   logOfV(s);

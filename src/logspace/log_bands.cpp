@@ -28,7 +28,7 @@ bool hasOpenNeighbour(const PaddedProblem& pp, const std::vector<std::uint8_t>& 
 
 const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, BandScratch& s,
                                      std::vector<std::uint32_t>& goal_order, BandStats& stats,
-                                     const Stopwatch& clock, double time_limit_ms) {
+                                     const Stopwatch& clock, const SolverOptions& options) {
   std::vector<double>& l = s.l;
   std::vector<std::uint8_t>& done = s.done;
   std::vector<std::uint32_t>& front = s.front;
@@ -52,7 +52,7 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
   double level = 0.0;
   double extent = kInitialExtent;
   while (!front.empty()) {
-    if (time_limit_ms > 0.0 && clock.ms() > time_limit_ms) {
+    if (options.stopRequested(1e-3 * clock.ms())) {
       stats.timed_out = true;
       break;
     }

@@ -15,6 +15,7 @@
 // Every band is a well scaled problem, whatever the global range of q.
 #include <vector>
 
+#include "hbvp/solve_options.hpp"
 #include "logspace/log_common.hpp"
 #include "logspace/log_workspace.hpp"
 
@@ -32,6 +33,6 @@ struct BandStats {
 /// Returns s.l, the padded estimate of ln q (-inf where no band reached).
 const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, BandScratch& s,
                                      std::vector<std::uint32_t>& goal_order, BandStats& stats,
-                                     const Stopwatch& clock, double time_limit_ms);
+                                     const Stopwatch& clock, const SolverOptions& options);
 
 }  // namespace hbvp::detail

@@ -83,7 +83,7 @@ Solution solveLogGs(const Problem& problem, const SolverOptions& options) {
         break;
       }
     }
-    if (options.time_limit_s > 0.0 && clock.ms() > 1e3 * options.time_limit_s) {
+    if (options.stopRequested(1e-3 * clock.ms())) {
       rep.reason = StopReason::TimeLimit;
       break;
     }

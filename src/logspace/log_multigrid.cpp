@@ -42,7 +42,6 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
                 const std::vector<double>& init, const SolverOptions& options,
                 const Stopwatch& clock, const BandStats& bands, int max_cycles,
                 int krylov_per_cycle, bool give_up_when_slow) {
-  const double limit_ms = 1e3 * options.time_limit_s;
   const PaddedProblem& pp = s.pp;
   LogWorkspace& ws = *s.ws;
   ws.build(pp, order, init);
@@ -86,7 +85,7 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
       break;
     }
     if (cycles >= max_cycles || rep.iterations >= options.max_iterations) break;
-    if (limit_ms > 0.0 && clock.ms() > limit_ms) {
+    if (options.stopRequested(1e-3 * clock.ms())) {
       rep.reason = StopReason::TimeLimit;
       break;
     }
@@ -140,8 +139,7 @@ Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options,
   LogWorkspace& ws = s.prepare(problem);
   BandStats bands;
   s.order.clear();
-  const std::vector<double>& init =
-      bandSweep(s.pp, ws, s.bands, s.order, bands, clock, 1e3 * options.time_limit_s);
+  const std::vector<double>& init = bandSweep(s.pp, ws, s.bands, s.order, bands, clock, options);
   return polish(problem, s, s.order, init, options, clock, bands, options.multigrid.max_cycles,
                 kMaxKrylovPerCycle, false);
 }

@@ -327,8 +327,7 @@ class LinearFmg {
         fit_done_ = true;
         galerkin_->fitTo(L);
       }
-      if (opt_.time_limit_s > 0.0 &&
-          std::chrono::duration<double>(Clock::now() - t0).count() >= opt_.time_limit_s) {
+      if (opt_.stopRequested(std::chrono::duration<double>(Clock::now() - t0).count())) {
         reason = StopReason::TimeLimit;
         break;
       }

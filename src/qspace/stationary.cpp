@@ -49,7 +49,7 @@ Solution runStationary(const Problem& problem, const SolverOptions& options, Ord
       rep.reason = StopReason::Converged;
       break;
     }
-    if (options.time_limit_s > 0.0 && elapsed_s() >= options.time_limit_s) {
+    if (options.stopRequested(elapsed_s())) {
       rep.reason = StopReason::TimeLimit;
       break;
     }

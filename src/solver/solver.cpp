@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "hbvp/error.hpp"
@@ -73,6 +74,8 @@ std::string_view toString(StopReason r) {
       return "time-limit";
     case StopReason::Diverging:
       return "diverging";
+    case StopReason::Interrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -148,12 +151,26 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// time_ms: the whole call, whatever the solver family counted inside.
+// time_ms: the whole call, whatever the solver family counted inside. `run` gets the options
+// with a latched interrupt: once it has said stop, every later poll says so, so that each
+// path and attempt stops at its next check and the report can say why.
 template <class F>
 Solution timed(const Problem& problem, const SolverOptions& options, F&& run) {
   const auto t0 = Clock::now();
   const detail::ThreadScope threads(options.threads);
-  Solution s = run();
+  SolverOptions latched = options;
+  const auto interrupted = std::make_shared<bool>(false);
+  if (options.interrupt) {
+    latched.interrupt = [poll = options.interrupt, interrupted] {
+      if (!*interrupted) *interrupted = poll();
+      return *interrupted;
+    };
+  }
+  Solution s = run(static_cast<const SolverOptions&>(latched));
+  if (*interrupted) {
+    s.report.reason = StopReason::Interrupted;
+    s.report.note += std::string(s.report.note.empty() ? "" : "; ") + "interrupted";
+  }
   s.report.threads = threads.threads();
   if (s.report.attempts.empty()) {  // a method with one path: it is the only attempt
     const SolveReport& r = s.report;
@@ -168,20 +185,20 @@ Solution timed(const Problem& problem, const SolverOptions& options, F&& run) {
 }  // namespace
 
 Solution solve(const Problem& problem, const SolverOptions& options) {
-  return timed(problem, options, [&] {
-    options.validate();
+  return timed(problem, options, [&](const SolverOptions& o) {
+    o.validate();
     problem.validate();
     detail::SolverWorkspace ws;
-    return detail::solveCold(problem, options, &ws);
+    return detail::solveCold(problem, o, &ws);
   });
 }
 
 Solution solve(const Problem& problem, const SolverOptions& options, const Field& initial) {
-  return timed(problem, options, [&] {
-    options.validate();
+  return timed(problem, options, [&](const SolverOptions& o) {
+    o.validate();
     problem.validate();
     detail::SolverWorkspace ws;
-    return detail::solveWarm(problem, options, initial, &ws);
+    return detail::solveWarm(problem, o, initial, &ws);
   });
 }
 
@@ -194,16 +211,16 @@ Solver::Solver(Solver&&) noexcept = default;
 Solver& Solver::operator=(Solver&&) noexcept = default;
 
 Solution Solver::solve(const Problem& problem) {
-  return timed(problem, options_, [&] {
+  return timed(problem, options_, [&](const SolverOptions& o) {
     problem.validate();
-    return detail::solveCold(problem, options_, workspace_.get());
+    return detail::solveCold(problem, o, workspace_.get());
   });
 }
 
 Solution Solver::solve(const Problem& problem, const Field& initial) {
-  return timed(problem, options_, [&] {
+  return timed(problem, options_, [&](const SolverOptions& o) {
     problem.validate();
-    return detail::solveWarm(problem, options_, initial, workspace_.get());
+    return detail::solveWarm(problem, o, initial, workspace_.get());
   });
 }
 
