@@ -1,5 +1,4 @@
 find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 # The command-line tool: one file per subcommand.
 add_executable(hbvp
     hbvp/main.cpp
@@ -9,5 +8,5 @@ add_executable(hbvp
     hbvp/cmd_plan.cpp
     hbvp/cmd_replan.cpp
     hbvp/cmd_scen.cpp)
-target_link_libraries(hbvp PRIVATE hbvp::build_settings hbvp::core hbvp::io CLI11::CLI11
-                                   nlohmann_json::nlohmann_json)
+target_link_libraries(hbvp PRIVATE hbvp::build_settings hbvp::core hbvp::io hbvp::json
+                                   CLI11::CLI11)

@@ -101,6 +101,16 @@ target_include_directories(hbvp_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hbvp_io PUBLIC hbvp::core
                               PRIVATE $<BUILD_INTERFACE:hbvp::build_settings> yaml-cpp PNG::PNG)
 
+# hbvp::json: the reports as JSON, shared by the CLI and the Python bindings so that both give
+# the same objects. Internal to the build (not installed); nlohmann-json is linked only here.
+find_package(nlohmann_json 3 REQUIRED)
+add_library(hbvp_json STATIC json/report_json.cpp)
+add_library(hbvp::json ALIAS hbvp_json)
+set_target_properties(hbvp_json PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(hbvp_json PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hbvp_json PUBLIC hbvp::core nlohmann_json::nlohmann_json
+                                PRIVATE hbvp::build_settings)
+
 # hbvp::hbvp: both, what an application links.
 add_library(hbvp_all INTERFACE)
 add_library(hbvp::hbvp ALIAS hbvp_all)

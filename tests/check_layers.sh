@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every folder of src/ includes only folders below it, in the order src/CMakeLists.txt gives:
 # util and grid (the vocabulary), kernels, qspace, multigrid, logspace, exact, solver, search,
-# path, plan; io on top of the core. Prints each include that points up, and fails if any does.
+# path, plan; io on top of the core, json (the reports for the CLI and Python) beside it. Prints each include that points up, and fails if any does.
 set -euo pipefail
 cd "$(dirname "$0")/../src"
 rank() {
@@ -17,6 +17,7 @@ rank() {
     path) echo 8 ;;
     plan) echo 9 ;;
     io) echo 10 ;;
+    json) echo 11 ;;
     *) echo 99 ;;
   esac
 }

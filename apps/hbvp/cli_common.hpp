@@ -14,6 +14,7 @@
 #include "hbvp/path.hpp"
 #include "hbvp/problem.hpp"
 #include "hbvp/solver.hpp"
+#include "json/report_json.hpp"
 
 namespace hbvp::cli {
 
@@ -76,9 +77,9 @@ GridPoint parseGridPoint(const std::string& text, const std::string& what);
 std::string gridPointText(GridPoint p);
 Vec2 parseVec2(const std::string& text, const std::string& what);
 
-nlohmann::json toJson(const SolveReport& report);
-nlohmann::json cellJson(Cell c);
-nlohmann::json pointJson(GridPoint p);
+using json::cellJson;  // the JSON of the library's reports (src/json/report_json.hpp)
+using json::pointJson;
+using json::toJson;
 
 /// Progress lines on stderr, only when stderr is a terminal.
 /// fn(i, worker) for every i in [0, n), on up to `threads` threads (0: all hardware threads),

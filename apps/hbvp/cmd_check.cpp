@@ -23,15 +23,11 @@ void addCheckCommand(CLI::App& parent, Action& run) {
       const Loaded in = load(args->map, args->solve);
       const Computed computed = computeField(in.problem, args->solve);
       const ValidityReport v = checkValidity(in.problem, computed.field, args->solve.threads);
-      nlohmann::json examples = nlohmann::json::array();
-      for (Cell c : v.invalid_examples) examples.push_back(cellJson(c));
       if (args->json) {
-        printJson({{"map", args->map.file},
-                   {"reachable_cells", v.reachable_cells},
-                   {"valid_cells", v.valid_cells},
-                   {"valid_fraction", v.valid_fraction},
-                   {"invalid_examples", examples},
-                   {"solve", computed.solve}});
+        nlohmann::json j = {{"map", args->map.file}};
+        j.update(toJson(v));
+        j["solve"] = computed.solve;
+        printJson(j);
       } else {
         std::printf("%s: %lld of %lld reachable cells valid (%.4f%%), solve %.2f ms (%s)\n",
                     args->map.file.c_str(), static_cast<long long>(v.valid_cells),

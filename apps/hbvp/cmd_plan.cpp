@@ -34,7 +34,6 @@ double polylineLength(const std::vector<GridPoint>& pts) {
 }
 
 // Distinct colours for paths, cycling.
-constexpr std::uint32_t kPathColours[] = {0xff3030, 0xffffff, 0x30ff30, 0xffa000, 0x00e0ff};
 
 nlohmann::json stitchedJson(const StitchedPath& sp, const PlannedPath& finest,
                             const Grid<double>& clearance, std::optional<double> res) {
@@ -117,7 +116,7 @@ int runPlan(const PlanArgs& a) {
       }
     } else {
       for (std::size_t i = 0; i < paths.size(); ++i) {
-        drawn.push_back({paths[i].points, kPathColours[i % std::size(kPathColours)]});
+        drawn.push_back({paths[i].points, io::pathColour(i)});
       }
     }
     io::RenderOptions ro;

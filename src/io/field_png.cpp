@@ -148,6 +148,15 @@ Vec2 ascent(const Field& field, int x, int y) {
   return n > 0.0 && std::isfinite(n) ? Vec2{g.x / n, g.y / n} : Vec2{};
 }
 
+}  // namespace
+
+std::uint32_t pathColour(std::size_t i) {
+  constexpr std::uint32_t kColours[] = {0xff3030, 0xffffff, 0x30ff30, 0xffa000, 0x00e0ff};
+  return kColours[i % std::size(kColours)];
+}
+
+namespace {
+
 void render(const std::filesystem::path& file, const OccupancyMap* map, const Problem& problem,
             const Field& field, std::span<const RenderPath> paths, const RenderOptions& options) {
   options.validate();

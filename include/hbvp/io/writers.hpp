@@ -24,6 +24,10 @@ struct RenderPath {
   std::uint32_t rgb = 0xffffff;   // colour, 0xRRGGBB
 };
 
+/// The colour `hbvp plan --png` draws its i-th path in (red, white, green, orange, cyan, then
+/// again), so that every layer draws the same picture.
+std::uint32_t pathColour(std::size_t i);
+
 struct RenderOptions {
   int scale = 0;           // pixels per cell; 0 = choose so the longer side is ~1024 px
   bool arrows = false;     // draw descent arrows on a coarse lattice
