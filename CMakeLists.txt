@@ -5,6 +5,14 @@ include(GNUInstallDirs)
 option(HBVP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HBVP_BUILD_BENCH "Build the Google Benchmark binaries" ON)
 option(HBVP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The Python bindings load into an unsanitised interpreter, so a sanitised build leaves them out.
+if(HBVP_SANITIZE)
+  set(HBVP_PYTHON_DEFAULT OFF)
+else()
+  set(HBVP_PYTHON_DEFAULT ON)
+endif()
+option(HBVP_BUILD_PYTHON "Build the Python package (pybind11, for /usr/bin/python3)"
+       ${HBVP_PYTHON_DEFAULT})
 set(HBVP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder holding the third-party maps (shared/maps) used by tests and benchmarks")
 
@@ -61,4 +69,7 @@ if(HBVP_BUILD_TESTS)
 endif()
 if(HBVP_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(HBVP_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

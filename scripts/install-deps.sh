@@ -2,7 +2,8 @@
 # Installs the Debian packages hbvp needs, only those missing. Run as root on Debian 12.
 set -euo pipefail
 packages=(cmake g++ make pkg-config libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-          libyaml-cpp-dev libpng-dev zlib1g-dev nlohmann-json3-dev libeigen3-dev)
+          libyaml-cpp-dev libpng-dev zlib1g-dev nlohmann-json3-dev libeigen3-dev
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -3,7 +3,9 @@
 #   scripts/test.sh             Release build, all tests (and the benchmarks are compiled)
 #   scripts/test.sh --sanitize  AddressSanitizer + UndefinedBehaviorSanitizer build, all tests
 # The Release run then installs hbvp to a temporary prefix and builds and runs examples/cpp
-# against it with find_package(hbvp), as a user's project would.
+# against it with find_package(hbvp), as a user's project would, and installs the Python
+# package to a staging root and imports it from there. The ctest suite includes the Python
+# tests (pytest, Release only: the sanitised build leaves the bindings out).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -34,4 +36,15 @@ if [ "${1:-}" != "--sanitize" ]; then
     exit 1
   fi
   echo "examples/cpp: built against the installed package, ran, and rejected bad input"
+  # The Python package as scripts/demo.sh installs it, under a staging root, imported from
+  # another folder by Debian's python3.
+  DESTDIR="$prefix/py" cmake --install "$dir" --component python >/dev/null
+  site=$(find "$prefix/py" -type d -name hbvp -path '*-packages/*' -printf '%h\n' | head -n 1)
+  (cd "$prefix" && PYTHONPATH="$site" /usr/bin/python3 -c "
+import hbvp
+m = hbvp.read_map('$PWD/data/maps/arena2.map')
+s = hbvp.solve(m, [(112, 1)])
+p = s.trace((190, 268))
+assert hbvp.__file__.startswith('$site') and s.converged and p.reached, (hbvp.__file__, s, p)
+print('python: the installed package solved arena2:', s.report.brief())")
 fi
