@@ -286,7 +286,7 @@ int main(int argc, char** argv) try {
     for (KernelRow& k : measureKernels(n)) rep.kernels.push_back(k);
     SolverOptions paper = paperHbvpOptions(30.0);
     rep.convergence.push_back(convergence(n, "HBVP paper mode, injected masks", paper));
-    paper.multigrid.coarse_mask = MultigridOptions::CoarseMask::Dilated;
+    paper.paper.coarse_mask = PaperMultigridOptions::CoarseMask::Dilated;
     rep.convergence.push_back(convergence(n, "HBVP paper mode, dilated masks", paper));
     SolverOptions def;
     def.time_limit_s = 30.0;

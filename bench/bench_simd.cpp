@@ -61,9 +61,9 @@ void PaperSolve(benchmark::State& state) {
   SolverOptions o;
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.tolerance = 1e-3;
-  o.multigrid.paper_mode = true;
-  o.multigrid.coarse_mask = MultigridOptions::CoarseMask::Galerkin;
-  o.multigrid.coarsest_cells = 16;
+  o.method = Method::HbvpPaper;
+  o.paper.coarse_mask = PaperMultigridOptions::CoarseMask::Galerkin;
+  o.paper.coarsest_cells = 16;
   compareWidths(state, [&] { return solve(pb, o).report.time_ms; });
 }
 

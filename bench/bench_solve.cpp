@@ -23,7 +23,7 @@
 namespace {
 
 using namespace hbvp;
-using Mask = MultigridOptions::CoarseMask;
+using Mask = PaperMultigridOptions::CoarseMask;
 
 // The random-obstacle maps of the bench: square blocks of side 1..4 covering 10% of the map,
 // goal at the centre, seed 1.
@@ -38,11 +38,10 @@ const Problem& randomProblem(int n) {
 
 SolverOptions paperOptions(Mask mask) {
   SolverOptions o;
-  o.method = Method::Hbvp;
+  o.method = Method::HbvpPaper;
   o.criterion = StopCriterion::UpdateMaxNorm;
-  o.multigrid.paper_mode = true;
-  o.multigrid.coarse_mask = mask;
-  o.multigrid.coarsest_cells = 16;
+  o.paper.coarse_mask = mask;
+  o.paper.coarsest_cells = 16;
   return o;
 }
 
@@ -74,7 +73,7 @@ void VCycle(benchmark::State& state, Mask mask) {
   const Problem& pb = randomProblem(n);
   SolverOptions o = paperOptions(mask);
   o.tolerance = 1e-300;
-  o.multigrid.max_cycles = 10;
+  o.paper.max_cycles = 10;
   double ns = 0.0;
   int runs = 0;
   for (auto _ : state) {
@@ -201,7 +200,7 @@ void SharedMap(benchmark::State& state, const char* name, Mask mask) {
   const Problem pb = makeProblem(testing::loadSharedMap(name), {});
   SolverOptions o = paperOptions(mask);
   o.tolerance = 1e-10;
-  o.multigrid.max_cycles = 30;
+  o.paper.max_cycles = 30;
   for (auto _ : state) {
     const Solution s = solve(pb, o);
     state.SetIterationTime(s.report.time_ms * 1e-3);
@@ -231,8 +230,8 @@ BENCHMARK_CAPTURE(Sweep, gs_lex, Method::Gs)->Apply(sizes);
 BENCHMARK_CAPTURE(Sweep, gs_red_black, Method::GsRedBlack)->Apply(sizes);
 BENCHMARK_CAPTURE(VCycle, dilated, Mask::Dilated)->Apply(sizes);
 BENCHMARK_CAPTURE(VCycle, galerkin, Mask::Galerkin)->Apply(sizes);
-BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_dilated, Method::Hbvp, Mask::Dilated)->Apply(sizes);
-BENCHMARK_CAPTURE(ToTolerance, hbvp_galerkin, Method::Hbvp, Mask::Galerkin)->Apply(sizes);
+BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_dilated, Method::HbvpPaper, Mask::Dilated)->Apply(sizes);
+BENCHMARK_CAPTURE(ToTolerance, hbvp_galerkin, Method::HbvpPaper, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToToleranceKept, hbvp_galerkin_kept_solver, Mask::Galerkin)->Apply(sizes);
 BENCHMARK_CAPTURE(ToToleranceKept, hbvp_paper_dilated_kept_solver, Mask::Dilated)->Apply(sizes);
 BENCHMARK_CAPTURE(ToToleranceKeptMovingGoal, hbvp_galerkin_moving_goal, Mask::Galerkin)
@@ -241,7 +240,7 @@ BENCHMARK_CAPTURE(ToToleranceKeptMovingGoal, hbvp_galerkin_moving_goal, Mask::Ga
 BENCHMARK_CAPTURE(ToToleranceKeptNewMap, hbvp_galerkin_new_map, Mask::Galerkin)
     ->Apply(sizes)
     ->Iterations(8);
-BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::Hbvp, Mask::Injection)->Apply(sizes);
+BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::HbvpPaper, Mask::Injection)->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, gs_red_black, Method::GsRedBlack, Mask::Dilated)
     ->Apply(sizes)
     ->Iterations(1);

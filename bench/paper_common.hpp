@@ -125,15 +125,14 @@ inline OccupancyMap halve(const OccupancyMap& fine) {
 /// eta until ||update||_inf <= 1e-3, hierarchy down to about 9 x 9.
 inline SolverOptions paperHbvpOptions(double budget_s) {
   SolverOptions o;
-  o.method = Method::Hbvp;
+  o.method = Method::HbvpPaper;
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.tolerance = 1e-3;
   o.time_limit_s = budget_s;
-  o.multigrid.paper_mode = true;
-  o.multigrid.pre_smooth = 3;
-  o.multigrid.post_smooth = 4;
-  o.multigrid.coarsest_cells = 9;
-  o.multigrid.coarse_mask = MultigridOptions::CoarseMask::Injection;
+  o.paper.pre_smooth = 3;
+  o.paper.post_smooth = 4;
+  o.paper.coarsest_cells = 9;
+  o.paper.coarse_mask = PaperMultigridOptions::CoarseMask::Injection;
   return o;
 }
 

@@ -122,7 +122,7 @@ inline CaseResult runCase(const std::string& suite, const std::string& map, int 
       timeSolve(m, pb, paperHbvpOptions(cfg.cap_s), cfg.reps, &out.paper_field);
     } else if (spec.id == "hbvp_paper_dilated") {
       SolverOptions o = paperHbvpOptions(cfg.cap_s);
-      o.multigrid.coarse_mask = MultigridOptions::CoarseMask::Dilated;
+      o.paper.coarse_mask = PaperMultigridOptions::CoarseMask::Dilated;
       timeSolve(m, pb, o, cfg.reps, nullptr);
     } else if (spec.id == "sor") {
       timeSolve(m, pb, stationaryOptions(Method::Sor, budget), cfg.reps, nullptr);

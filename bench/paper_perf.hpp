@@ -97,15 +97,15 @@ inline std::vector<KernelRow> measureKernels(int n) {
     rows.push_back(r);
   }
   for (const auto mask :
-       {MultigridOptions::CoarseMask::Injection, MultigridOptions::CoarseMask::Dilated}) {
+       {PaperMultigridOptions::CoarseMask::Injection, PaperMultigridOptions::CoarseMask::Dilated}) {
     SolverOptions o = paperHbvpOptions(0.0);
-    o.multigrid.coarse_mask = mask;
+    o.paper.coarse_mask = mask;
     o.tolerance = 1e-300;
-    o.multigrid.max_cycles = 8;
+    o.paper.max_cycles = 8;
     const Solution s = solve(pb, o);
     const LevelReport& fine = s.report.per_level.back();
     KernelRow r{n,
-                mask == MultigridOptions::CoarseMask::Injection
+                mask == PaperMultigridOptions::CoarseMask::Injection
                     ? "paper V(3,4) cycle, injected masks"
                     : "paper V(3,4) cycle, dilated masks",
                 fine.time_ms * 1e6 / (std::max(1, fine.iterations) * cells),

@@ -81,7 +81,7 @@ inline void writeBenchmarksMd(const std::filesystem::path& file, const Report& r
        "`hbvp::dijkstraField`), so the solvers' times include building the hierarchy, as the "
        "paper counts it. Median over repetitions (5 up to 129², 3 up to 513², 1 above; one when "
        "a run hits the budget), then median over the environments of a size.\n"
-    << "- **HBVP (paper)**: `Method::Hbvp`, `multigrid.paper_mode = true`, alpha1 = 3, "
+    << "- **HBVP (paper)**: `Method::HbvpPaper`, alpha1 = 3, "
        "alpha2 = 4, hierarchy down to 9 cells per side (`coarsest_cells = 9`), coarse masks by "
        "injection as in the paper, eta until `UpdateMaxNorm <= 1e-3` (the paper's "
        "||e||_inf <= 1e-3).\n"

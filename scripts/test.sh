@@ -40,9 +40,10 @@ if [ "${1:-}" != "--sanitize" ]; then
   # another folder by Debian's python3.
   DESTDIR="$prefix/py" cmake --install "$dir" --component python >/dev/null
   site=$(find "$prefix/py" -type d -name hbvp -path '*-packages/*' -printf '%h\n' | head -n 1)
+  map="$PWD/data/maps/arena2.map"
   (cd "$prefix" && PYTHONPATH="$site" /usr/bin/python3 -c "
 import hbvp
-m = hbvp.read_map('$PWD/data/maps/arena2.map')
+m = hbvp.read_map('$map')
 s = hbvp.solve(m, [(112, 1)])
 p = s.trace((190, 268))
 assert hbvp.__file__.startswith('$site') and s.converged and p.reached, (hbvp.__file__, s, p)

@@ -165,7 +165,7 @@ TEST(Cli, PlanOnATreeReportsTheExactPath) {
 }
 
 // The bundled arena2 with the demo's goal: the q-space FMG's last cells are relaxed one by one
-// (MultigridOptions::leftover_relaxation), and both outputs say so.
+// (PaperMultigridOptions::leftover_relaxation), and both outputs say so.
 TEST(Cli, PlanReportsTheLastCellsRelaxedOneByOne) {
   const std::string args = "plan " + kArena + " --goal 1,112 --start 268,190";
   const testing::CliResult r = runCli(args + " --json");

@@ -69,7 +69,7 @@ TEST(DefaultSolver, OpenEnvironmentsTakeTheLinearPathAndAgreeWithLogSpace) {
     expectComplete(pb, fast);
 
     SolverOptions log_only;
-    log_only.multigrid.linear_first = false;
+    log_only.hbvp.linear_first = false;
     const Solution slow = solve(pb, log_only);
     EXPECT_EQ(slow.report.path, SolvePath::LogSpace);
     expectComplete(pb, slow);
@@ -86,7 +86,7 @@ TEST(DefaultSolver, OpenEnvironmentsTakeTheLinearPathAndAgreeWithLogSpace) {
 TEST(DefaultSolver, UnderflowFallsBackToLogSpaceAndSaysSo) {
   const Problem pb = serpentine(30);  // a corridor of about 30 x 59 = 1800 cells
   SolverOptions so;
-  so.multigrid.tree_solve = false;  // a corridor is a tree (test_log_tree)
+  so.hbvp.tree_solve = false;  // a corridor is a tree (test_log_tree)
   const Solution s = solve(pb, so);
   // The attempts say so: the q-space FMG first, not kept (q underflowed), then log space.
   EXPECT_EQ(s.report.path, SolvePath::LogSpace);
@@ -119,7 +119,7 @@ TEST(SolveReport, BriefNamesThePathTheReasonAndTheNumbers) {
   const std::string t = solve(serpentine(10), tree).report.brief();
   EXPECT_NE(t.find("exact-tree"), std::string::npos) << t;
   SolverOptions no_tree;
-  no_tree.multigrid.tree_solve = false;
+  no_tree.hbvp.tree_solve = false;
   const std::string l = solve(serpentine(30), no_tree).report.brief();
   EXPECT_NE(l.find("log-space"), std::string::npos) << l;
   SolverOptions gs;
@@ -132,7 +132,7 @@ TEST(SolveReport, BriefNamesThePathTheReasonAndTheNumbers) {
 TEST(DefaultSolver, LinearFirstOffOrUpdateCriterionUseLogSpace) {
   const Problem pb = environment(65, 0.0);
   SolverOptions off;
-  off.multigrid.linear_first = false;
+  off.hbvp.linear_first = false;
   EXPECT_EQ(solve(pb, off).report.path, SolvePath::LogSpace);
   SolverOptions update;
   update.criterion = StopCriterion::UpdateMaxNorm;
@@ -270,7 +270,7 @@ TEST(DefaultSolver, WarmStartKeepsThePathOfTheColdSolve) {
   // (A corridor is a tree, which the default solves exactly, warm or cold: off here.)
   const Problem maze = serpentine(30);
   SolverOptions no_tree;
-  no_tree.multigrid.tree_solve = false;
+  no_tree.hbvp.tree_solve = false;
   const Solution m0 = solve(maze, no_tree);
   const Solution m1 = solve(maze, no_tree, m0.field);
   EXPECT_EQ(m1.report.path, SolvePath::LogSpace);
@@ -298,7 +298,7 @@ TEST(DefaultSolver, InterruptStopsEveryPath) {
     bool linear_first = true;
   };
   SolverOptions no_tree;
-  no_tree.multigrid.tree_solve = false;
+  no_tree.hbvp.tree_solve = false;
   const std::vector<Case> cases = {{"q-space", environment(257, 0.0), Method::Hbvp},
                                    {"log-space", serpentine(30), Method::Hbvp, false},
                                    {"gs", environment(129, 0.0), Method::Gs}};
@@ -307,7 +307,7 @@ TEST(DefaultSolver, InterruptStopsEveryPath) {
     int polls = 0;
     SolverOptions so = no_tree;
     so.method = c.method;
-    so.multigrid.linear_first = c.linear_first;
+    so.hbvp.linear_first = c.linear_first;
     so.interrupt = [&polls] { return ++polls >= 2; };
     const Solution s = solve(c.problem, so);
     EXPECT_EQ(s.report.reason, StopReason::Interrupted) << s.report.brief();

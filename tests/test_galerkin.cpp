@@ -496,10 +496,10 @@ TEST(Galerkin, BandedLuSolvesTheCoarsestLevel) {
 
 SolverOptions galerkin(StopCriterion c, double tol) {
   SolverOptions o;
-  o.multigrid.paper_mode = true;
-  o.multigrid.coarse_mask = MultigridOptions::CoarseMask::Galerkin;
-  o.multigrid.coarsest_cells = 8;
-  o.multigrid.max_cycles = 100;
+  o.method = Method::HbvpPaper;
+  o.paper.coarse_mask = PaperMultigridOptions::CoarseMask::Galerkin;
+  o.paper.coarsest_cells = 8;
+  o.paper.max_cycles = 100;
   o.criterion = c;
   o.tolerance = tol;
   return o;
@@ -514,7 +514,7 @@ TEST(Galerkin, ConvergesFasterThanDilatedMasks) {
   for (std::size_t i = 1; i < g.report.history.size(); ++i)
     EXPECT_LT(g.report.history[i], g.report.history[i - 1]) << "cycle " << i;
   SolverOptions d = galerkin(StopCriterion::UpdateMaxNorm, 1e-12);
-  d.multigrid.coarse_mask = MultigridOptions::CoarseMask::Dilated;
+  d.paper.coarse_mask = PaperMultigridOptions::CoarseMask::Dilated;
   const Solution s = solve(pb, d);
   ASSERT_TRUE(s.report.converged());
   EXPECT_LT(g.report.iterations, s.report.iterations);
@@ -546,7 +546,7 @@ TEST(Galerkin, RelativeResidualAndAgreementWithSparseLu) {
   }
 }
 
-// MultigridOptions::coarse_sweeps: the coarse levels' own sweep count, the level being solved
+// PaperMultigridOptions::coarse_sweeps: the coarse levels' own sweep count, the level being solved
 // keeps alpha_1 and alpha_2. With alpha_1 = alpha_2 = k, coarse_sweeps = k is the solve of
 // coarse_sweeps = 0 (Algorithm 2 as written) bit for bit; with the paper's 3 and 4 it is a
 // different solve that reaches the same field. The default solver's q-space attempt relaxes
@@ -555,9 +555,9 @@ TEST(Galerkin, CoarseSweepsSetTheCoarseLevelsOnly) {
   const Problem pb = testing::problemOf(testing::randomBlockMap(129, 97, 0.2, 4, 5));
   auto run = [&](int pre, int post, int coarse) {
     SolverOptions o = galerkin(StopCriterion::UpdateMaxNorm, 1e-10);
-    o.multigrid.pre_smooth = pre;
-    o.multigrid.post_smooth = post;
-    o.multigrid.coarse_sweeps = coarse;
+    o.paper.pre_smooth = pre;
+    o.paper.post_smooth = post;
+    o.paper.coarse_sweeps = coarse;
     const Solution s = solve(pb, o);
     EXPECT_TRUE(s.report.converged()) << pre << "/" << post << ", coarse " << coarse;
     return s;
@@ -577,19 +577,19 @@ TEST(Galerkin, CoarseSweepsSetTheCoarseLevelsOnly) {
 
   SolverOptions d;
   const Solution plain = solve(pb, d);
-  d.multigrid.coarse_sweeps = 7;
+  d.paper.coarse_sweeps = 7;
   const Solution seven = solve(pb, d);
   ASSERT_EQ(plain.report.path, SolvePath::QSpaceFmg);
   EXPECT_EQ(plain.field.log_q.values(), seven.field.log_q.values());
 
-  d.multigrid.coarse_sweeps = -1;
+  d.paper.coarse_sweeps = -1;
   EXPECT_THROW(d.validate(), InputError);
-  d.multigrid.coarse_sweeps = 101;
+  d.paper.coarse_sweeps = 101;
   try {
     d.validate();
     FAIL() << "coarse_sweeps = 101 accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("multigrid.coarse_sweeps = 101"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("paper.coarse_sweeps = 101"), std::string::npos);
   }
 }
 

@@ -1,4 +1,4 @@
-// Local relaxation at the goal (multigrid/goal_relaxation.hpp, MultigridOptions::goal_sweeps):
+// Local relaxation at the goal (multigrid/goal_relaxation.hpp, PaperMultigridOptions::goal_sweeps):
 // which nodes it relaxes, that it relaxes them towards eq. (2), and that it buys the paper-mode
 // solves their cycles without moving the field. Core tests: no files on disk.
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ namespace hbvp {
 namespace {
 
 using detail::QLevel;
-using Mask = MultigridOptions::CoarseMask;
+using Mask = PaperMultigridOptions::CoarseMask;
 
 // The free nodes within `radius` (Chebyshev) of a goal node with a free 4-neighbour, by brute
 // force over all pairs.
@@ -127,10 +127,10 @@ SolverOptions paperTo(Mask mask, double tol, int goal_sweeps) {
   SolverOptions o;
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.tolerance = tol;
-  o.multigrid.paper_mode = true;
-  o.multigrid.coarse_mask = mask;
-  o.multigrid.coarsest_cells = 16;
-  o.multigrid.goal_sweeps = goal_sweeps;
+  o.method = Method::HbvpPaper;
+  o.paper.coarse_mask = mask;
+  o.paper.coarsest_cells = 16;
+  o.paper.goal_sweeps = goal_sweeps;
   return o;
 }
 
@@ -139,7 +139,7 @@ SolverOptions paperTo(Mask mask, double tol, int goal_sweeps) {
 // With 8 sweeps (the earlier default) five of the sixteen took a third cycle, their second
 // update 1.04e-3 to 1.5e-3, largest next to the goal.
 TEST(GoalRelaxation, DefaultSweepsMeetThePaperCriterionInTwoCycles) {
-  const int sweeps = MultigridOptions{}.goal_sweeps;
+  const int sweeps = PaperMultigridOptions{}.goal_sweeps;
   for (const int n : {257, 513}) {
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
       const Problem pb = testing::problemOf(testing::randomBlockMap(n, n, 0.10, 4, seed));
@@ -178,20 +178,20 @@ TEST(GoalRelaxation, FewerCyclesToThePaperCriterion) {
 
 TEST(GoalRelaxation, OptionsAreValidated) {
   SolverOptions o;
-  o.multigrid.goal_sweeps = -1;
+  o.paper.goal_sweeps = -1;
   EXPECT_THROW(o.validate(), InputError);
-  o.multigrid.goal_sweeps = 101;
+  o.paper.goal_sweeps = 101;
   EXPECT_THROW(o.validate(), InputError);
-  o.multigrid.goal_sweeps = 8;
-  o.multigrid.goal_radius = 0;
+  o.paper.goal_sweeps = 8;
+  o.paper.goal_radius = 0;
   try {
     o.validate();
     FAIL() << "goal_radius = 0 accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("multigrid.goal_radius = 0"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("paper.goal_radius = 0"), std::string::npos)
         << e.what();
   }
-  o.multigrid.goal_radius = 65;
+  o.paper.goal_radius = 65;
   EXPECT_THROW(o.validate(), InputError);
 }
 

@@ -143,7 +143,7 @@ TEST(LogLayers, DefaultSolverTakesItAndSaysSo) {
   EXPECT_EQ(warm.report.path, SolvePath::ExactLayers);
   EXPECT_EQ(warm.field.log_q.values(), cold.field.log_q.values());
   SolverOptions iterative;
-  iterative.multigrid.tree_solve = false;
+  iterative.hbvp.tree_solve = false;
   const Solution it = solve(pb, iterative);
   EXPECT_NE(it.report.path, SolvePath::ExactLayers);
   EXPECT_LE(it.report.max_relative_residual, iterative.tolerance);

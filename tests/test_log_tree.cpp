@@ -193,7 +193,7 @@ TEST(LogTree, TheDefaultSolverTakesItAndSaysSo) {
   EXPECT_EQ(warm.field.log_q.values(), s.field.log_q.values());
   // Off: the iterative paths, to their tolerance.
   SolverOptions off;
-  off.multigrid.tree_solve = false;
+  off.hbvp.tree_solve = false;
   const Solution it = solve(pb, off);
   EXPECT_NE(it.report.path, SolvePath::ExactTree);
   EXPECT_EQ(it.report.note.find("tree"), std::string::npos) << it.report.note;

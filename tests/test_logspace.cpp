@@ -148,7 +148,7 @@ TEST(LogSpace, LongCorridorBelowDoubleRangeIsExactAndValid) {
   // A corridor is a tree: the default solves it exactly (test_log_tree); the band sweep too.
   for (const bool tree : {true, false}) {
     SolverOptions so;
-    so.multigrid.tree_solve = tree;
+    so.hbvp.tree_solve = tree;
     const Solution s = solve(pb, so);
     EXPECT_TRUE(s.report.converged());
     // Exact oracle in log space: along the path, rho_i = q_i / q_(i-1) obeys
@@ -217,7 +217,7 @@ TEST(LogSpace, ReportIsFilledAndEveryCycleContracts) {
   const OccupancyMap m = randomMap(120, 90, 0.15, 9);
   const Problem pb = problemFor(m, {60, 45}, 1.0, {1, 0});
   SolverOptions so;
-  so.multigrid.linear_first = false;  // the log-space path itself
+  so.hbvp.linear_first = false;  // the log-space path itself
   so.tolerance = 1e-11;               // beyond the band sweep's accuracy: polish cycles must run
   const Solution s = solve(pb, so);
   const SolveReport& r = s.report;

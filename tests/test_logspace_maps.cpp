@@ -1,5 +1,5 @@
 // The default solver on every shared map (../shared/maps), both of its paths: the log-space
-// solver alone (multigrid.linear_first = false) for eps = 0 and for eps = 1 with v = (1, 0),
+// solver alone (hbvp.linear_first = false) for eps = 0 and for eps = 1 with v = (1, 0),
 // and the default (q-space FMG first, log space when it gives up) for eps = 0 on every map and
 // eps = 1 on the small ones (elsewhere the q-space attempt underflows and the log-space path
 // runs, which the first suite covers). Checked: numerically complete fields (every reachable
@@ -45,7 +45,7 @@ SolveReport checkMap(const std::string& name, const OccupancyMap& map, double ep
   std::printf("%s eps %g: %.1f ms, %s, %s\n", name.c_str(), eps, s.report.time_ms,
               std::string(toString(s.report.reason)).c_str(),
               std::string(toString(s.report.path)).c_str());
-  if (!so.multigrid.linear_first) {
+  if (!so.hbvp.linear_first) {
     EXPECT_EQ(s.report.path, SolvePath::LogSpace);
   }
   EXPECT_TRUE(s.report.converged()) << toString(s.report.reason);
@@ -82,8 +82,8 @@ class SharedMapField : public ::testing::TestWithParam<std::string> {};
 TEST_P(SharedMapField, LogSpaceCompleteForEpsZeroAndOne) {
   const OccupancyMap map = testing::loadSharedMap(GetParam());
   SolverOptions so;
-  so.multigrid.linear_first = false;
-  so.multigrid.tree_solve = false;  // the band sweep on maze512-1-0 too
+  so.hbvp.linear_first = false;
+  so.hbvp.tree_solve = false;  // the band sweep on maze512-1-0 too
   for (const double eps : {0.0, 1.0}) checkMap(GetParam(), map, eps, so);
 }
 

@@ -131,14 +131,14 @@ TEST(SimdWidths, PaperModeAndStationaryMethods) {
   expectSameAtEveryWidth([] {
     Outcome out;
     const Problem pb = testing::problemOf(blocks(261, 131, 7), 0.5, {1.0, 0.0});
-    for (auto mask : {MultigridOptions::CoarseMask::Galerkin, MultigridOptions::CoarseMask::Dilated,
-                      MultigridOptions::CoarseMask::Injection}) {
+    for (auto mask : {PaperMultigridOptions::CoarseMask::Galerkin, PaperMultigridOptions::CoarseMask::Dilated,
+                      PaperMultigridOptions::CoarseMask::Injection}) {
       SolverOptions o;
       o.criterion = StopCriterion::UpdateMaxNorm;
       o.tolerance = 1e-3;
-      o.multigrid.paper_mode = true;
-      o.multigrid.coarse_mask = mask;
-      o.multigrid.max_cycles = 20;
+      o.method = Method::HbvpPaper;
+      o.paper.coarse_mask = mask;
+      o.paper.max_cycles = 20;
       record(out, pb, solve(pb, o));
     }
     for (Method method : {Method::GsRedBlack, Method::Sor}) {

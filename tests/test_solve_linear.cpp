@@ -31,12 +31,11 @@ SolverOptions tight(Method m, double tol = 1e-13) {
   return o;
 }
 
-SolverOptions paper(MultigridOptions::CoarseMask mask, double tol = 1e-13) {
-  SolverOptions o = tight(Method::Hbvp, tol);
-  o.multigrid.paper_mode = true;
-  o.multigrid.coarse_mask = mask;
-  o.multigrid.coarsest_cells = 4;
-  o.multigrid.max_cycles = 200;
+SolverOptions paper(PaperMultigridOptions::CoarseMask mask, double tol = 1e-13) {
+  SolverOptions o = tight(Method::HbvpPaper, tol);
+  o.paper.coarse_mask = mask;
+  o.paper.coarsest_cells = 4;
+  o.paper.max_cycles = 200;
   return o;
 }
 
@@ -48,9 +47,9 @@ std::vector<Named> allLinear(double tol = 1e-13) {
   return {{"gs", tight(Method::Gs, tol)},
           {"gs-rb", tight(Method::GsRedBlack, tol)},
           {"sor", tight(Method::Sor, tol)},
-          {"hbvp-paper-injection", paper(MultigridOptions::CoarseMask::Injection, tol)},
-          {"hbvp-paper-dilated", paper(MultigridOptions::CoarseMask::Dilated, tol)},
-          {"hbvp-galerkin", paper(MultigridOptions::CoarseMask::Galerkin, tol)}};
+          {"hbvp-paper-injection", paper(PaperMultigridOptions::CoarseMask::Injection, tol)},
+          {"hbvp-paper-dilated", paper(PaperMultigridOptions::CoarseMask::Dilated, tol)},
+          {"hbvp-galerkin", paper(PaperMultigridOptions::CoarseMask::Galerkin, tol)}};
 }
 
 // Rectangle: column 0 is the goal, columns 1..n are free, h rows; the map border is an
@@ -160,8 +159,8 @@ TEST(SolveLinear, PaperModeWithLargeCoarsestGridAndStrongPerturbation) {
   const OccupancyMap map = randomBlockMap(120, 90, 0.01, 2, 9);
   for (double eps : {0.5, 1.5}) {
     const Problem pb = problemOf(map, eps, {0.6, 0.8});
-    SolverOptions o = paper(MultigridOptions::CoarseMask::Dilated, 1e-12);
-    o.multigrid.coarsest_cells = 64;
+    SolverOptions o = paper(PaperMultigridOptions::CoarseMask::Dilated, 1e-12);
+    o.paper.coarsest_cells = 64;
     const Solution s = solve(pb, o);
     ASSERT_EQ(s.report.levels, 2);
     EXPECT_GT(s.report.per_level.front().iterations, 5);  // a real coarsest solve happened
@@ -233,11 +232,11 @@ TEST(SolveLinear, GaussSeidelUpdateAndErrorDecreaseMonotonically) {
 
 TEST(SolveLinear, ReportIsFilled) {
   const Problem pb = problemOf(randomBlockMap(70, 50, 0.15, 3, 5), 0.5, {1.0, 0.0});
-  SolverOptions o = paper(MultigridOptions::CoarseMask::Dilated, 1e-10);
-  o.multigrid.coarsest_cells = 8;
+  SolverOptions o = paper(PaperMultigridOptions::CoarseMask::Dilated, 1e-10);
+  o.paper.coarsest_cells = 8;
   const Solution s = solve(pb, o);
   const SolveReport& r = s.report;
-  EXPECT_EQ(r.method, Method::Hbvp);
+  EXPECT_EQ(r.method, Method::HbvpPaper);
   EXPECT_EQ(r.criterion, StopCriterion::UpdateMaxNorm);
   EXPECT_TRUE(r.converged()) << toString(r.reason);
   EXPECT_EQ(r.levels, 4);  // 70x50 -> 35x25 -> 17x12 -> 8x6
@@ -290,7 +289,7 @@ TEST(SolveLinear, ReportedResidualIsTheFieldsResidual) {
   for (const Problem& pb : problems) {
     for (Named n : allLinear(1e-12)) {
       n.options.max_iterations = 4;  // stopped early on purpose
-      n.options.multigrid.max_cycles = 2;
+      n.options.paper.max_cycles = 2;
       const Solution s = solve(pb, n.options);
       const double field = maxRelativeResidual(pb, s.field);
       EXPECT_NEAR(s.report.max_relative_residual, field, 1e-12 * std::max(1.0, field))

@@ -18,7 +18,7 @@
 namespace hbvp {
 namespace {
 
-using Mask = MultigridOptions::CoarseMask;
+using Mask = PaperMultigridOptions::CoarseMask;
 
 SolverOptions options(Method m, double tol) {
   SolverOptions o;
@@ -30,11 +30,10 @@ SolverOptions options(Method m, double tol) {
 }
 
 SolverOptions paper(Mask mask, double tol) {
-  SolverOptions o = options(Method::Hbvp, tol);
-  o.multigrid.paper_mode = true;
-  o.multigrid.coarse_mask = mask;
-  o.multigrid.coarsest_cells = 8;
-  o.multigrid.max_cycles = 100;
+  SolverOptions o = options(Method::HbvpPaper, tol);
+  o.paper.coarse_mask = mask;
+  o.paper.coarsest_cells = 8;
+  o.paper.max_cycles = 100;
   return o;
 }
 
@@ -120,7 +119,7 @@ TEST_P(PaperModeOnSharedMap, DilatedConvergesInjectionIsReported) {
   const Problem pb = makeProblem(testing::loadSharedMap(GetParam()), {});
 
   SolverOptions dil = paper(Mask::Dilated, 1e-9);
-  dil.multigrid.max_cycles = 12;
+  dil.paper.max_cycles = 12;
   const Solution s = solve(pb, dil);
   const std::vector<double>& h = s.report.history;
   ASSERT_FALSE(h.empty());
@@ -132,7 +131,7 @@ TEST_P(PaperModeOnSharedMap, DilatedConvergesInjectionIsReported) {
     for (int x = 0; x < pb.width(); x += 7) ASSERT_FALSE(std::isnan(s.field.log_q(x, y)));
 
   SolverOptions inj = paper(Mask::Injection, 1e-9);
-  inj.multigrid.max_cycles = 12;
+  inj.paper.max_cycles = 12;
   const Solution t = solve(pb, inj);
   if (t.report.reason == StopReason::Diverging) {
     if (t.report.iterations == 0) {

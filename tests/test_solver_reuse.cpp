@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <thread>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -37,8 +38,8 @@ SolverOptions galerkinPaper() {
   SolverOptions o;
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.tolerance = 1e-8;
-  o.multigrid.paper_mode = true;
-  o.multigrid.coarse_mask = MultigridOptions::CoarseMask::Galerkin;
+  o.method = Method::HbvpPaper;
+  o.paper.coarse_mask = PaperMultigridOptions::CoarseMask::Galerkin;
   return o;
 }
 
@@ -60,16 +61,16 @@ TEST(SolverReuse, SameFieldsAsFreshSolvesAcrossMapSizes) {
   // d perturbed: the same size, levels that store their own restriction (R != P^T).
   const Problem f = problemOf(randomBlockMap(96, 80, 0.20, 5, 7), 1.0);
   SolverOptions log_space;  // the log-space solver alone, with its own workspace
-  log_space.multigrid.linear_first = false;
+  log_space.hbvp.linear_first = false;
   SolverOptions dilated_paper = galerkinPaper();  // the paper's hierarchy, kept as well
-  dilated_paper.multigrid.coarse_mask = MultigridOptions::CoarseMask::Dilated;
+  dilated_paper.paper.coarse_mask = PaperMultigridOptions::CoarseMask::Dilated;
   for (const SolverOptions& o : {SolverOptions{}, galerkinPaper(), dilated_paper, log_space}) {
     Solver solver(o);
     for (const Problem* p : {&a, &b, &a, &d, &e, &d, &f, &d, &c, &c, &b}) {
       const Solution fresh = solve(*p, o);
       const Solution reused = solver.solve(*p);
       expectSameField(fresh, reused);
-      if (!o.multigrid.paper_mode && o.multigrid.linear_first) {
+      if (o.method == Method::Hbvp && o.hbvp.linear_first) {
         // The default took the q-space path, the one that uses the workspace.
         EXPECT_EQ(reused.report.path, SolvePath::QSpaceFmg) << reused.report.note;
       }
@@ -86,7 +87,7 @@ TEST(SolverReuse, WarmSolveMatchesTheFreeFunction) {
   map.cells[map.goals[0]] = Occupancy::Free;
   const Problem after = problemOf(map);
   SolverOptions log_space;
-  log_space.multigrid.linear_first = false;
+  log_space.hbvp.linear_first = false;
   for (const SolverOptions& o : {SolverOptions{}, log_space}) {
     Solver solver(o);
     const Solution first = solver.solve(before);
@@ -122,28 +123,33 @@ TEST(SolverReuse, RejectsInvalidOptionsAtConstruction) {
 // (level_memory.cpp), so that a fresh solve after another finds its memory faulted in, and
 // the memory kept is bounded: of five freed 64 MiB blocks (320 MiB), four (256 MiB) come
 // back. The blocks are never touched, so they cost address space only.
-TEST(LevelMemory, FreedBlocksAreReusedUpToTheCap) {
-#ifdef HBVP_SANITIZED_BUILD
-  GTEST_SKIP() << "AddressSanitizer builds give every array its own allocation";
-#else
-  const std::size_t small = std::size_t{5} << 20, big = std::size_t{64} << 20;
-  void* a = detail::allocateLevelMemory(small);
-  detail::freeLevelMemory(a, small);
-  void* b = detail::allocateLevelMemory(small - 1000);  // the same number of huge pages
-  EXPECT_EQ(a, b);
-  detail::freeLevelMemory(b, small - 1000);
-  std::vector<void*> freed;
-  for (int i = 0; i < 5; ++i) freed.push_back(detail::allocateLevelMemory(big));
-  for (void* p : freed) detail::freeLevelMemory(p, big);
-  int back = 0;
-  std::vector<void*> again;
-  for (int i = 0; i < 5; ++i) {
-    again.push_back(detail::allocateLevelMemory(big));
-    back += std::find(freed.begin(), freed.end(), again.back()) != freed.end();
+// solve() keeps one workspace per thread: solves on several threads at once, and a solve
+// entered again from inside one (here from the interrupt hook), give the fields of a fresh
+// Solver, bit for bit.
+TEST(LevelMemory, EachThreadKeepsItsOwnWorkspace) {
+  const Problem a = problemOf(randomBlockMap(120, 90, 0.2, 3, 6));
+  const Problem b = problemOf(randomBlockMap(64, 150, 0.15, 2, 5), 1.0);
+  const Grid<double> fa = Solver().solve(a).field.log_q, fb = Solver().solve(b).field.log_q;
+  std::vector<std::thread> threads;
+  std::vector<int> same(4, 0);
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < 3; ++i) {
+        const bool first = (t + i) % 2 == 0;
+        same[t] += solve(first ? a : b).field.log_q == (first ? fa : fb);
+      }
+    });
   }
-  EXPECT_EQ(back, 4);  // the four freed last fill the 256 MiB
-  for (void* p : again) detail::freeLevelMemory(p, big);
-#endif
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(same, std::vector<int>(4, 3));
+  SolverOptions nested;
+  bool inner_same = false;
+  nested.interrupt = [&] {
+    if (!inner_same) inner_same = solve(b).field.log_q == fb;
+    return false;
+  };
+  EXPECT_EQ(solve(a, nested).field.log_q, fa);
+  EXPECT_TRUE(inner_same);
 }
 
 // A solve's output grid: the same values as a Grid filled in place, at every size (whole huge

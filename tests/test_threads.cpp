@@ -112,7 +112,7 @@ TEST(Threads, PaperModeAndRedBlackGaussSeidel) {
   const OccupancyMap map = testing::loadSharedMap("Berlin_0_512");
   const Problem problem = makeProblem(map, map.goals);
   SolverOptions paper;
-  paper.multigrid.paper_mode = true;
+  paper.method = Method::HbvpPaper;
   paper.criterion = StopCriterion::UpdateMaxNorm;
   paper.tolerance = 1e-3;
   expectSameForAnyThreadCount(problem, paper);

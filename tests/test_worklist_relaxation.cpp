@@ -1,5 +1,5 @@
 // Work-list relaxation of the solution level (qspace/worklist_relaxation.hpp) and its use at the
-// end of the default solver's q-space cycles (MultigridOptions::leftover_relaxation). Core
+// end of the default solver's q-space cycles (PaperMultigridOptions::leftover_relaxation). Core
 // tests: no files on disk.
 #include <gtest/gtest.h>
 
@@ -126,7 +126,7 @@ TEST(LeftoverRelaxation, EndsSolvesEarlyOnlyWhereEveryCellMeetsTheTolerance) {
       SolverOptions on;
       on.tolerance = tolerance;
       SolverOptions off = on;
-      off.multigrid.leftover_relaxation = false;
+      off.hbvp.leftover_relaxation = false;
       const Solution a = solve(pb, on);
       const Solution b = solve(pb, off);
       ASSERT_TRUE(a.report.converged() && b.report.converged()) << "seed " << seed;

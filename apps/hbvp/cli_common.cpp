@@ -114,9 +114,9 @@ void SolveArgs::add(CLI::App& app) {
 SolverOptions SolveArgs::solverOptions() const {
   SolverOptions o;
   o.method = parseMethod(method);
+  if (paper && o.method == Method::Hbvp) o.method = Method::HbvpPaper;  // --paper
   const bool linear = o.method == Method::Gs || o.method == Method::GsRedBlack ||
-                      o.method == Method::Sor || (o.method == Method::Hbvp && paper);
-  o.multigrid.paper_mode = paper;
+                      o.method == Method::Sor || o.method == Method::HbvpPaper;
   if (linear) {
     o.criterion = StopCriterion::UpdateMaxNorm;
     o.tolerance = 1e-3;
@@ -125,8 +125,9 @@ SolverOptions SolveArgs::solverOptions() const {
   if (criterion == "update") o.criterion = StopCriterion::UpdateMaxNorm;
   if (tolerance) o.tolerance = *tolerance;
   if (max_iterations) o.max_iterations = *max_iterations;
-  if (alpha1) o.multigrid.pre_smooth = *alpha1;
-  if (alpha2) o.multigrid.post_smooth = *alpha2;
+  // alpha_1 and alpha_2 of whichever multigrid runs.
+  if (alpha1) (o.method == Method::HbvpPaper ? o.paper.pre_smooth : o.hbvp.pre_smooth) = *alpha1;
+  if (alpha2) (o.method == Method::HbvpPaper ? o.paper.post_smooth : o.hbvp.post_smooth) = *alpha2;
   o.time_limit_s = time_limit_s;
   o.threads = threads;
   o.validate();
@@ -165,8 +166,8 @@ void requireConverged(const SolveReport& r) {
   char numbers[160];
   std::snprintf(numbers, sizeof numbers,
                 " after %d %s: stopping norm %.3g (%s), max relative residual %.3g", r.iterations,
-                r.method == Method::Hbvp ? "cycles" : "sweeps", r.residual,
-                std::string(toString(r.criterion)).c_str(), r.max_relative_residual);
+                r.method == Method::Hbvp || r.method == Method::HbvpPaper ? "cycles" : "sweeps",
+                r.residual, std::string(toString(r.criterion)).c_str(), r.max_relative_residual);
   throw Error(std::string(toString(r.method)) + " did not converge (" +
               std::string(toString(r.reason)) + ")" + numbers + "; no plan");
 }
@@ -302,30 +303,7 @@ PlannedPath planPath(const Problem& problem, const Field& field, const Grid<doub
 }
 
 nlohmann::json toJson(const PlannedPath& p, const OccupancyMap& map, bool with_points) {
-  nlohmann::json j = {{"start", pointJson(p.start)},
-                      {"reached", p.reached},
-                      {"reason", p.reason},
-                      {"length_cells", p.metrics.length_cells},
-                      {"min_clearance_cells", p.metrics.min_clearance_cells},
-                      {"mean_clearance_cells", p.metrics.mean_clearance_cells},
-                      {"turning_rad", p.metrics.turning_rad},
-                      {"max_curvature", p.metrics.max_curvature},
-                      {"num_points", p.metrics.points}};
-  if (p.metrics.length_m) j["length_m"] = *p.metrics.length_m;
-  if (with_points) {
-    nlohmann::json pts = nlohmann::json::array();
-    for (GridPoint q : p.points) pts.push_back(pointJson(q));
-    j["points"] = std::move(pts);
-    if (map.geometry) {
-      nlohmann::json world = nlohmann::json::array();
-      for (GridPoint q : p.points) {
-        const Point w = toWorld(*map.geometry, map.height(), q);
-        world.push_back({w.x, w.y});
-      }
-      j["world_points"] = std::move(world);
-    }
-  }
-  return j;
+  return json::pathJson(p.start, p.points, p.reached, p.reason, p.metrics, map, with_points);
 }
 
 }  // namespace hbvp::cli

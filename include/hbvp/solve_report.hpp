@@ -19,7 +19,7 @@ std::string_view toString(StopReason r);
 enum class SolvePath {
   Stationary,       // Method::Gs, GsRedBlack, Sor: sweeps on the finest grid
   LogGs,            // Method::LogGs
-  PaperFmg,         // Method::Hbvp with paper_mode: Algorithms 1-2
+  PaperFmg,         // Method::HbvpPaper: Algorithms 1-2
   ExactTree,        // default: elimination along the tree of free cells (perfect mazes)
   ExactLayers,      // default: block elimination along breadth-first layers (trees of corridors)
   QSpaceFmg,        // default: the q-space FMG with Galerkin coarse levels

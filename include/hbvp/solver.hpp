@@ -10,6 +10,9 @@
 namespace hbvp {
 
 /// Solves `problem` with `options`. Throws InputError for invalid options or problem.
+/// Thread-safe. Each calling thread keeps the levels and scratch arrays of its last solve for
+/// the next (about 100 bytes per cell of the largest map it solved, until the thread ends),
+/// as a Solver does; a Solver gives that memory a lifetime of its own.
 Solution solve(const Problem& problem, const SolverOptions& options = {});
 /// Same, warm-started from `initial` (ln q of an earlier solve of a nearby problem, same
 /// size; obstacles, goals and newly opened cells need not be consistent). Used by replanning.
@@ -22,10 +25,9 @@ struct SolverWorkspace;
 
 /// A solver that keeps its levels, operators' storage and scratch arrays between solves, for
 /// a robot that re-solves maps of one size at a fixed rate: every solve after the first runs
-/// in memory it has already touched, where solve() pays the first-touch page faults of fresh
-/// memory each time (docs/solvers.md), and updates its Galerkin coarse levels only around the cells
-/// that changed since its last problem. Results are those of solve(), bit for bit. Not thread-safe:
-/// one per thread.
+/// in memory it has already touched, and updates its Galerkin coarse levels only around the
+/// cells that changed since its last problem. Its memory is freed with it. Results are those
+/// of solve(), bit for bit. Not thread-safe: one per thread.
 class Solver {
  public:
   /// Throws InputError for invalid options.

@@ -168,7 +168,7 @@ def solve(occupancy, goals=None, *, epsilon=0.0, direction=(1.0, 0.0), method="h
     occupancy: an (H, W) array-like of bool or integers (nonzero = obstacle), or a Map.
     goals: an (H, W) bool mask or (row, col) cells; None with a Map: the map's goals.
     epsilon, direction: the drift eps * v of eq. (1), v = (d_row, d_col), eps in [0, 2).
-    method: "hbvp" (the default solver), "sor", "gs", "gs-rb" or "loggs".
+    method: "hbvp" (the default solver), "hbvp-paper", "sor", "gs", "gs-rb" or "loggs".
     tolerance: the stopping rule's tolerance (default: the method's, as the CLI's).
     time_limit: seconds (None: no limit). threads: None or 0 = all hardware threads.
     paper: HBVP as the paper's Algorithms 1-2 line by line.

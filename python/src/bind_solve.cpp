@@ -30,9 +30,9 @@ SolverOptions solverOptions(const std::string& method, bool paper, std::optional
                             std::optional<int> max_iterations) {
   SolverOptions o;
   o.method = parseMethod(method);
-  o.multigrid.paper_mode = paper;
+  if (paper && o.method == Method::Hbvp) o.method = Method::HbvpPaper;
   if (o.method == Method::Gs || o.method == Method::GsRedBlack || o.method == Method::Sor ||
-      (o.method == Method::Hbvp && paper)) {
+      o.method == Method::HbvpPaper) {
     o.criterion = StopCriterion::UpdateMaxNorm;
     o.tolerance = 1e-3;
   }

@@ -57,6 +57,35 @@ nlohmann::json toJson(const ValidityReport& v) {
           {"invalid_examples", examples}};
 }
 
+nlohmann::json pathJson(GridPoint start, std::span<const GridPoint> points, bool reached,
+                        const std::string& reason, const PathMetrics& m, const OccupancyMap& map,
+                        bool with_points) {
+  nlohmann::json j = {{"start", pointJson(start)},
+                      {"reached", reached},
+                      {"reason", reason},
+                      {"length_cells", m.length_cells},
+                      {"min_clearance_cells", m.min_clearance_cells},
+                      {"mean_clearance_cells", m.mean_clearance_cells},
+                      {"turning_rad", m.turning_rad},
+                      {"max_curvature", m.max_curvature},
+                      {"num_points", m.points}};
+  if (m.length_m) j["length_m"] = *m.length_m;
+  if (with_points) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (GridPoint q : points) pts.push_back(pointJson(q));
+    j["points"] = std::move(pts);
+    if (map.geometry) {
+      nlohmann::json world = nlohmann::json::array();
+      for (GridPoint q : points) {
+        const Point w = toWorld(*map.geometry, map.height(), q);
+        world.push_back({w.x, w.y});
+      }
+      j["world_points"] = std::move(world);
+    }
+  }
+  return j;
+}
+
 nlohmann::json cellJson(Cell c) {
   return nlohmann::json::array({c.x, c.y});
 }

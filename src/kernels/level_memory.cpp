@@ -83,75 +83,19 @@ SlabPool& pool() {
   return *p;
 }
 
-// Arrays of 2 MiB and more, once freed, are kept for the next array of the same rounded size,
-// up to kCacheBytes in all (the oldest freed first beyond that). A fresh solve of a map the
-// process has solved before then finds its levels already faulted in: on willow_garage the
-// kernel's page faults and zeroing were 22% of a fresh default solve (perf). Memory a solve
-// needed stays with the process after it, up to that bound, as with a kept hbvp::Solver.
 // The bytes allocated for an array of `bytes` of 2 MiB and more (aligned_alloc needs whole
-// multiples of the alignment), and the size the cache matches on.
+// multiples of the alignment).
 constexpr std::size_t wholeHugePages(std::size_t bytes) {
   return (bytes + kHugePage - 1) / kHugePage * kHugePage;
 }
 
-constexpr std::size_t kCacheBytes = std::size_t{256} << 20;
-constexpr int kCacheBlocks = 64;
-
-class BlockCache {
- public:
-  void* take(std::size_t rounded) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    for (int i = n_ - 1; i >= 0; --i) {  // the most recently freed first
-      if (blocks_[i].bytes != rounded) continue;
-      void* p = blocks_[i].p;
-      remove(i);
-      return p;
-    }
-    return nullptr;
-  }
-  void put(void* p, std::size_t rounded) noexcept {
-    if (rounded > kCacheBytes) {
-      std::free(p);
-      return;
-    }
-    const std::lock_guard<std::mutex> lock(mutex_);
-    while (n_ == kCacheBlocks || total_ + rounded > kCacheBytes) {
-      std::free(blocks_[0].p);
-      remove(0);
-    }
-    blocks_[n_++] = {p, rounded};
-    total_ += rounded;
-  }
-
- private:
-  struct Block {
-    void* p;
-    std::size_t bytes;
-  };
-  void remove(int i) {
-    total_ -= blocks_[i].bytes;
-    for (int j = i + 1; j < n_; ++j) blocks_[j - 1] = blocks_[j];
-    --n_;
-  }
-  std::mutex mutex_;
-  Block blocks_[kCacheBlocks] = {};
-  int n_ = 0;
-  std::size_t total_ = 0;
-};
-
-BlockCache& cache() {
-  static BlockCache* c = new BlockCache;  // never destroyed, as the pool
-  return *c;
-}
-
 // AddressSanitizer checks each array's bounds, and use after free, only when it has an
-// allocation of its own: no slabs and no cache there.
+// allocation of its own: no slabs there.
 #if defined(__SANITIZE_ADDRESS__)
 constexpr bool kSlabs = false;
 #else
 constexpr bool kSlabs = true;
 #endif
-constexpr bool kCache = kSlabs;
 
 bool inSlab(std::size_t bytes) {
   return kSlabs && bytes >= kSlabMin && bytes <= kPayload;
@@ -165,14 +109,8 @@ void* allocateLevelMemory(std::size_t bytes) {
   // The allocation is rounded up to whole huge pages for aligned_alloc. Its last huge page is
   // advised too unless the array's tail in it is under kSmallTail: 64 KiB of small-page
   // faults cost about what one huge page's fault and zeroing do (2.8 against 0.075 ms per MB,
-  // above), and the cache below may hand the block to a longer array of the same rounded
-  // size, which would fault the rest of the tail one 4 KiB page at a time. Tails in small
-  // pages cost willow_garage's second and third fresh solves 464 and 218 such faults (up to
-  // about 5 ms).
+  // above).
   const std::size_t rounded = wholeHugePages(bytes);
-  if (kCache) {
-    if (void* p = cache().take(rounded)) return p;
-  }
   void* p = std::aligned_alloc(kHugePage, rounded);
   if (p == nullptr) throw std::bad_alloc();
   const std::size_t tail = bytes % kHugePage;
@@ -185,8 +123,6 @@ void freeLevelMemory(void* p, std::size_t bytes) noexcept {
     pool().free(p);
   } else if (bytes < kHugePage) {
     ::operator delete(p);
-  } else if (kCache) {
-    cache().put(p, wholeHugePages(bytes));
   } else {
     std::free(p);
   }

@@ -13,9 +13,9 @@
 //   a slab is reused once all its arrays are freed (16 empty slabs are kept). A first
 //   `hbvp plan` on umass spent 70-90 ms of its solve's setup in small-page faults, 18-31 ms
 //   with slabs;
-// - smaller arrays come from the heap;
-// - freed arrays of 2 MiB and more are kept (256 MiB in all) for the next array of the same
-//   rounded size: a fresh solve of a map solved before finds them faulted in.
+// - smaller arrays come from the heap.
+// Memory a solve reuses is kept by its owner, not here: a Solver keeps its levels between
+// solves, and hbvp::solve() keeps one workspace per thread (solver/solver.cpp).
 // Where the kernel has no transparent huge pages (or another OS), the advice is ignored and
 // the arrays are ordinary memory. Under AddressSanitizer every array is its own allocation.
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Method::Hbvp (default, paper_mode == false): the log-space solver with multiplicative
+// Method::Hbvp (the default): the log-space solver with multiplicative
 // correction. Outline (docs/numerics.md has the reasoning and the measurements):
 //  1. Band sweep (log_bands.hpp): from the goals outwards, well-scaled linear solves on bands
 //     of cells give l = ln q to ~1e-7 relative residual, whatever the range of q.
@@ -140,7 +140,7 @@ Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options,
   BandStats bands;
   s.order.clear();
   const std::vector<double>& init = bandSweep(s.pp, ws, s.bands, s.order, bands, clock, options);
-  return polish(problem, s, s.order, init, options, clock, bands, options.multigrid.max_cycles,
+  return polish(problem, s, s.order, init, options, clock, bands, options.hbvp.max_cycles,
                 kMaxKrylovPerCycle, false);
 }
 
@@ -215,7 +215,7 @@ WarmAttempt solveLogMultigridWarm(const Problem& problem, const SolverOptions& o
   const BandStats none;
   Solution warm =
       polish(problem, s, order, init, options, clock, none,
-             std::min(options.multigrid.max_cycles, kMaxWarmCycles), kWarmKrylovPerCycle, true);
+             std::min(options.hbvp.max_cycles, kMaxWarmCycles), kWarmKrylovPerCycle, true);
   if (warm.report.converged() || warm.report.reason == StopReason::TimeLimit) {
     warm.report.warm_started = true;
     return {std::move(warm), {}, 0.0};

@@ -12,7 +12,7 @@ struct LogScratch;  // log_workspace.hpp; null: allocate afresh
 
 /// Method::LogGs.
 Solution solveLogGs(const Problem& problem, const SolverOptions& options);
-/// The robust default Method::Hbvp where q leaves double's range (paper_mode == false).
+/// The robust default Method::Hbvp where q leaves double's range.
 /// With `scratch` (a Solver's), in memory kept from its earlier solves.
 Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options,
                            LogScratch* scratch = nullptr);

@@ -40,7 +40,7 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
 /// returnGalerkinLevels); and when `pb` differs from the problem of its levels in a box of at
 /// most a quarter of the map (same size and uniform stencil), the coarse levels are updated
 /// around that box instead of rebuilt. `gauge`: the solution level solves for u = q / g.
-void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, FmgScratch* scratch,
+void buildGalerkinLevels(const Problem& pb, const PaperMultigridOptions& mg, FmgScratch* scratch,
                          QLevel& fine, std::optional<GalerkinHierarchy>& galerkin,
                          const Gauge* gauge = nullptr);
 /// Gives the levels back to `scratch` for the next solve.

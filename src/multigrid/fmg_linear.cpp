@@ -1,4 +1,4 @@
-// The paper's HBVP in q-space (Method::Hbvp with multigrid.paper_mode = true): Algorithm 1
+// The paper's HBVP in q-space (Method::HbvpPaper): Algorithm 1
 // (FMG) and Algorithm 2 (V-cycle), line by line, on the hierarchy of multigrid/hierarchy.hpp.
 #include <algorithm>
 #include <chrono>
@@ -37,11 +37,11 @@ class LinearFmg {
   /// `ws` (may be null): the levels are built in its buffers (Galerkin levels updated around
   /// the cells that changed since its last problem, where few did) and handed back by the
   /// destructor. `gauge` (Galerkin levels only, may be null): solve for u = q / g.
-  LinearFmg(const Problem& pb, const SolverOptions& opt, bool attempt, FmgScratch* ws,
-            const Gauge* gauge = nullptr)
-      : opt_(opt), ws_(ws), attempt_(attempt), start_(Clock::now()) {
-    const MultigridOptions& mg = opt.multigrid;
-    if (mg.coarse_mask == MultigridOptions::CoarseMask::Galerkin) {
+  /// `mg`: the cycles' settings (the paper's options, or the attempt's own).
+  LinearFmg(const Problem& pb, const SolverOptions& opt, const PaperMultigridOptions& mg,
+            bool attempt, FmgScratch* ws, const Gauge* gauge = nullptr)
+      : opt_(opt), mg_(mg), ws_(ws), attempt_(attempt), start_(Clock::now()) {
+    if (mg.coarse_mask == PaperMultigridOptions::CoarseMask::Galerkin) {
       levels_.emplace_back();
       buildGalerkinLevels(pb, mg, ws, levels_[0], galerkin_, gauge);
       galerkin_->setCoarseVisits(attempt ? kAttemptCoarseVisits : 1);
@@ -49,14 +49,14 @@ class LinearFmg {
       if (ws != nullptr) levels_ = std::move(ws->dilated);
       buildHierarchy(pb, mg, levels_);
     }
-    local_sweeps_ = mg.coarse_mask == MultigridOptions::CoarseMask::Injection ? 0 : mg.goal_sweeps;
+    local_sweeps_ =
+        mg.coarse_mask == PaperMultigridOptions::CoarseMask::Injection ? 0 : mg.goal_sweeps;
     if (local_sweeps_ > 0) {
       for (QLevel& L : levels_) findGoalNeighbourhood(L, mg.goal_radius, L.near_goal);
     }
     rows_above_.reserve(static_cast<std::size_t>(levels_[0].h) + 2);
-    order_ = opt.multigrid.smoother == MultigridOptions::Smoother::Lexicographic
-                 ? Order::Lexicographic
-                 : Order::RedBlack;
+    order_ = mg.smoother == PaperMultigridOptions::Smoother::Lexicographic ? Order::Lexicographic
+                                                                           : Order::RedBlack;
     setup_ms_ = std::chrono::duration<double>(Clock::now() - start_).count() * 1e3;
   }
   ~LinearFmg() {
@@ -82,8 +82,8 @@ class LinearFmg {
     const int N = levelCount() - 1;  // index of the coarsest level
     rep.levels = N + 1;
     rep.per_level.resize(static_cast<std::size_t>(N + 1));
-    rep.history.reserve(static_cast<std::size_t>(N == 0 ? std::min(opt_.max_iterations, 1 << 16)
-                                                        : opt_.multigrid.max_cycles));
+    rep.history.reserve(
+        static_cast<std::size_t>(N == 0 ? std::min(opt_.max_iterations, 1 << 16) : mg_.max_cycles));
     for (int k = 0; k <= N; ++k) {
       // per_level is coarsest first.
       const bool q = k < static_cast<int>(levels_.size());
@@ -122,7 +122,7 @@ class LinearFmg {
     if (underflowed_ > 0 && rep.note.empty()) {
       rep.note = std::to_string(underflowed_) +
                  " reachable free cells hold q = 0 (underflow), so the relative residual is "
-                 "undefined there; use the log-space default (paper_mode = false)";
+                 "undefined there; use the default (Method::Hbvp), which solves in log space there";
     }
     Solution sol{toField(levels_[0]), std::move(rep)};
     // The finest level's last norm pass read the u the field was taken from.
@@ -171,7 +171,7 @@ class LinearFmg {
   // whole level red-black, the norms are taken in the same pass over memory.
   double postSmoothThenNorms(int k, RowBand band, double& n) {
     QLevel& L = levels_[k];
-    const int sweeps = opt_.multigrid.post_smooth;
+    const int sweeps = mg_.post_smooth;
     if (band.covers(L.h) && order_ == Order::RedBlack &&
         opt_.criterion != StopCriterion::UpdateMaxNorm) {
       const NormMarks m = normMarks(k);
@@ -203,7 +203,7 @@ class LinearFmg {
     return dropsConverged() && galerkin_ && order_ == Order::RedBlack && local_sweeps_ == 0 &&
            !bands_off_;
   }
-  bool leftoversAllowed() const { return dropsConverged() && opt_.multigrid.leftover_relaxation; }
+  bool leftoversAllowed() const { return dropsConverged() && opt_.hbvp.leftover_relaxation; }
   bool met(double n) const { return n <= opt_.tolerance && underflowed_ == 0 && negative_ == 0; }
   // Interpolation fitted to the field, once per solve, in the attempts at eps = 0, after the
   // finest level's cycle of norm n (see kFitBelow).
@@ -280,7 +280,7 @@ class LinearFmg {
   StopReason fmgLevel(int k, SolveReport& rep, Clock::time_point t0, bool from_coarse) {
     const auto t = Clock::now();
     QLevel& L = levels_[k];
-    const MultigridOptions& mg = opt_.multigrid;
+    const PaperMultigridOptions& mg = mg_;
     const bool finest = k == 0;
     if (from_coarse) {
       prolongSolution(levels_[k + 1], L);  // line 5
@@ -365,12 +365,12 @@ class LinearFmg {
     QLevel& L = levels_[k];
     const double drop = k == 0 && dropsConverged() ? kDropBelow * opt_.tolerance : 0.0;
     if (order_ != Order::RedBlack) {
-      relaxTimes<false>(L, order_, opt_.multigrid.pre_smooth);
+      relaxTimes<false>(L, order_, mg_.pre_smooth);
       relaxNearGoal(L);
       residualOfRows(L, 1, L.h, drop);
       return;
     }
-    redBlackSweepThenResidual(L, false, opt_.multigrid.pre_smooth, drop, band);
+    redBlackSweepThenResidual(L, false, mg_.pre_smooth, drop, band);
     if (local_sweeps_ > 0 && !L.near_goal.empty()) {
       relaxNearGoal(L);
       const auto row = [&L](std::size_t i) { return static_cast<int>(i / L.stride); };
@@ -405,7 +405,7 @@ class LinearFmg {
   // Algorithm 2 on level k: u = e^k (zero on entry), f = the restricted residual.
   void vcycle(int k) {
     QLevel& L = levels_[k];
-    const MultigridOptions& mg = opt_.multigrid;
+    const PaperMultigridOptions& mg = mg_;
     if (k + 1 < static_cast<int>(levels_.size())) {  // lines 2-4
       QLevel& C = levels_[k + 1];
       if (order_ == Order::RedBlack) {  // line 1, and line 5 in the same pass over memory
@@ -494,12 +494,13 @@ class LinearFmg {
   static constexpr double kCoarsestTolerance = 1e-14;
 
   const SolverOptions& opt_;
-  FmgScratch* ws_ = nullptr;    // holds the levels between solves (may be null)
-  std::vector<QLevel> levels_;  // only the finest with Galerkin coarse levels
+  const PaperMultigridOptions mg_;  // the cycles: the paper's options, or the attempt's
+  FmgScratch* ws_ = nullptr;        // holds the levels between solves (may be null)
+  std::vector<QLevel> levels_;      // only the finest with Galerkin coarse levels
   std::optional<GalerkinHierarchy> galerkin_;
   std::vector<double> coarse_ms_;
   Order order_ = Order::RedBlack;
-  int local_sweeps_ = 0;  // MultigridOptions::goal_sweeps, 0 with CoarseMask::Injection
+  int local_sweeps_ = 0;  // PaperMultigridOptions::goal_sweeps, 0 with CoarseMask::Injection
   long long underflowed_ = 0;
   long long negative_ = 0;
   long long above_ = 0;                        // norm(): the nodes at or above the tolerance
@@ -526,7 +527,8 @@ bool withinTime(const SolverOptions& o, double spent_ms) {
 
 Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options,
                               FmgScratch* ws) {
-  LinearFmg fmg(problem, options, false, ws);  // every level and scratch array (in ws's)
+  // every level and scratch array (in ws's)
+  LinearFmg fmg(problem, options, options.paper, false, ws);
   Solution s = fmg.run();
   s.report.path = SolvePath::PaperFmg;
   return s;
@@ -534,20 +536,28 @@ Solution solveMultigridLinear(const Problem& problem, const SolverOptions& optio
 
 namespace {
 
-SolverOptions attemptOptions(const SolverOptions& options, MultigridOptions::CoarseMask mask) {
-  SolverOptions o = options;
-  o.multigrid.paper_mode = true;
-  o.multigrid.coarse_mask = mask;
-  o.multigrid.smoother = MultigridOptions::Smoother::RedBlack;
-  o.multigrid.coarsest_cells = kAttemptCoarsestCells;
-  o.multigrid.max_cycles = kAttemptCycles;
+// The default's q-space attempt: its own cycles on the paper's machinery.
+PaperMultigridOptions attemptCycles(const DefaultSolverOptions& hbvp,
+                                    PaperMultigridOptions::CoarseMask mask) {
+  PaperMultigridOptions mg;
+  mg.pre_smooth = hbvp.pre_smooth;
+  mg.post_smooth = hbvp.post_smooth;
+  mg.coarse_mask = mask;
+  mg.smoother = PaperMultigridOptions::Smoother::RedBlack;
+  mg.coarsest_cells = kAttemptCoarsestCells;
+  mg.max_cycles = kAttemptCycles;
   // The relative residual is settled in the far tail of q, not at the goal: measured on the
   // 16 shared maps, local relaxation at the goal saved no cycle (and its changed rounding
   // cost Milan_1_1024 7 of its chaotic early cycles).
-  o.multigrid.goal_sweeps = 0;
+  mg.goal_sweeps = 0;
   // Coarse levels relax alpha_1 and alpha_2 times: with 2 and 2 (coarse_sweeps), 6 of 7 shared
   // maps took more cycles, none was more than 10% faster, and Milan_1_1024 took 1.9x as long.
-  o.multigrid.coarse_sweeps = 0;
+  mg.coarse_sweeps = 0;
+  return mg;
+}
+
+SolverOptions attemptOptions(const SolverOptions& options) {
+  SolverOptions o = options;
   o.criterion = StopCriterion::RelativeResidual;
   // A 1% margin: the field is kept on the residual of q itself (SolveReport::
   // max_relative_residual), and the same residual evaluated from the exported ln q
@@ -563,8 +573,9 @@ SolverOptions attemptOptions(const SolverOptions& options, MultigridOptions::Coa
 Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
                             const Field* initial, FmgScratch* ws, const Gauge* gauge) {
   // Galerkin levels first: 2-5x fewer cycles than dilated masks on the shared maps.
-  const SolverOptions galerkin = attemptOptions(options, MultigridOptions::CoarseMask::Galerkin);
-  LinearFmg fmg(problem, galerkin, true, ws, gauge);
+  using Mask = PaperMultigridOptions::CoarseMask;
+  const SolverOptions attempt = attemptOptions(options);
+  LinearFmg fmg(problem, attempt, attemptCycles(options.hbvp, Mask::Galerkin), true, ws, gauge);
   Solution s = fmg.run(initial);
   s.report.method = Method::Hbvp;
   s.report.path = gauge != nullptr ? SolvePath::GaugedQSpaceFmg : SolvePath::QSpaceFmg;
@@ -582,11 +593,11 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
       !(s.report.residual <= kContinueBelow)) {
     return s;
   }
-  SolverOptions dilated = attemptOptions(options, MultigridOptions::CoarseMask::Dilated);
+  SolverOptions dilated = attempt;
   if (options.time_limit_s > 0.0) {
     dilated.time_limit_s = options.time_limit_s - 1e-3 * s.report.time_ms;
   }
-  LinearFmg dil(problem, dilated, true, ws);
+  LinearFmg dil(problem, dilated, attemptCycles(options.hbvp, Mask::Dilated), true, ws);
   Solution t = dil.run(&s.field);
   t.report.method = Method::Hbvp;
   t.report.path = SolvePath::QSpaceFmg;

@@ -1,5 +1,5 @@
 #pragma once
-// Galerkin coarse levels for the q-space multigrid (MultigridOptions::CoarseMask::Galerkin).
+// Galerkin coarse levels for the q-space multigrid (PaperMultigridOptions::CoarseMask::Galerkin).
 //
 // The coarse operators are A_c = R A P, with operator-dependent interpolation P in the style
 // of Dendy's black-box multigrid: P is built from the fine operator's own couplings, so a fine

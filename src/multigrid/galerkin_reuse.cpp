@@ -46,7 +46,7 @@ std::optional<CoarseBox> changedRows(const QLevel& old, const Problem& pb, const
 
 }  // namespace
 
-void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, FmgScratch* ws,
+void buildGalerkinLevels(const Problem& pb, const PaperMultigridOptions& mg, FmgScratch* ws,
                          QLevel& fine, std::optional<GalerkinHierarchy>& galerkin,
                          const Gauge* gauge) {
   std::optional<CoarseBox> changed;
@@ -61,7 +61,7 @@ void buildGalerkinLevels(const Problem& pb, const MultigridOptions& mg, FmgScrat
     ws->galerkin.reset();
   }
   makeFineLevel(pb, fine, gauge);
-  // The coarse levels' own sweeps (MultigridOptions::coarse_sweeps; the default solver's
+  // The coarse levels' own sweeps (PaperMultigridOptions::coarse_sweeps; the default solver's
   // attempt sets 0), or alpha_1 and alpha_2. Only paper-mode FMGs build these levels.
   const bool own = mg.coarse_sweeps > 0;
   const int pre = own ? mg.coarse_sweeps : mg.pre_smooth;

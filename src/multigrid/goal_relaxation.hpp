@@ -6,7 +6,7 @@
 // therefore off by up to 0.27 in q next to the goal (measured: 513^2 random-block map), while
 // elsewhere it is within 1e-5, and the error of the first fine cycles stays there; extra
 // Gauss-Seidel sweeps over a small box around the goal remove it for the cost of a few hundred
-// nodes (MultigridOptions::goal_sweeps).
+// nodes (PaperMultigridOptions::goal_sweeps).
 #include <cstddef>
 #include <vector>
 

@@ -8,7 +8,7 @@
 namespace hbvp::detail {
 namespace {
 
-using CoarseMask = MultigridOptions::CoarseMask;
+using CoarseMask = PaperMultigridOptions::CoarseMask;
 
 // Node type of coarse node (I, J) from the fine nodes under its full-weighting footprint
 // (fine 2I-1..2I+1 x 2J-1..2J+1). A goal anywhere under it makes it a goal, so no goal
@@ -30,13 +30,13 @@ Node coarseNode(const QLevel& fine, int I, int J, CoarseMask mode) {
 
 }  // namespace
 
-std::vector<QLevel> buildHierarchy(const Problem& pb, const MultigridOptions& opt) {
+std::vector<QLevel> buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt) {
   std::vector<QLevel> levels;
   buildHierarchy(pb, opt, levels);
   return levels;
 }
 
-void buildHierarchy(const Problem& pb, const MultigridOptions& opt, std::vector<QLevel>& levels) {
+void buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt, std::vector<QLevel>& levels) {
   std::size_t count = 1;  // levels built so far; the rest of `levels` is spare buffers
   if (levels.empty()) levels.emplace_back();
   makeFineLevel(pb, levels[0]);

@@ -24,9 +24,9 @@ inline constexpr double kMaxCoarseEpsilon = 1.9;
 
 /// Levels finest first (levels[0] is the problem itself). Coarsening stops when a level has at
 /// most `coarsest_cells` cells on its longer side, or when a side cannot be halved.
-std::vector<QLevel> buildHierarchy(const Problem& problem, const MultigridOptions& options);
+std::vector<QLevel> buildHierarchy(const Problem& problem, const PaperMultigridOptions& options);
 /// The same in the buffers of `levels` (a Solver's kept levels; any sizes, or empty).
-void buildHierarchy(const Problem& problem, const MultigridOptions& options,
+void buildHierarchy(const Problem& problem, const PaperMultigridOptions& options,
                     std::vector<QLevel>& levels);
 
 /// coarse.f = 4 R fine.r on coarse free nodes, 0 on coarse fixed nodes. The factor 4 = (2h/h)^2

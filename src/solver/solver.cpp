@@ -18,6 +18,8 @@ std::string_view toString(Method m) {
   switch (m) {
     case Method::Hbvp:
       return "hbvp";
+    case Method::HbvpPaper:
+      return "hbvp-paper";
     case Method::Sor:
       return "sor";
     case Method::Gs:
@@ -31,11 +33,12 @@ std::string_view toString(Method m) {
 }
 
 Method parseMethod(std::string_view name) {
-  for (Method m : {Method::Hbvp, Method::Sor, Method::Gs, Method::GsRedBlack, Method::LogGs}) {
+  for (Method m : {Method::Hbvp, Method::HbvpPaper, Method::Sor, Method::Gs, Method::GsRedBlack,
+                   Method::LogGs}) {
     if (toString(m) == name) return m;
   }
   throw InputError("solver.method = '" + std::string(name) +
-                   "': must be one of hbvp, sor, gs, gs-rb, loggs");
+                   "': must be one of hbvp, hbvp-paper, sor, gs, gs-rb, loggs");
 }
 
 std::string_view toString(StopCriterion c) {
@@ -82,37 +85,47 @@ std::string_view toString(StopReason r) {
 
 namespace {
 
-// Throws "multigrid.NAME = V: must lie in [LO, HI]" (plus `unit`) unless LO <= V <= HI.
-void requireRange(const char* name, int value, int lo, int hi, const char* unit = "") {
+// Throws "STRUCT.NAME = V: must lie in [LO, HI]" (plus `unit`) unless LO <= V <= HI.
+void requireRange(const char* where, const char* name, int value, int lo, int hi,
+                  const char* unit = "") {
   if (value < lo || value > hi) {
-    throw InputError(std::string("multigrid.") + name + " = " + std::to_string(value) +
+    throw InputError(std::string(where) + "." + name + " = " + std::to_string(value) +
                      ": must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" +
                      unit);
   }
 }
 
-}  // namespace
-
-void MultigridOptions::validate() const {
-  requireRange("pre_smooth", pre_smooth, 0, 100);
-  requireRange("post_smooth", post_smooth, 0, 100);
+// The relaxations and cycles both multigrid methods have.
+void validateCycles(const char* where, int pre_smooth, int post_smooth, int max_cycles) {
+  requireRange(where, "pre_smooth", pre_smooth, 0, 100);
+  requireRange(where, "post_smooth", post_smooth, 0, 100);
   if (pre_smooth + post_smooth == 0) {
-    throw InputError("multigrid: pre_smooth + post_smooth must be at least 1");
+    throw InputError(std::string(where) + ": pre_smooth + post_smooth must be at least 1");
   }
   if (max_cycles < 1) {
-    throw InputError("multigrid.max_cycles = " + std::to_string(max_cycles) + ": must be >= 1");
-  }
-  requireRange("goal_sweeps", goal_sweeps, 0, 100);
-  requireRange("goal_radius", goal_radius, 1, 64, " cells");
-  requireRange("coarse_sweeps", coarse_sweeps, 0, 100);
-  if (coarsest_cells < 2) {
-    throw InputError("multigrid.coarsest_cells = " + std::to_string(coarsest_cells) +
-                     ": must be >= 2");
+    throw InputError(std::string(where) + ".max_cycles = " + std::to_string(max_cycles) +
+                     ": must be >= 1");
   }
 }
 
+}  // namespace
+
+void PaperMultigridOptions::validate() const {
+  validateCycles("paper", pre_smooth, post_smooth, max_cycles);
+  requireRange("paper", "goal_sweeps", goal_sweeps, 0, 100);
+  requireRange("paper", "goal_radius", goal_radius, 1, 64, " cells");
+  requireRange("paper", "coarse_sweeps", coarse_sweeps, 0, 100);
+  if (coarsest_cells < 2) {
+    throw InputError("paper.coarsest_cells = " + std::to_string(coarsest_cells) + ": must be >= 2");
+  }
+}
+
+void DefaultSolverOptions::validate() const {
+  validateCycles("hbvp", pre_smooth, post_smooth, max_cycles);
+}
+
 std::string SolveReport::brief() const {
-  const bool cycles = method == Method::Hbvp;
+  const bool cycles = method == Method::Hbvp || method == Method::HbvpPaper;
   char line[256];
   std::snprintf(
       line, sizeof line, "%s: %s, %s%s, %d %s, max relative residual %.2g, %.1f ms on %d %s",
@@ -144,7 +157,8 @@ void SolverOptions::validate() const {
     throw InputError("solver.threads = " + std::to_string(threads) + ": must lie in [0, " +
                      std::to_string(detail::kMaxThreads) + "] (0 = all hardware threads)");
   }
-  multigrid.validate();
+  hbvp.validate();
+  paper.validate();
 }
 
 namespace {
@@ -184,12 +198,39 @@ Solution timed(const Problem& problem, const SolverOptions& options, F&& run) {
 
 }  // namespace
 
+namespace {
+
+// The free solve()'s memory: one workspace per thread, kept between calls, so that a solve of
+// a map of a size solved before on this thread runs in memory it has already touched, as a
+// kept Solver's does (the results are the same bits either way). A solve entered again on
+// the same thread while one runs (from a callback) gets a workspace of its own.
+template <class F>
+Solution inThreadWorkspace(F&& run) {
+  struct Slot {
+    detail::SolverWorkspace ws;
+    bool busy = false;
+  };
+  static thread_local Slot slot;
+  if (slot.busy) {
+    detail::SolverWorkspace own;
+    return run(&own);
+  }
+  slot.busy = true;
+  struct Free {
+    bool& busy;
+    ~Free() { busy = false; }
+  } free{slot.busy};
+  return run(&slot.ws);
+}
+
+}  // namespace
+
 Solution solve(const Problem& problem, const SolverOptions& options) {
   return timed(problem, options, [&](const SolverOptions& o) {
     o.validate();
     problem.validate();
-    detail::SolverWorkspace ws;
-    return detail::solveCold(problem, o, &ws);
+    return inThreadWorkspace(
+        [&](detail::SolverWorkspace* ws) { return detail::solveCold(problem, o, ws); });
   });
 }
 
@@ -197,8 +238,8 @@ Solution solve(const Problem& problem, const SolverOptions& options, const Field
   return timed(problem, options, [&](const SolverOptions& o) {
     o.validate();
     problem.validate();
-    detail::SolverWorkspace ws;
-    return detail::solveWarm(problem, o, initial, &ws);
+    return inThreadWorkspace(
+        [&](detail::SolverWorkspace* ws) { return detail::solveWarm(problem, o, initial, ws); });
   });
 }
 

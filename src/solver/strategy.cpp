@@ -1,4 +1,4 @@
-// The default solver's strategy (Method::Hbvp, paper_mode = false), and the dispatch of every
+// The default solver's strategy (Method::Hbvp), and the dispatch of every
 // method: the free cells' box first, then an exact elimination where free space is a tree
 // (of cells or of corridors), else the q-space FMG, for eps > 0 a second q-space attempt for
 // u = q / g, and the log-space multigrid where q leaves double's range (docs/numerics.md).
@@ -81,7 +81,7 @@ LogScratch* logScratch(SolverWorkspace* ws) {
 // corridors: elimination along breadth-first layers): an exact solve. nullopt elsewhere.
 std::optional<Solution> solveTree(const Problem& problem, const SolverOptions& options,
                                   SolverWorkspace* ws) {
-  if (!options.multigrid.tree_solve) return std::nullopt;
+  if (!options.hbvp.tree_solve) return std::nullopt;
   TreeScratch local_tree;
   std::optional<Solution> s = solveLogTree(problem, options, ws != nullptr ? ws->tree : local_tree);
   if (!s) {
@@ -98,7 +98,7 @@ std::optional<Solution> solveTree(const Problem& problem, const SolverOptions& o
 // rule; the report says which path made it.
 Solution solveDefault(const Problem& problem, const SolverOptions& options, SolverWorkspace* ws) {
   if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
-  if (!options.multigrid.linear_first || options.criterion != StopCriterion::RelativeResidual) {
+  if (!options.hbvp.linear_first || options.criterion != StopCriterion::RelativeResidual) {
     Solution s = solveLogMultigrid(problem, options, logScratch(ws));
     s.report.attempts = {attemptOf(s.report, true, false)};
     return s;
@@ -152,7 +152,7 @@ Solution solveDefaultWarm(const Problem& problem, const SolverOptions& options,
   if (std::optional<Solution> tree = solveTree(problem, options, ws)) return std::move(*tree);
   WarmAttempt warm;
   std::vector<SolveAttempt> warm_tried;
-  if (options.multigrid.linear_first && options.criterion == StopCriterion::RelativeResidual &&
+  if (options.hbvp.linear_first && options.criterion == StopCriterion::RelativeResidual &&
       withinDoubleRange(initial)) {
     // The previous field is representable as q: V-cycles from it, as the cold solve would
     // have taken the q-space path too. (A log-space warm start costs about as much as a
@@ -217,9 +217,10 @@ Solution solveCold(const Problem& problem, const SolverOptions& options, SolverW
       return solveSor(problem, options);
     case Method::LogGs:
       return solveLogGs(problem, options);
+    case Method::HbvpPaper:
+      return solveMultigridLinear(problem, options, fmgScratch(ws));
     case Method::Hbvp:
-      return options.multigrid.paper_mode ? solveMultigridLinear(problem, options, fmgScratch(ws))
-                                          : solveBoxed(problem, options, nullptr, ws);
+      return solveBoxed(problem, options, nullptr, ws);
   }
   throw InputError("solver.method: unknown value");
 }
@@ -231,7 +232,7 @@ Solution solveWarm(const Problem& problem, const SolverOptions& options, const F
                      std::to_string(initial.height()) + ", the problem " +
                      std::to_string(problem.width()) + "x" + std::to_string(problem.height()));
   }
-  if (options.method == Method::Hbvp && !options.multigrid.paper_mode) {
+  if (options.method == Method::Hbvp) {
     return solveBoxed(problem, options, &initial, ws);
   }
   Solution s = solveCold(problem, options, ws);
