@@ -40,7 +40,12 @@ endif()
 # hbvp/version.hpp: the project's version, for the code that includes it.
 configure_file(include/hbvp/version.hpp.in ${PROJECT_BINARY_DIR}/include/hbvp/version.hpp @ONLY)
 
+# Before any folder adds a test (server/ and python/ have their own).
+if(HBVP_BUILD_TESTS)
+  enable_testing()
+endif()
 add_subdirectory(src)
+add_subdirectory(server)
 add_subdirectory(apps)
 
 # The package: headers, libraries, the CLI, and hbvpConfig.cmake with the exported targets
@@ -64,7 +69,6 @@ install(FILES ${PROJECT_BINARY_DIR}/hbvpConfig.cmake ${PROJECT_BINARY_DIR}/hbvpC
         DESTINATION ${HBVP_CMAKE_DIR})
 
 if(HBVP_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(HBVP_BUILD_BENCH)

@@ -7,6 +7,7 @@ add_executable(hbvp
     hbvp/cmd_info.cpp
     hbvp/cmd_plan.cpp
     hbvp/cmd_replan.cpp
-    hbvp/cmd_scen.cpp)
-target_link_libraries(hbvp PRIVATE hbvp::build_settings hbvp::core hbvp::io hbvp::json
+    hbvp/cmd_scen.cpp
+    hbvp/cmd_serve.cpp)
+target_link_libraries(hbvp PRIVATE hbvp::build_settings hbvp::core hbvp::io hbvp::json hbvp::server
                                    CLI11::CLI11)

@@ -22,3 +22,8 @@ target_link_libraries(bench_paper PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_j
 target_include_directories(bench_simd PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(bench_families PRIVATE CLI11::CLI11)
 target_link_libraries(bench_threads PRIVATE CLI11::CLI11)
+# hbvp serve under load (its own main): an in-process server and 32 loopback clients.
+add_executable(bench_serve bench_serve.cpp)
+target_link_libraries(bench_serve PRIVATE hbvp::build_settings hbvp::server hbvp::io
+                                          PkgConfig::HTTPLIB)
+target_compile_definitions(bench_serve PRIVATE HBVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,5 +13,6 @@ void addPlanCommand(CLI::App& parent, Action& run);
 void addCheckCommand(CLI::App& parent, Action& run);
 void addScenCommand(CLI::App& parent, Action& run);
 void addReplanCommand(CLI::App& parent, Action& run);
+void addServeCommand(CLI::App& parent, Action& run);
 
 }  // namespace hbvp::cli

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   hbvp::cli::addCheckCommand(app, run);
   hbvp::cli::addScenCommand(app, run);
   hbvp::cli::addReplanCommand(app, run);
+  hbvp::cli::addServeCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
