@@ -128,17 +128,21 @@ TEST(Service, PlanGivesTheClisSolveAndPaths) {
 }
 
 TEST(Service, NewSettingsResolveAndANonConvergedFieldIsNoPlan) {
-  PlannerService s(arena(), {{1, 112}}, ServiceOptions{.time_limit_s = 0.05});
+  PlannerService s(arena(), {{1, 112}});
   const Json drift =
       body(s.plan(R"({"epsilon": 1.0, "direction": [0, 1], "starts": [[268, 190]]})"));
-  EXPECT_TRUE(drift["solve"]["converged"]);
+  ASSERT_TRUE(drift["solve"]["converged"]) << drift.dump();
+  ASSERT_EQ(drift["paths"].size(), 1u);
   EXPECT_TRUE(drift["paths"][0]["reached"]);
-  const Json gs = body(s.plan(R"({"method": "gs", "starts": [[268, 190]]})"));
+  EXPECT_EQ(drift["solve"]["method"], "hbvp");
+  // GS stopped by the time limit after its first sweep: no path on its field.
+  PlannerService short_lived(arena(), {{1, 112}}, ServiceOptions{.time_limit_s = 1e-6});
+  const Json gs = body(short_lived.plan(R"({"method": "gs", "starts": [[268, 190]]})"));
   EXPECT_EQ(gs["solve"]["method"], "gs");
-  if (!gs["solve"]["converged"].get<bool>()) {
-    EXPECT_TRUE(gs["paths"].empty());
-    EXPECT_NE(gs["warning"].get<std::string>().find("not a plan"), std::string::npos);
-  }
+  ASSERT_FALSE(gs["solve"]["converged"]) << gs["solve"].dump();
+  EXPECT_EQ(gs["solve"]["reason"], "time-limit");
+  EXPECT_TRUE(gs["paths"].empty());
+  EXPECT_NE(gs["warning"].get<std::string>().find("not a plan"), std::string::npos);
 }
 
 TEST(Service, EditsReplanWarmAndReportValidity) {
