@@ -19,7 +19,13 @@ else
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi
 cmake --build "$dir" -j"$(nproc)"
-ctest --test-dir "$dir" --output-on-failure -j"$(nproc)"
+# The sanitised run leaves out the browser tests: the Release run drives the page, and the
+# server's C++ tests run under the sanitizers.
+if [ "${1:-}" = "--sanitize" ]; then
+  ctest --test-dir "$dir" --output-on-failure -j"$(nproc)" -LE browser
+else
+  ctest --test-dir "$dir" --output-on-failure -j"$(nproc)"
+fi
 if [ "${1:-}" != "--sanitize" ]; then
   prefix=$(mktemp -d)
   trap 'rm -rf "$prefix"' EXIT

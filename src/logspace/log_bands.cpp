@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "logspace/log_march.hpp"
 
@@ -51,6 +52,7 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
   }
   double level = 0.0;
   double extent = kInitialExtent;
+  const std::function<bool()> stop = [&] { return options.stopRequested(1e-3 * clock.ms()); };
   while (!front.empty()) {
     if (options.stopRequested(1e-3 * clock.ms())) {
       stats.timed_out = true;
@@ -77,8 +79,13 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
       sys.rhs[j] += 1.0 - sys.b[0][j] - sys.b[1][j] - sys.b[2][j] - sys.b[3][j];
     }
     const KrylovResult kr =
-        solveBicgstab(sys, amg, d, ws.work, 0.0, kBandKrylov, 1e-300, 1e-13, true);
+        solveBicgstab(sys, amg, d, ws.work, 0.0, kBandKrylov, 1e-300, 1e-13, true, stop);
     stats.krylov_iterations += kr.iterations;
+    if (stop()) {  // no second stage for a band whose first one was cut short
+      for (std::uint32_t i : band) l[i] = kNegInf;
+      stats.timed_out = true;
+      break;
+    }
     // Stage 1 fixed the scale; its relative accuracy fades with w (absolute error ~ 1e-13), so
     // cells below e^-25 count as failed (q = 0, like the cut). Stage 2 solves the w-system at
     // the stage-1 estimate, which is well scaled: accurate everywhere else in the band.
@@ -86,7 +93,8 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
     for (std::size_t j = 0; j < n; ++j) lc[j] = d[j] >= wmin ? lref + std::log(d[j]) : kNegInf;
     sys.setCoefficients(lc);
     amg.update();
-    const KrylovResult k2 = solveBicgstab(sys, amg, d, ws.work, kPolishTarget, kPolishKrylov, 0.05);
+    const KrylovResult k2 =
+        solveBicgstab(sys, amg, d, ws.work, kPolishTarget, kPolishKrylov, 0.05, 0.0, false, stop);
     stats.krylov_iterations += k2.iterations;
     for (std::size_t j = 0; j < n; ++j) lc[j] += std::log(std::max(1.0 + d[j], 0.05));
     // Cells that do not satisfy eq. (2) to a small relative residual fail too (a meaningless

@@ -44,7 +44,13 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
                 int krylov_per_cycle, bool give_up_when_slow) {
   const PaddedProblem& pp = s.pp;
   LogWorkspace& ws = *s.ws;
-  ws.build(pp, order, init);
+  if (bands.timed_out) {
+    // Stopped (a time limit or an interrupt): the residual of what the bands reached, without
+    // the preconditioner the cycles would need (its setup took 0.4 s on a 1025^2 clutter map).
+    ws.sys.build(pp, order, init, ws.compact);
+  } else {
+    ws.build(pp, order, init);
+  }
   WSystem& sys = ws.sys;
   WAmg& amg = ws.amg;
   std::vector<double>& d = ws.d;
@@ -57,7 +63,7 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
   rep.method = Method::Hbvp;
   rep.path = SolvePath::LogSpace;
   rep.criterion = options.criterion;
-  rep.levels = amg.levels();
+  rep.levels = bands.timed_out ? 1 : amg.levels();
   rep.reason = StopReason::IterationLimit;
   const bool by_residual = options.criterion == StopCriterion::RelativeResidual;
   // The inner target leaves a factor 2 for the recurrence residual's drift.
@@ -94,7 +100,8 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
     }
     const int budget = std::min(krylov_per_cycle, options.max_iterations - rep.iterations);
     amg.update();
-    const KrylovResult kr = solveBicgstab(sys, amg, d, ws.work, target, budget, kFloor);
+    const KrylovResult kr = solveBicgstab(sys, amg, d, ws.work, target, budget, kFloor, 0.0, false,
+                                          [&] { return options.stopRequested(1e-3 * clock.ms()); });
     rep.iterations += std::max(kr.iterations, 1);
     ++cycles;
     double update = 0.0;

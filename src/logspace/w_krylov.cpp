@@ -29,7 +29,7 @@ double predicted(const std::vector<double>& res, const std::vector<double>& d, s
 
 KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d, KrylovWork& w,
                            double target, int max_iterations, double floor, double rel2,
-                           bool solve_for_w) {
+                           bool solve_for_w, const std::function<bool()>& stop) {
   const double shift = solve_for_w ? 0.0 : 1.0;
   const std::size_t n = sys.n;
   KrylovResult res;
@@ -43,6 +43,7 @@ KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d
   res.predicted = predicted(w.r, d, n, floor, shift);
   const double stop2 = rel2 * rel2 * dot(w.r, w.r, n);
   while (res.predicted > target && res.iterations < max_iterations) {
+    if (stop && stop()) break;  // a time limit or an interrupt, between iterations
     const double rho_new = dot(w.rhat, w.r, n);
     if (rho_new == 0.0 || !std::isfinite(rho_new)) {
       res.breakdown = true;

@@ -1,5 +1,6 @@
 #pragma once
 // Preconditioned BiCGStab for the w-system (I - B) d = r of w_system.hpp.
+#include <functional>
 #include <vector>
 
 #include "logspace/w_amg.hpp"
@@ -32,9 +33,10 @@ struct KrylovWork {
 /// or max_iterations. `floor` bounds 1 + d from below in the prediction (the caller clamps
 /// the update the same way).
 /// `amg` is the preconditioner (its update() must have been called for the current b).
-/// Also stops once ||rho||_2 <= rel2 * ||r||_2 (0: never).
+/// Also stops once ||rho||_2 <= rel2 * ||r||_2 (0: never), and when `stop` says so (checked
+/// before each iteration: one band's solve on a large map can take half a second).
 KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d, KrylovWork& work,
                            double target, int max_iterations, double floor, double rel2 = 0.0,
-                           bool solve_for_w = false);
+                           bool solve_for_w = false, const std::function<bool()>& stop = {});
 
 }  // namespace hbvp::detail
