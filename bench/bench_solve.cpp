@@ -240,7 +240,8 @@ BENCHMARK_CAPTURE(ToToleranceKeptMovingGoal, hbvp_galerkin_moving_goal, Mask::Ga
 BENCHMARK_CAPTURE(ToToleranceKeptNewMap, hbvp_galerkin_new_map, Mask::Galerkin)
     ->Apply(sizes)
     ->Iterations(8);
-BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::HbvpPaper, Mask::Injection)->Apply(sizes);
+BENCHMARK_CAPTURE(ToTolerance, hbvp_paper_injection, Method::HbvpPaper, Mask::Injection)
+    ->Apply(sizes);
 BENCHMARK_CAPTURE(ToTolerance, gs_red_black, Method::GsRedBlack, Mask::Dilated)
     ->Apply(sizes)
     ->Iterations(1);

@@ -188,8 +188,7 @@ TEST(GoalRelaxation, OptionsAreValidated) {
     o.validate();
     FAIL() << "goal_radius = 0 accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("paper.goal_radius = 0"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("paper.goal_radius = 0"), std::string::npos) << e.what();
   }
   o.paper.goal_radius = 65;
   EXPECT_THROW(o.validate(), InputError);

@@ -218,7 +218,7 @@ TEST(LogSpace, ReportIsFilledAndEveryCycleContracts) {
   const Problem pb = problemFor(m, {60, 45}, 1.0, {1, 0});
   SolverOptions so;
   so.hbvp.linear_first = false;  // the log-space path itself
-  so.tolerance = 1e-11;               // beyond the band sweep's accuracy: polish cycles must run
+  so.tolerance = 1e-11;          // beyond the band sweep's accuracy: polish cycles must run
   const Solution s = solve(pb, so);
   const SolveReport& r = s.report;
   EXPECT_EQ(r.method, Method::Hbvp);

@@ -131,8 +131,9 @@ TEST(SimdWidths, PaperModeAndStationaryMethods) {
   expectSameAtEveryWidth([] {
     Outcome out;
     const Problem pb = testing::problemOf(blocks(261, 131, 7), 0.5, {1.0, 0.0});
-    for (auto mask : {PaperMultigridOptions::CoarseMask::Galerkin, PaperMultigridOptions::CoarseMask::Dilated,
-                      PaperMultigridOptions::CoarseMask::Injection}) {
+    for (auto mask :
+         {PaperMultigridOptions::CoarseMask::Galerkin, PaperMultigridOptions::CoarseMask::Dilated,
+          PaperMultigridOptions::CoarseMask::Injection}) {
       SolverOptions o;
       o.criterion = StopCriterion::UpdateMaxNorm;
       o.tolerance = 1e-3;

@@ -36,7 +36,8 @@ std::vector<QLevel> buildHierarchy(const Problem& pb, const PaperMultigridOption
   return levels;
 }
 
-void buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt, std::vector<QLevel>& levels) {
+void buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt,
+                    std::vector<QLevel>& levels) {
   std::size_t count = 1;  // levels built so far; the rest of `levels` is spare buffers
   if (levels.empty()) levels.emplace_back();
   makeFineLevel(pb, levels[0]);
