@@ -44,13 +44,7 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
                 int krylov_per_cycle, bool give_up_when_slow) {
   const PaddedProblem& pp = s.pp;
   LogWorkspace& ws = *s.ws;
-  if (bands.timed_out) {
-    // Stopped (a time limit or an interrupt): the residual of what the bands reached, without
-    // the preconditioner the cycles would need (its setup took 0.4 s on a 1025^2 clutter map).
-    ws.sys.build(pp, order, init, ws.compact);
-  } else {
-    ws.build(pp, order, init);
-  }
+  ws.build(pp, order, init);
   WSystem& sys = ws.sys;
   WAmg& amg = ws.amg;
   std::vector<double>& d = ws.d;
@@ -63,7 +57,7 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
   rep.method = Method::Hbvp;
   rep.path = SolvePath::LogSpace;
   rep.criterion = options.criterion;
-  rep.levels = bands.timed_out ? 1 : amg.levels();
+  rep.levels = amg.levels();
   rep.reason = StopReason::IterationLimit;
   const bool by_residual = options.criterion == StopCriterion::RelativeResidual;
   // The inner target leaves a factor 2 for the recurrence residual's drift.
@@ -136,6 +130,25 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
   return sol;
 }
 
+// The band sweep's field as it stood when a time limit or an interrupt stopped it, without the
+// system and preconditioner the cycles would need (their setup took 0.4 s on a 1025^2 clutter
+// map): its residual, and ln q = -inf where no band reached.
+Solution stopped(const Problem& problem, const LogScratch& s, const std::vector<double>& l,
+                 const SolverOptions& options, const Stopwatch& clock, const BandStats& bands) {
+  Solution sol{unpadField(s.pp, l), {}};
+  SolveReport& rep = sol.report;
+  rep.method = Method::Hbvp;
+  rep.path = SolvePath::LogSpace;
+  rep.criterion = options.criterion;
+  rep.reason = StopReason::TimeLimit;
+  rep.max_relative_residual = maxRelativeResidualPadded(s.pp, l);
+  rep.residual = rep.max_relative_residual;
+  rep.time_ms = clock.ms();
+  rep.per_level.push_back(
+      {problem.width(), problem.height(), bands.krylov_iterations, rep.residual, rep.time_ms});
+  return sol;
+}
+
 }  // namespace
 
 Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options,
@@ -147,6 +160,7 @@ Solution solveLogMultigrid(const Problem& problem, const SolverOptions& options,
   BandStats bands;
   s.order.clear();
   const std::vector<double>& init = bandSweep(s.pp, ws, s.bands, s.order, bands, clock, options);
+  if (bands.timed_out) return stopped(problem, s, init, options, clock, bands);
   return polish(problem, s, s.order, init, options, clock, bands, options.hbvp.max_cycles,
                 kMaxKrylovPerCycle, false);
 }
