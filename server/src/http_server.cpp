@@ -48,8 +48,9 @@ void unmatched(const httplib::Request& req, httplib::Response& res) {
       return;
     }
   }
-  if (req.method == "GET" && findAsset(req.path) != nullptr) {
-    send(res, errorResponse(405, "only GET"));
+  if (findAsset(req.path) != nullptr) {  // the page's files: GET only
+    res.set_header("Allow", "GET");
+    send(res, errorResponse(405, req.method + " is not allowed on " + req.path + " (use GET)"));
     return;
   }
   send(res, errorResponse(404, "no such path: " + req.path.substr(0, 200)));

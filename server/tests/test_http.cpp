@@ -52,6 +52,7 @@ TEST(Http, RoutesAndStatusCodes) {
   EXPECT_EQ(wrong->get_header_value("Allow"), "POST");
   EXPECT_EQ(c.Post("/api/map", "{}", "application/json")->status, 405);
   EXPECT_EQ(c.Delete("/api/edit")->status, 405);
+  EXPECT_EQ(c.Post("/viewer.js", "{}", "application/json")->status, 405);
   const std::string big(1 << 21, ' ');
   auto too_big = c.Post("/api/plan", big, "application/json");
   ASSERT_TRUE(too_big);

@@ -28,6 +28,20 @@ Json body(const Response& r) {
   return Json::parse(r.body);
 }
 
+// An open n x n map (no goals of its own).
+OccupancyMap freeMap(int n) {
+  OccupancyMap m;
+  m.cells = Grid<Occupancy>(n, n, Occupancy::Free);
+  return m;
+}
+
+// A GS plan to a new goal on another thread, which holds the solve lock for its time limit
+// on every level of the anytime pyramid.
+std::future<Response> slowPlan(PlannerService& s) {
+  return std::async(std::launch::async,
+                    [&s] { return s.plan(R"({"method": "gs", "goals": [[3, 3]]})"); });
+}
+
 std::string header(const Response& r, const std::string& name) {
   for (const auto& [k, v] : r.headers) {
     if (k == name) return v;
@@ -210,11 +224,8 @@ TEST(Service, BadRequestsAre400WithTheProblemNamed) {
 
 // GET requests read the last field while a plan solves: a slow solve never blocks them.
 TEST(Service, ReadsDoNotWaitForASolve) {
-  OccupancyMap big;
-  big.cells = Grid<Occupancy>(1025, 1025, Occupancy::Free);
-  PlannerService s(big, {{512, 512}}, ServiceOptions{.time_limit_s = 0.5, .threads = 1});
-  auto slow = std::async(std::launch::async,
-                         [&] { return s.plan(R"({"method": "gs", "goals": [[3, 3]]})"); });
+  PlannerService s(freeMap(1025), {{512, 512}}, ServiceOptions{.time_limit_s = 0.5, .threads = 1});
+  auto slow = slowPlan(s);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < 5; ++i) {
@@ -233,11 +244,8 @@ TEST(Service, ReadsDoNotWaitForASolve) {
 // Edits that wait while another request solves are applied together, in one re-solve, and
 // each of them gets that step's report.
 TEST(Service, PendingEditsAreAppliedInOneStep) {
-  OccupancyMap big;
-  big.cells = Grid<Occupancy>(513, 513, Occupancy::Free);
-  PlannerService s(big, {{256, 256}}, ServiceOptions{.time_limit_s = 0.3, .threads = 1});
-  auto slow = std::async(std::launch::async,
-                         [&] { return s.plan(R"({"method": "gs", "goals": [[3, 3]]})"); });
+  PlannerService s(freeMap(513), {{256, 256}}, ServiceOptions{.time_limit_s = 0.3, .threads = 1});
+  auto slow = slowPlan(s);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   std::vector<std::future<Response>> edits;
   for (int k = 0; k < 3; ++k) {
