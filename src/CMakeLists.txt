@@ -9,6 +9,7 @@
 #   solver/     solve() and Solver, the default's strategy, the free cells' box, the workspace
 #   path/, search/, plan/   streamlines and validity, graph search, anytime and replanning
 add_library(hbvp_core
+    grid/costs.cpp
     grid/map_families.cpp
     grid/map_random.cpp
     grid/occupancy_map.cpp
@@ -48,6 +49,7 @@ add_library(hbvp_core
     solver/solver.cpp
     solver/strategy.cpp
     path/clearance.cpp
+    path/inflation.cpp
     path/metrics.cpp
     path/streamline.cpp
     path/validity.cpp

@@ -85,6 +85,21 @@ void MapArgs::add(CLI::App& app, bool with_goals) {
   app.add_option("--unknown", unknown, "How unknown cells are planned: obstacle or free")
       ->check(CLI::IsMember({"obstacle", "free"}))
       ->capture_default_str();
+  app.add_flag("--costmap", costmap,
+               "Read MAP as a nav2 costmap: 8-bit cost values (0-252 cost, 253 inscribed, 254 "
+               "lethal, 255 unknown) in a PGM/PNG or a map_server YAML with mode: raw");
+  app.add_option("--costs", costs_file, "A cost layer of the map's size (a costmap file) laid over it");
+  app.add_option("--cost-weight", cost_weight,
+                 "W of the conductance k = exp(-W c / 252) (0 ignores costs), in [0, 100]")
+      ->capture_default_str();
+  app.add_option("--inflation-radius", inflation.inflation_radius,
+                 "Inflate obstacles this far, as nav2's inflation layer (metres, or cells "
+                 "without a resolution); 0: none");
+  app.add_option("--cost-scaling-factor", inflation.cost_scaling_factor,
+                 "Inflation: cost 252 exp(-F (d - r)) beyond the inscribed radius")
+      ->capture_default_str();
+  app.add_option("--inscribed-radius", inflation.inscribed_radius,
+                 "Inflation: cells this close to an obstacle get cost 253 (blocked)");
 }
 
 void SolveArgs::add(CLI::App& app) {
@@ -143,9 +158,21 @@ PerturbationOptions SolveArgs::perturbation() const {
 }
 
 OccupancyMap loadMapOnly(const MapArgs& a) {
+  a.inflation.validate();  // option errors before file I/O
   io::MapReadOptions ro;
   ro.goal_value = a.goal_value;
-  return io::readMap(a.file, ro);
+  OccupancyMap map = a.costmap ? io::readCostmap(a.file) : io::readMap(a.file, ro);
+  if (!a.costs_file.empty()) layCosts(map, io::readCostLayer(a.costs_file));
+  inflate(map, a.inflation);
+  return map;
+}
+
+ProblemOptions problemOptions(const MapArgs& a, const PerturbationOptions& perturbation) {
+  ProblemOptions po;
+  po.unknown = a.unknown == "free" ? UnknownPolicy::Free : UnknownPolicy::Obstacle;
+  po.perturbation = perturbation;
+  po.cost_weight = a.cost_weight;
+  return po;
 }
 
 Loaded load(const MapArgs& a, const SolveArgs& s) {
@@ -154,10 +181,7 @@ Loaded load(const MapArgs& a, const SolveArgs& s) {
   out.map = loadMapOnly(a);
   std::vector<Cell> goals;
   for (const std::string& g : a.goals) goals.push_back(parseCell(g, "--goal"));
-  ProblemOptions po;
-  po.unknown = a.unknown == "free" ? UnknownPolicy::Free : UnknownPolicy::Obstacle;
-  po.perturbation = perturbation;
-  out.problem = makeProblem(out.map, goals, po);
+  out.problem = makeProblem(out.map, goals, problemOptions(a, perturbation));
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hbvp/costs.hpp"
 #include "hbvp/field.hpp"
 #include "hbvp/occupancy_map.hpp"
 #include "hbvp/path.hpp"
@@ -24,6 +25,10 @@ struct MapArgs {
   std::vector<std::string> goals;  // "X,Y" cells
   std::optional<int> goal_value;
   std::string unknown = "obstacle";
+  bool costmap = false;         // the map file is a costmap
+  std::string costs_file;       // a cost layer over the map
+  double cost_weight = ProblemOptions{}.cost_weight;
+  InflationOptions inflation;
   void add(CLI::App& app, bool with_goals = true);
 };
 
@@ -50,6 +55,8 @@ struct Loaded {
   Problem problem;
 };
 Loaded load(const MapArgs& map_args, const SolveArgs& solve_args);
+/// The problem options the arguments say: unknown cells, the perturbation, the cost weight.
+ProblemOptions problemOptions(const MapArgs& map_args, const PerturbationOptions& perturbation);
 OccupancyMap loadMapOnly(const MapArgs& map_args);
 
 /// A field from any method. For BVP methods, ln q; for dijkstra/astar, -distance (cells), a

@@ -50,10 +50,7 @@ int runReplan(const ReplanArgs& a) {
   for (std::size_t i = 0; i < in.problem.nodes.size(); ++i) {
     if (in.problem.nodes.values()[i] == Node::Goal) goals.push_back(in.problem.nodes.cellAt(i));
   }
-  ProblemOptions po;
-  po.unknown = a.map.unknown == "free" ? UnknownPolicy::Free : UnknownPolicy::Obstacle;
-  po.perturbation = a.solve.perturbation();
-  Replanner planner(in.map, goals, po, so);
+  Replanner planner(in.map, goals, problemOptions(a.map, a.solve.perturbation()), so);
 
   auto stepJson = [&](const SolveReport& report) {
     requireConverged(report);  // a step whose re-solve failed is not a plan

@@ -41,9 +41,7 @@ int runScen(const ScenArgs& a) {
   std::map<Cell, std::vector<std::size_t>> by_goal;
   for (std::size_t i = 0; i < rows.size(); ++i) by_goal[rows[i].goal].push_back(i);
 
-  ProblemOptions po;
-  po.unknown = a.map.unknown == "free" ? UnknownPolicy::Free : UnknownPolicy::Obstacle;
-  po.perturbation = perturbation;
+  const ProblemOptions po = problemOptions(a.map, perturbation);
   const auto t0 = std::chrono::steady_clock::now();
   // The goals are independent: one per thread (each thread's solves on one core), each thread
   // with its own Solver, which reuses its levels from one goal to the next. Results are kept by

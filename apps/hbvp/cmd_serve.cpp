@@ -37,6 +37,7 @@ void addServeCommand(CLI::App& parent, Action& run) {
       for (const std::string& g : args->map.goals) goals.push_back(parseCell(g, "--goal"));
       args->service.unknown =
           args->map.unknown == "free" ? UnknownPolicy::Free : UnknownPolicy::Obstacle;
+      args->service.cost_weight = args->map.cost_weight;
       // SIGINT and SIGTERM wait for this thread (sigwait below): the server's threads, which
       // inherit the mask, never take them.
       sigset_t stop_signals;

@@ -2,6 +2,7 @@
 // Everything hbvp offers, in one include: the planner (hbvp::core) and its file formats
 // (hbvp::io). Link hbvp::hbvp.
 #include "hbvp/anytime.hpp"
+#include "hbvp/costs.hpp"
 #include "hbvp/environment.hpp"
 #include "hbvp/error.hpp"
 #include "hbvp/field.hpp"

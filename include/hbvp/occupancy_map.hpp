@@ -23,6 +23,9 @@ struct OccupancyMap {
   /// Goal cells declared by the map itself (e.g. goal pixels). Goal cells are Free in `cells`.
   std::vector<Cell> goals;
   std::optional<MapGeometry> geometry;
+  /// Traversal cost of each cell, nav2's 0 (free) to 252 (hbvp/costs.hpp); empty: none. Only
+  /// free cells' costs count.
+  Grid<std::uint8_t> costs;
 
   int width() const { return cells.width(); }
   int height() const { return cells.height(); }

@@ -48,6 +48,9 @@ struct PerturbationOptions {
 struct ProblemOptions {
   UnknownPolicy unknown = UnknownPolicy::Obstacle;
   PerturbationOptions perturbation;
+  /// W of the cells' conductance k = exp(-W c / 252) where the map has costs c (0-252):
+  /// 0 ignores costs; larger W trades length for cheaper cells (docs/costs.md). In [0, 100].
+  double cost_weight = 10.0;
 };
 
 struct Problem {
@@ -59,15 +62,29 @@ struct Problem {
 
   int width() const { return nodes.width(); }
   int height() const { return nodes.height(); }
-  bool uniform() const { return direction_field.empty(); }
+  /// Per-cell traversal costs (0-252, same size as nodes) and their weight W; empty or W = 0:
+  /// none. With them the BVP is div(k grad p) = eps v . grad p, k = exp(-W c / 252)
+  /// (docs/costs.md); the stencil weights stay positive and sum to 1.
+  Grid<std::uint8_t> costs;
+  double cost_weight = 0.0;
+  bool weighted() const { return !costs.empty() && cost_weight > 0.0; }
+  /// One stencil for every cell: no direction field, no costs.
+  bool uniform() const { return direction_field.empty() && !weighted(); }
+  /// The conductance of free cell (x, y): exp(-W c / 252); 1 without costs.
+  double conductance(int x, int y) const;
+  /// The weights of eq. (2) at (x, y), with the costs' conductances where there are costs.
   Stencil stencil(int x, int y) const {
-    return stencilFor(epsilon, uniform() ? direction : direction_field(x, y));
+    const Stencil s = stencilFor(epsilon, direction_field.empty() ? direction : direction_field(x, y));
+    return weighted() ? weightedStencil(x, y, s) : s;
   }
   /// Node type of c; outside the map is an obstacle.
   Node at(Cell c) const { return nodes.contains(c) ? nodes[c] : Node::Obstacle; }
-  /// Throws InputError if eps is out of range, v is not unit, the field has the wrong size,
-  /// or there is no goal.
+  /// Throws InputError if eps is out of range, v is not unit, the field or the costs have the
+  /// wrong size, or there is no goal.
   void validate() const;
+
+ private:
+  Stencil weightedStencil(int x, int y, const Stencil& s) const;
 };
 
 /// Builds the BVP for a map. `goals` overrides the map's own goal cells when non-empty.

@@ -19,6 +19,9 @@ struct SearchResult {
   bool found = false;
   std::vector<Cell> cells;    // start first, goal last; empty if not found
   double length = 0.0;        // cells
+  /// What the search minimised: the length, or with costs (Problem::costs) NavFn's cost, 50 +
+  /// 0.8 c per cell entered over 50 per free cell (a path through free cells: its length).
+  double cost = 0.0;
   std::int64_t expanded = 0;  // nodes popped
 };
 
@@ -29,7 +32,8 @@ SearchResult astar(const Problem& problem, Cell start, Connectivity conn = Conne
 SearchResult astar(const Problem& problem, Cell start, Cell goal,
                    Connectivity conn = Connectivity::Eight);
 
-/// Path length (cells) from every cell to the nearest goal; +inf where unreachable or blocked.
+/// Path length (cells) from every cell to the nearest goal, or with costs NavFn's cost (as
+/// SearchResult::cost); +inf where unreachable or blocked.
 Grid<double> dijkstraField(const Problem& problem, Connectivity conn = Connectivity::Eight);
 
 /// Standard line-of-sight shortcut smoothing: keeps a subsequence of the path whose straight

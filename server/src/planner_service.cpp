@@ -228,6 +228,7 @@ void PlannerService::solveFor(const std::vector<Cell>& goals, const Settings& se
   const auto t0 = Clock::now();
   ProblemOptions po;
   po.unknown = options_.unknown;
+  po.cost_weight = options_.cost_weight;
   po.perturbation.epsilon = settings.epsilon;
   po.perturbation.direction = settings.direction;
   // A copy: a new Replanner below replaces the one that holds the edited map.

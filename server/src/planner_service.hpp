@@ -35,6 +35,7 @@ struct ServiceOptions {
   int threads = 0;                                  // of each solve; 0 = all hardware threads
   std::size_t max_events = 256;                     // events kept for listeners that fall behind
   UnknownPolicy unknown = UnknownPolicy::Obstacle;  // how the map's unknown cells are planned
+  double cost_weight = ProblemOptions{}.cost_weight;  // where the map has costs
   void validate() const;
 };
 

@@ -29,7 +29,7 @@ void Problem::validate() const {
     throw InputError("problem.direction: must be a unit vector, |v| = " +
                      detail::formatNumber(norm(direction)));
   }
-  if (!uniform()) {
+  if (!direction_field.empty()) {
     if (direction_field.width() != width() || direction_field.height() != height()) {
       throw InputError("problem.direction_field: size must match the map");
     }
@@ -41,6 +41,13 @@ void Problem::validate() const {
       }
     }
   }
+  if (!costs.empty() && (costs.width() != width() || costs.height() != height())) {
+    throw InputError("problem.costs: size must match the map");
+  }
+  if (!(cost_weight >= 0.0 && cost_weight <= 100.0)) {
+    throw InputError("problem.cost_weight = " + detail::formatNumber(cost_weight) +
+                     ": must lie in [0, 100]");
+  }
   // memchr: every solve validates its problem, and a loop over every node cost 0.1 ms at 513^2.
   static_assert(sizeof(Node) == 1);
   if (nodes.values().empty() ||
@@ -49,9 +56,35 @@ void Problem::validate() const {
   }
 }
 
+double Problem::conductance(int x, int y) const {
+  if (!weighted()) return 1.0;
+  return std::exp(-cost_weight * static_cast<double>(costs(x, y)) / 252.0);
+}
+
+// div(k grad p) in the form of eq. (2): each face's conductance, the harmonic mean of its two
+// cells' (a face to an obstacle or the map's edge takes the cell's own), times the face's
+// weight 4 w of eq. (2), normalised. Uniform k gives eq. (2) back; every weight stays positive
+// for eps < 2, so the discrete maximum principle, and with it descent without local minima,
+// holds for any costs.
+Stencil Problem::weightedStencil(int x, int y, const Stencil& s) const {
+  // EXPERIMENT: absorption sigma = W c / 252 / 16: q_c (1 + sigma) = sum w q_nb
+  const double sigma = cost_weight * static_cast<double>(costs(x, y)) / 252.0 / 16.0;
+  const double f = 1.0 / (1.0 + sigma);
+  return {s.left * f, s.right * f, s.up * f, s.down * f};
+}
+
 Problem makeProblem(const OccupancyMap& map, std::span<const Cell> goals,
                     const ProblemOptions& options) {
   options.perturbation.validate();
+  if (!(options.cost_weight >= 0.0 && options.cost_weight <= 100.0)) {
+    throw InputError("cost_weight = " + detail::formatNumber(options.cost_weight) +
+                     ": must lie in [0, 100] (0 ignores costs)");
+  }
+  if (!map.costs.empty() && (map.costs.width() != map.width() || map.costs.height() != map.height())) {
+    throw InputError("map.costs: " + std::to_string(map.costs.width()) + "x" +
+                     std::to_string(map.costs.height()) + " for a " + std::to_string(map.width()) +
+                     "x" + std::to_string(map.height()) + " map");
+  }
   Problem pb;
   pb.epsilon = options.perturbation.epsilon;
   const Vec2 v = options.perturbation.direction;
@@ -79,6 +112,10 @@ Problem makeProblem(const OccupancyMap& map, std::span<const Cell> goals,
                                     : " is on an obstacle"));
     }
     pb.nodes[g] = Node::Goal;
+  }
+  if (!map.costs.empty() && options.cost_weight > 0.0) {
+    pb.costs = map.costs;
+    pb.cost_weight = options.cost_weight;
   }
   return pb;
 }

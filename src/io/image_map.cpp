@@ -4,6 +4,7 @@
 #include <fstream>
 #include <string>
 
+#include "hbvp/costs.hpp"
 #include "hbvp/io/map_reader.hpp"
 #include "io/parse_util.hpp"
 
@@ -74,6 +75,28 @@ OccupancyMap readImageMap(const std::filesystem::path& file, const MapReadOption
                         : ext == ".pgm" ? decodePgm(bytes, name)
                                         : decodeImage(bytes, name);
   return imageToMap(img, options);
+}
+
+OccupancyMap readCostmap(const std::filesystem::path& file) {
+  const std::string ext = lowerExtension(file);
+  if (ext == ".yaml" || ext == ".yml") return readRosCostmap(file);
+  if (ext != ".png" && ext != ".pgm") {
+    throw InputError(file.string() + ": expected a costmap ending in .png, .pgm, .yaml or .yml");
+  }
+  const GreyImage img = decodeImage(readFileBytes(file), file.string());
+  return costmapToMap(Grid<std::uint8_t>::fromValues(img.width, img.height, img.grey));
+}
+
+Grid<std::uint8_t> readCostLayer(const std::filesystem::path& file) {
+  const OccupancyMap m = readCostmap(file);
+  // Back to the values: the costs, and 253, 254 and 255 where the layer blocks or hides.
+  Grid<std::uint8_t> out = m.costs;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Occupancy o = m.cells.values()[i];
+    if (o == Occupancy::Obstacle) out.values()[i] = kCostLethal;
+    if (o == Occupancy::Unknown) out.values()[i] = kCostUnknown;
+  }
+  return out;
 }
 
 OccupancyMap readMap(const std::filesystem::path& file, const MapReadOptions& options) {

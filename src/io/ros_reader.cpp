@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "hbvp/costs.hpp"
 #include "hbvp/io/map_reader.hpp"
 #include "io/parse_util.hpp"
 
@@ -221,6 +222,19 @@ OccupancyMap parseRosMap(const std::string& yaml_text, const std::string& name,
   const RosMapInfo info = parseYaml(yaml_text, name, yaml_dir);
   const std::string image_name = info.image.string();
   return toMap(info, decodeImage(readFileBytes(info.image), image_name));
+}
+
+OccupancyMap readRosCostmap(const std::filesystem::path& yaml_file) {
+  const std::string name = yaml_file.string();
+  const std::string text = readFileBytes(yaml_file, std::uintmax_t{1} << 20);
+  const RosMapInfo info = parseYaml(text, name, yaml_file.parent_path());
+  if (info.mode != RosMode::Raw) {
+    throw InputError(name + ": a costmap's YAML must say mode: raw (the pixels are nav2 costs)");
+  }
+  const GreyImage img = decodeImage(readFileBytes(info.image), info.image.string());
+  OccupancyMap map = costmapToMap(Grid<std::uint8_t>::fromValues(img.width, img.height, img.grey));
+  map.geometry = MapGeometry{info.resolution, info.origin};
+  return map;
 }
 
 OccupancyMap readRosMap(const std::filesystem::path& yaml_file) {

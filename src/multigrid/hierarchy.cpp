@@ -28,6 +28,35 @@ Node coarseNode(const QLevel& fine, int I, int J, CoarseMask mode) {
   return centre == Node::Obstacle ? Node::Obstacle : Node::Free;
 }
 
+// The stencils of a non-uniform coarse level: eq. (2) for each node's direction, with face
+// conductances as Problem::stencil takes them (empty `dirs`: uniform, none).
+std::vector<Stencil> levelStencils(const QLevel& L, double eps, const std::vector<Vec2>& dirs,
+                                   const std::vector<double>& ks) {
+  std::vector<Stencil> out;
+  if (dirs.empty()) return out;
+  out.resize(L.padded());
+  for (int J = 1; J <= L.h; ++J) {
+    for (int I = 1; I <= L.w; ++I) {
+      const std::size_t i = L.at(I, J);
+      const Stencil s = stencilFor(eps, dirs[i]);
+      if (ks.empty()) {
+        out[i] = s;
+        continue;
+      }
+      auto face = [&](std::size_t j) {
+        if (L.node[j] == Node::Obstacle) return ks[i];
+        return 2.0 * ks[i] * ks[j] / (ks[i] + ks[j]);
+      };
+      const double l = face(i - 1) * s.left, r = face(i + 1) * s.right;
+      const double u = face(i - static_cast<std::size_t>(L.stride)) * s.up;
+      const double d = face(i + static_cast<std::size_t>(L.stride)) * s.down;
+      const double sum = l + r + u + d;
+      out[i] = {l / sum, r / sum, u / sum, d / sum};
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<QLevel> buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt) {
@@ -40,12 +69,19 @@ void buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt, std::ve
   std::size_t count = 1;  // levels built so far; the rest of `levels` is spare buffers
   if (levels.empty()) levels.emplace_back();
   makeFineLevel(pb, levels[0]);
-  std::vector<Vec2> dirs;  // padded per-node directions of the current level (non-uniform)
+  // Padded per-node directions and conductances of the current level (non-uniform problems):
+  // a coarse node takes those of the fine node it sits on.
+  std::vector<Vec2> dirs;
+  std::vector<double> ks;
   if (!pb.uniform()) {
     dirs.assign(levels[0].padded(), pb.direction);
+    if (pb.weighted()) ks.assign(levels[0].padded(), 1.0);
     for (int y = 0; y < pb.height(); ++y) {
-      for (int x = 0; x < pb.width(); ++x)
-        dirs[levels[0].at(x + 1, y + 1)] = pb.direction_field(x, y);
+      for (int x = 0; x < pb.width(); ++x) {
+        const std::size_t i = levels[0].at(x + 1, y + 1);
+        if (!pb.direction_field.empty()) dirs[i] = pb.direction_field(x, y);
+        if (pb.weighted()) ks[i] = pb.conductance(x, y);
+      }
     }
   }
   double eps = pb.epsilon;
@@ -57,17 +93,23 @@ void buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt, std::ve
     QLevel& coarse = levels[count];
     allocateLevel(coarse, fw / 2, fh / 2);
     std::vector<Vec2> cdirs;
+    std::vector<double> cks;
     if (!dirs.empty()) cdirs.assign(coarse.padded(), pb.direction);
+    if (!ks.empty()) cks.assign(coarse.padded(), 1.0);
     for (int J = 1; J <= coarse.h; ++J) {
       for (int I = 1; I <= coarse.w; ++I) {
         coarse.node[coarse.at(I, J)] = coarseNode(fine, I, J, opt.coarse_mask);
-        if (!dirs.empty()) cdirs[coarse.at(I, J)] = dirs[fine.at(2 * I, 2 * J)];
+        if (!dirs.empty()) {
+          cdirs[coarse.at(I, J)] = dirs[fine.at(2 * I, 2 * J)];
+          if (!ks.empty()) cks[coarse.at(I, J)] = ks[fine.at(2 * I, 2 * J)];
+        }
       }
     }
     eps = std::min(2.0 * eps, kMaxCoarseEpsilon);
-    finishLevel(coarse, eps, pb.direction, cdirs);
+    finishLevel(coarse, eps, pb.direction, levelStencils(coarse, eps, cdirs, cks));
     ++count;
     dirs = std::move(cdirs);
+    ks = std::move(cks);
   }
   levels.resize(count);
 }

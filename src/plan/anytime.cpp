@@ -66,7 +66,12 @@ Problem coarsenProblem(const Problem& fine, int f) {
   c.epsilon = fine.epsilon;
   c.direction = fine.direction;
   c.nodes = Grid<Node>(w, h, Node::Free);
-  if (!fine.uniform()) c.direction_field = Grid<Vec2>(w, h);
+  const bool dirs = !fine.direction_field.empty();
+  if (dirs) c.direction_field = Grid<Vec2>(w, h);
+  if (fine.weighted()) {  // a block costs what its dearest cell does
+    c.costs = Grid<std::uint8_t>(w, h, 0);
+    c.cost_weight = fine.cost_weight;
+  }
   for (int Y = 0; Y < h; ++Y) {
     for (int X = 0; X < w; ++X) {
       bool blocked = false, goal = false;
@@ -75,10 +80,13 @@ Problem coarsenProblem(const Problem& fine, int f) {
           const Node n = fine.at({x, y});  // outside the map: obstacle
           blocked = blocked || n == Node::Obstacle;
           goal = goal || n == Node::Goal;
+          if (fine.weighted() && fine.nodes.contains(x, y)) {
+            c.costs(X, Y) = std::max(c.costs(X, Y), fine.costs(x, y));
+          }
         }
       }
       c.nodes(X, Y) = blocked ? Node::Obstacle : goal ? Node::Goal : Node::Free;
-      if (!fine.uniform()) c.direction_field(X, Y) = fine.direction_field(f * X, f * Y);
+      if (dirs) c.direction_field(X, Y) = fine.direction_field(f * X, f * Y);
     }
   }
   // Obstacle wins over goal; if that removed every goal, keep the goal blocks instead (their

@@ -147,9 +147,9 @@ void liveColumns(const double* live, std::ptrdiff_t stride, int w, int h, int fi
 }
 
 void finishLevel(QLevel& L, double epsilon, Vec2 direction,
-                 const std::vector<Vec2>& direction_field) {
+                 const std::vector<Stencil>& stencils) {
   L.epsilon = epsilon;
-  L.uniform = direction_field.empty();
+  L.uniform = stencils.empty();
   L.s = stencilFor(epsilon, direction);
   const std::size_t n = L.padded();
   if (!L.uniform) {
@@ -164,7 +164,7 @@ void finishLevel(QLevel& L, double epsilon, Vec2 direction,
     if (L.uniform) continue;
     for (std::size_t i = b; i < b + static_cast<std::size_t>(L.w); ++i) {
       if (L.node[i] != Node::Free) continue;
-      const Stencil s = stencilFor(epsilon, direction_field[i]);
+      const Stencil& s = stencils[i];
       L.wl[i] = s.left;
       L.wr[i] = s.right;
       L.wu[i] = s.up;
@@ -212,16 +212,16 @@ Stencil fineStencil(const Problem& pb, const Gauge* gauge) {
 
 void makeFineLevel(const Problem& pb, QLevel& L, const Gauge* gauge) {
   allocateLevel(L, pb.width(), pb.height(), false);  // f = 0: none stored
-  std::vector<Vec2> dirs;
-  if (!pb.uniform()) dirs.assign(L.padded(), pb.direction);
+  std::vector<Stencil> stencils;
+  if (!pb.uniform()) stencils.assign(L.padded(), stencilFor(pb.epsilon, pb.direction));
   for (int y = 0; y < pb.height(); ++y) {
     for (int x = 0; x < pb.width(); ++x) {
       const std::size_t i = L.at(x + 1, y + 1);
       L.node[i] = pb.nodes(x, y);
-      if (!pb.uniform()) dirs[i] = pb.direction_field(x, y);
+      if (!pb.uniform() && pb.nodes(x, y) == Node::Free) stencils[i] = pb.stencil(x, y);
     }
   }
-  finishLevel(L, pb.epsilon, pb.direction, dirs);
+  finishLevel(L, pb.epsilon, pb.direction, stencils);
   L.gauge = {};
   if (gauge == nullptr || !gauge->active() || !L.uniform) return;
   L.gauge = *gauge;

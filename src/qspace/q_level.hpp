@@ -112,10 +112,10 @@ struct QLevel {
 void allocateLevel(QLevel& level, int w, int h, bool rhs = true);
 QLevel allocateLevel(int w, int h);
 /// Fills masks, colour masks, weights and the reachability flags from `node`, with stencil
-/// weights of eq. (2) for `epsilon` and the uniform direction or a per-node direction grid
-/// (padded, may be empty). Sets u to the Dirichlet data (1 on goals, 0 elsewhere).
+/// weights of eq. (2) for `epsilon` and the uniform direction, or the per-node `stencils`
+/// (padded; empty: uniform). Sets u to the Dirichlet data (1 on goals, 0 elsewhere).
 void finishLevel(QLevel& level, double epsilon, Vec2 direction,
-                 const std::vector<Vec2>& direction_field);
+                 const std::vector<Stencil>& stencils);
 /// The uniform stencil of the finest level of `problem` (the weights for u with `gauge`).
 Stencil fineStencil(const Problem& problem, const Gauge* gauge);
 /// The finest level of `problem`, built in `level`'s buffers. With `gauge`: for u = q / g,

@@ -91,7 +91,7 @@ SearchResult search(const Problem& pb, Cell start, std::int64_t goal_index, cons
       const int nx = x + detail::kMoveDx[k], ny = y + detail::kMoveDy[k];
       const auto ni = static_cast<std::int32_t>(ny * w + nx);
       if (ws.closed(ni)) continue;
-      const double g = ge + detail::kMoveCost[k];
+      const double g = ge + detail::stepCost(pb, static_cast<std::size_t>(ni), detail::kMoveCost[k]);
       if (g < ws.g(ni)) {
         ws.set(ni, g, e.cell);
         ws.push({g + h(nx, ny), static_cast<float>(g), ni});
@@ -100,9 +100,15 @@ SearchResult search(const Problem& pb, Cell start, std::int64_t goal_index, cons
   }
   if (found < 0) return result;
   result.found = true;
-  result.length = ws.g(found);
+  result.cost = ws.g(found);
   for (std::int32_t i = found; i >= 0; i = ws.parent(i)) result.cells.push_back(pb.nodes.cellAt(i));
   std::reverse(result.cells.begin(), result.cells.end());
+  result.length = pb.costs.empty() ? result.cost : 0.0;
+  for (std::size_t i = 1; pb.costs.empty() == false && i < result.cells.size(); ++i) {
+    const bool diagonal = result.cells[i].x != result.cells[i - 1].x &&
+                          result.cells[i].y != result.cells[i - 1].y;
+    result.length += diagonal ? detail::kSqrt2 : 1.0;
+  }
   return result;
 }
 

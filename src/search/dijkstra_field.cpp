@@ -38,7 +38,7 @@ Grid<double> dijkstraField(const Problem& problem, Connectivity conn) {
       if (!(legal & (1u << k))) continue;
       const auto ni =
           static_cast<std::int32_t>((y + detail::kMoveDy[k]) * w + x + detail::kMoveDx[k]);
-      const double g = e.f + detail::kMoveCost[k];
+      const double g = e.f + detail::stepCost(problem, static_cast<std::size_t>(ni), detail::kMoveCost[k]);
       if (g < d[ni]) {
         d[ni] = g;
         heap.push_back({g, static_cast<float>(g), ni});

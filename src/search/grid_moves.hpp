@@ -45,6 +45,13 @@ inline unsigned legalMoves(const Problem& pb, int x, int y) {
   return m;
 }
 
+/// NavFn's cost of a move of length `len` into cell i, in free steps: its 50 + 0.8 c per cell
+/// over the 50 of a free one (hbvp/costs.hpp); the length itself without costs. Never less
+/// than the length, so the octile heuristic stays admissible.
+inline double stepCost(const Problem& pb, std::size_t i, double len) {
+  return pb.costs.empty() ? len : len * (1.0 + 0.016 * static_cast<double>(pb.costs.values()[i]));
+}
+
 /// Octile distance: consistent lower bound of the 8-connected path length.
 inline double octile(int dx, int dy) {
   const double ax = std::abs(dx), ay = std::abs(dy);

@@ -42,12 +42,18 @@ Problem cropProblem(const Problem& pb, const CellBox& box) {
   out.epsilon = pb.epsilon;
   out.direction = pb.direction;
   out.nodes = Grid<Node>(box.width, box.height);
-  if (!pb.uniform()) out.direction_field = Grid<Vec2>(box.width, box.height);
+  const bool dirs = !pb.direction_field.empty();
+  if (dirs) out.direction_field = Grid<Vec2>(box.width, box.height);
+  if (pb.weighted()) {
+    out.costs = Grid<std::uint8_t>(box.width, box.height);
+    out.cost_weight = pb.cost_weight;
+  }
   for (int y = 0; y < box.height; ++y) {
     for (int x = 0; x < box.width; ++x) {
-      out.nodes(x, y) = pb.nodes(box.origin.x + x, box.origin.y + y);
-      if (!pb.uniform())
-        out.direction_field(x, y) = pb.direction_field(box.origin.x + x, box.origin.y + y);
+      const int sx = box.origin.x + x, sy = box.origin.y + y;
+      out.nodes(x, y) = pb.nodes(sx, sy);
+      if (dirs) out.direction_field(x, y) = pb.direction_field(sx, sy);
+      if (pb.weighted()) out.costs(x, y) = pb.costs(sx, sy);
     }
   }
   return out;

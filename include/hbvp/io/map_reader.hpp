@@ -34,6 +34,13 @@ OccupancyMap readMovingAiMap(const std::filesystem::path& file);
 OccupancyMap parseMovingAiMap(const std::string& text, const std::string& name);
 
 OccupancyMap readRosMap(const std::filesystem::path& yaml_file);
+/// A costmap as nav2 saves it: an 8-bit PGM or PNG of cost values (0-252 cost, 253 inscribed
+/// and 254 lethal as obstacles, 255 unknown; hbvp/costs.hpp), or a map_server YAML with
+/// `mode: raw` whose image holds them (its resolution and origin kept).
+OccupancyMap readCostmap(const std::filesystem::path& file);
+OccupancyMap readRosCostmap(const std::filesystem::path& yaml_file);
+/// The values of such a file, to lay over a map of the same size (hbvp::layCosts).
+Grid<std::uint8_t> readCostLayer(const std::filesystem::path& file);
 /// Parses ROS map_server YAML text; a relative `image` is resolved against `yaml_dir`.
 OccupancyMap parseRosMap(const std::string& yaml_text, const std::string& name,
                          const std::filesystem::path& yaml_dir);
