@@ -4,6 +4,7 @@ add_executable(hbvp
     hbvp/main.cpp
     hbvp/cli_common.cpp
     hbvp/cmd_check.cpp
+    hbvp/cmd_explore.cpp
     hbvp/cmd_info.cpp
     hbvp/cmd_plan.cpp
     hbvp/cmd_replan.cpp

@@ -2,6 +2,7 @@ find_package(benchmark REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 set(HBVP_BENCHES
+    bench_costs
     bench_families
     bench_logspace
     bench_paper
@@ -20,6 +21,7 @@ endforeach()
 target_link_libraries(bench_paper PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 # bench_simd switches the vector kernels' width, an internal setting (src/kernels/simd.hpp).
 target_include_directories(bench_simd PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(bench_costs PRIVATE CLI11::CLI11)
 target_link_libraries(bench_families PRIVATE CLI11::CLI11)
 target_link_libraries(bench_threads PRIVATE CLI11::CLI11)
 # hbvp serve under load (its own main): an in-process server and 32 loopback clients.

@@ -9,6 +9,7 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 
 pybind11_add_module(_hbvp MODULE NO_EXTRAS
     src/module.cpp
+    src/bind_explore.cpp
     src/bind_maps.cpp
     src/bind_paths.cpp
     src/bind_replan.cpp
@@ -38,7 +39,7 @@ install(FILES ${HBVP_PYTHON_FILES} DESTINATION ${HBVP_PYTHON_INSTALL_DIR}/hbvp
 
 if(HBVP_BUILD_TESTS)
   # One ctest test per pytest file, so that ctest runs them in parallel.
-  set(HBVP_PYTHON_TESTS test_arrays test_solve test_paths test_replan test_shared_maps)
+  set(HBVP_PYTHON_TESTS test_arrays test_costs test_solve test_paths test_replan test_shared_maps)
   foreach(t IN LISTS HBVP_PYTHON_TESTS)
     add_test(NAME python.${t}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider

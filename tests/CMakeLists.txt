@@ -8,8 +8,11 @@ find_package(nlohmann_json 3 REQUIRED)
 set(HBVP_TESTS
     test_anytime
     test_cli
+    test_costs
+    test_costs_maps
     test_default_solver
     test_environment
+    test_explore
     test_field_hashes
     test_free_box
     test_galerkin
@@ -42,6 +45,7 @@ set(HBVP_TESTS
     test_validity_maps
     test_worklist_relaxation)
 set(HBVP_MAP_TESTS
+    test_costs_maps
     test_field_hashes
     test_logspace_maps
     test_path_maps

@@ -58,7 +58,7 @@ const std::string kSmallMap =
     "....@..\n";
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "info", "plan", "check", "scen"}) {
+  for (const char* sub : {"", "info", "plan", "check", "scen", "replan", "serve", "explore"}) {
     const testing::CliResult r = runCli(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -386,6 +386,66 @@ TEST(Cli, ReplanSteps) {
   expectUsageError(runCli("replan " + kArena + " --goal 130,100 --changes " + bad), "bad.txt:2:");
   const std::string outside = tmp.file("out.txt", "obstacle 500,1\n");
   expectUsageError(runCli("replan " + kArena + " --goal 130,100 --changes " + outside), "outside");
+}
+
+const std::string kDataMaps = kSource + "/data/maps/";
+
+TEST(Cli, CostsAndInflation) {
+  TempDir tmp;
+  // A cost layer of 252 over two_routes' upper corridor: with W = 4 the path takes the lower.
+  std::string pgm = "P5\n64 40\n255\n";
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 64; ++x) pgm += (y >= 1 && y <= 5 && x >= 10 && x <= 53) ? '\xfc' : '\0';
+  }
+  const std::string layer = tmp.file("layer.pgm", pgm);
+  const std::string map = kDataMaps + "two_routes.map";
+  auto deepest = [&](const std::string& extra) {
+    const testing::CliResult r =
+        runCli("plan " + map + " --goal 3,3 --start 60,3 --costs " + layer + " --json " + extra);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    double y = 0;
+    for (const auto& p : j["paths"][0]["points"]) y = std::max(y, p[1].get<double>());
+    return y;
+  };
+  EXPECT_LT(deepest("--cost-weight 0"), 10.0);
+  EXPECT_GT(deepest("--cost-weight 4"), 30.0);
+  // The layer read as a costmap on its own: 64 x 40, all free.
+  const testing::CliResult info = runCli("info " + layer + " --costmap");
+  EXPECT_EQ(info.code, 0) << info.err;
+  // Inflation runs where the map has no resolution, in cells.
+  EXPECT_EQ(runCli("plan " + map +
+                   " --goal 3,3 --start 60,3 --inflation-radius 3 "
+                   "--inscribed-radius 1")
+                .code,
+            0);
+  expectUsageError(runCli("plan " + map + " --goal 3,3 --cost-weight 11"), "cost_weight");
+  expectUsageError(runCli("plan " + map + " --goal 3,3 --inflation-radius -1"), "inflation");
+  expectUsageError(
+      runCli("plan " + map + " --goal 3,3 --costs " + tmp.file("small.pgm", "P5\n2 2\n255\n1234")),
+      "cost layer");
+}
+
+TEST(Cli, ExploreLeadsToTheFrontier) {
+  TempDir tmp;
+  const std::string office = kDataMaps + "office_partial.yaml";
+  const std::string png = tmp.file("explore.png");
+  const testing::CliResult r = runCli("explore " + office + " --start 20,50 --json --png " + png);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["solve"]["converged"].get<bool>());
+  EXPECT_TRUE(j["paths"][0]["reached"].get<bool>());
+  ASSERT_TRUE(j["frontier"].is_array());
+  EXPECT_GE(j["cluster_size"].get<int>(), 5);
+  EXPECT_TRUE(std::filesystem::exists(png));
+  const testing::CliResult text = runCli("explore " + office + " --start 20,50");
+  EXPECT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("reached the frontier"), std::string::npos) << text.out;
+  expectUsageError(runCli("explore " + office + " --start 20,50 --min-frontier 0"),
+                   "min_cluster_size");
+  expectUsageError(runCli("explore " + office + " --start 150,50"), "unknown");
+  expectUsageError(runCli("explore " + office + " --start 20,50 --method astar"), "BVP");
+  expectUsageError(runCli("explore " + kDataMaps + "arena2.map --start 1,112"), "no frontier");
 }
 
 }  // namespace

@@ -14,5 +14,6 @@ void addCheckCommand(CLI::App& parent, Action& run);
 void addScenCommand(CLI::App& parent, Action& run);
 void addReplanCommand(CLI::App& parent, Action& run);
 void addServeCommand(CLI::App& parent, Action& run);
+void addExploreCommand(CLI::App& parent, Action& run);
 
 }  // namespace hbvp::cli

@@ -37,6 +37,15 @@ constexpr Stencil stencilFor(double eps, Vec2 v) {
           0.25 + eps * v.y / 8.0};
 }
 
+/// 1 / (1 + sigma) for the extra decay `kappa` of ln q per cell (hbvp::Problem::costs):
+/// sigma = (cosh kappa - 1) / 2 makes q = exp(-kappa x) solve q (1 + sigma) = the mean of q's
+/// four neighbours.
+double absorptionFactor(double kappa);
+
+constexpr Stencil scaled(const Stencil& s, double f) {
+  return {s.left * f, s.right * f, s.up * f, s.down * f};
+}
+
 /// The eps * v perturbation of eq. (1).
 struct PerturbationOptions {
   double epsilon = 0.0;      // strength, must lie in [0, 2)
@@ -48,6 +57,11 @@ struct PerturbationOptions {
 struct ProblemOptions {
   UnknownPolicy unknown = UnknownPolicy::Obstacle;
   PerturbationOptions perturbation;
+  /// W, the weight of the map's traversal costs c (0-252, hbvp/costs.hpp): a costly cell
+  /// absorbs the field so that, across a region of cost c, ln q falls by W c / 252 more per
+  /// cell (docs/costs.md). 0 ignores costs; in [0, 10]. Costs count relative to the cheapest
+  /// free cell: a uniform cost layer is no preference, and gives the homogeneous field.
+  double cost_weight = 1.0;
 };
 
 struct Problem {
@@ -59,14 +73,27 @@ struct Problem {
 
   int width() const { return nodes.width(); }
   int height() const { return nodes.height(); }
-  bool uniform() const { return direction_field.empty(); }
+  /// Per-cell traversal costs (0-252, same size as nodes) and their weight W; empty or W = 0:
+  /// none. With them each free cell absorbs: q_c (1 + sigma_c) = sum of eq. (2)'s w q_nb, with
+  /// sigma = (cosh(W c / 252) - 1) / 2, so that a plane wave through cells of cost c loses
+  /// W c / 252 of ln q per cell more than through free ones (docs/costs.md). The weights stay
+  /// positive and sum to 1 / (1 + sigma) <= 1: the matrix stays an M-matrix, and descent on q
+  /// still has no local minima.
+  Grid<std::uint8_t> costs;
+  double cost_weight = 0.0;
+  bool weighted() const { return !costs.empty() && cost_weight > 0.0; }
+  /// One stencil for every cell: no direction field, no costs.
+  bool uniform() const { return direction_field.empty() && !weighted(); }
+  /// The weights of eq. (2) at (x, y), times 1 / (1 + sigma) where there are costs.
   Stencil stencil(int x, int y) const {
-    return stencilFor(epsilon, uniform() ? direction : direction_field(x, y));
+    const Stencil s =
+        stencilFor(epsilon, direction_field.empty() ? direction : direction_field(x, y));
+    return weighted() ? scaled(s, absorptionFactor(cost_weight * costs(x, y) / 252.0)) : s;
   }
   /// Node type of c; outside the map is an obstacle.
   Node at(Cell c) const { return nodes.contains(c) ? nodes[c] : Node::Obstacle; }
-  /// Throws InputError if eps is out of range, v is not unit, the field has the wrong size,
-  /// or there is no goal.
+  /// Throws InputError if eps is out of range, v is not unit, the field or the costs have the
+  /// wrong size, or there is no goal.
   void validate() const;
 };
 

@@ -20,20 +20,24 @@ from ._hbvp import CheckReport, Error, Map, Path, Solution, SolveReport, check
 __version__ = _hbvp.__version__
 
 __all__ = [
-    "CheckReport", "Error", "Map", "Path", "Replanner", "Solution", "SolveReport", "astar",
-    "check", "dijkstra", "read_map", "solve", "solve_anytime", "write_png",
+    "CheckReport", "Error", "Exploration", "Map", "Path", "Replanner", "Solution",
+    "SolveReport", "astar", "check", "dijkstra", "explore", "read_map", "solve",
+    "solve_anytime", "write_png",
 ]
 
 
-def read_map(path, unknown="obstacle", goal_value=None):
+def read_map(path, unknown="obstacle", goal_value=None, costmap=False):
     """Reads a map file: Moving AI .map, ROS map_server .yaml, or a .png/.pgm image.
 
     unknown: "obstacle" or "free", how the planner treats unknown cells (Map.occupancy).
     goal_value: plain images only, the 8-bit grey value of goal pixels (Map.goals).
+    costmap: read the file as a nav2 costmap (an 8-bit PGM/PNG of cost values, or a
+    map_server YAML with mode: raw): 0-252 costs (Map.costs), 253 and 254 obstacles, 255
+    unknown.
     """
     if goal_value is not None and not isinstance(goal_value, numbers.Integral):
         raise TypeError(f"goal_value: expected an integer in [0, 255], got {goal_value!r}")
-    return _hbvp._read_map(str(path), unknown, goal_value)
+    return _hbvp._read_map(str(path), unknown, goal_value, bool(costmap))
 
 
 def _to_world(self, points):
@@ -50,8 +54,35 @@ def _to_cells(self, points):
     return out[0] if np.ndim(points) == 1 else out
 
 
+def _with_costs(self, costs):
+    """A new Map with a cost layer of nav2 values laid over this one: an (H, W) array of
+    integers in [0, 255]; 253 and 254 become obstacles, 255 unknown, 0-252 costs (the higher of
+    the map's and the layer's counts)."""
+    a = np.asarray(costs)
+    if a.ndim != 2 or a.shape != self.shape:
+        raise TypeError(f"costs: expected an array of the map's shape {self.shape}, got shape "
+                        f"{a.shape}")
+    if not np.issubdtype(a.dtype, np.integer):
+        raise TypeError(f"costs: expected integers in [0, 255], got dtype {a.dtype}")
+    if a.size and (a.min() < 0 or a.max() > 255):
+        raise ValueError(f"costs: values must lie in [0, 255], got [{a.min()}, {a.max()}]")
+    return _hbvp._with_costs(self, np.ascontiguousarray(a, dtype=np.uint8))
+
+
+def _inflated(self, inflation_radius, cost_scaling_factor=3.0, inscribed_radius=0.0):
+    """A new Map with nav2's inflation layer: within inscribed_radius of an obstacle a cell is
+    blocked (253), beyond it up to inflation_radius its cost is 252 exp(-F (d - r)). Metres
+    where the map has a resolution, cells otherwise."""
+    args = [_optional(v, numbers.Real, name) for v, name in (
+        (inflation_radius, "inflation_radius"), (cost_scaling_factor, "cost_scaling_factor"),
+        (inscribed_radius, "inscribed_radius"))]
+    return _hbvp._inflated(self, *[float(v) for v in args])
+
+
 Map.to_world = _to_world
 Map.to_cells = _to_cells
+Map.with_costs = _with_costs
+Map.inflated = _inflated
 
 
 # --- input checks: one clear error each, in numpy's (row, col) terms -------------------------
@@ -148,12 +179,19 @@ def _optional(value, kind, what):
     return value
 
 
-def _solve_args(epsilon, direction, method, tolerance, time_limit, threads):
+def _weight(cost_weight):
+    if isinstance(cost_weight, bool) or not isinstance(cost_weight, numbers.Real):
+        raise TypeError(f"cost_weight: expected a number, got {cost_weight!r}")
+    return float(cost_weight)
+
+
+def _solve_args(epsilon, direction, method, tolerance, time_limit, threads, cost_weight=1.0):
     if isinstance(epsilon, bool) or not isinstance(epsilon, numbers.Real):
         raise TypeError(f"epsilon: expected a number, got {epsilon!r}")
     if not isinstance(method, str):
         raise TypeError(f"method: expected a string, got {method!r}")
     return dict(epsilon=float(epsilon), direction=_direction(direction), method=method,
+                cost_weight=_weight(cost_weight),
                 tolerance=_optional(tolerance, numbers.Real, "tolerance"),
                 time_limit=_optional(time_limit, numbers.Real, "time_limit"),
                 threads=_optional(threads, numbers.Integral, "threads"))
@@ -162,7 +200,8 @@ def _solve_args(epsilon, direction, method, tolerance, time_limit, threads):
 # --- the API ------------------------------------------------------------------------------
 
 def solve(occupancy, goals=None, *, epsilon=0.0, direction=(1.0, 0.0), method="hbvp",
-          tolerance=None, time_limit=None, threads=None, max_iterations=None, paper=False):
+          tolerance=None, time_limit=None, threads=None, max_iterations=None, paper=False,
+          cost_weight=1.0):
     """Solves the BVP on a map and returns a Solution (its field is ln q, float64 (H, W)).
 
     occupancy: an (H, W) array-like of bool or integers (nonzero = obstacle), or a Map.
@@ -172,11 +211,13 @@ def solve(occupancy, goals=None, *, epsilon=0.0, direction=(1.0, 0.0), method="h
     tolerance: the stopping rule's tolerance (default: the method's, as the CLI's).
     time_limit: seconds (None: no limit). threads: None or 0 = all hardware threads.
     paper: HBVP as the paper's Algorithms 1-2 line by line.
+    cost_weight: W of a Map's traversal costs (Map.costs): across cells of cost c, ln q falls
+    by W c / 252 more per cell; 0 ignores them; in [0, 10].
     A solve that stops short returns a Solution whose report says why (converged False);
     tracing it raises hbvp.Error.
     """
     m, cells = _problem_input(occupancy, goals)
-    args = _solve_args(epsilon, direction, method, tolerance, time_limit, threads)
+    args = _solve_args(epsilon, direction, method, tolerance, time_limit, threads, cost_weight)
     return _hbvp._solve(m, cells, paper=bool(paper),
                         max_iterations=_optional(max_iterations, numbers.Integral,
                                                  "max_iterations"), **args)
@@ -184,7 +225,7 @@ def solve(occupancy, goals=None, *, epsilon=0.0, direction=(1.0, 0.0), method="h
 
 def solve_anytime(occupancy, goals=None, *, on_level=None, levels=0, min_side=16, epsilon=0.0,
                   direction=(1.0, 0.0), method="hbvp", tolerance=None, time_limit=None,
-                  threads=None):
+                  threads=None, cost_weight=1.0):
     """Coarse-to-fine: solves a pyramid of coarser maps first (paper, Sec. III-IV).
 
     on_level(level, field, ready_ms) is called as each level is ready, coarsest first
@@ -194,24 +235,60 @@ def solve_anytime(occupancy, goals=None, *, on_level=None, levels=0, min_side=16
     if on_level is not None and not callable(on_level):
         raise TypeError("on_level: expected a callable (level, field, ready_ms)")
     m, cells = _problem_input(occupancy, goals)
-    args = _solve_args(epsilon, direction, method, tolerance, time_limit, threads)
+    args = _solve_args(epsilon, direction, method, tolerance, time_limit, threads, cost_weight)
     return _hbvp._solve_anytime(m, cells, paper=False, levels=int(levels),
                                 min_side=int(min_side), on_level=on_level, **args)
 
 
-def astar(occupancy, start, goal, connectivity=8):
+def astar(occupancy, start, goal, connectivity=8, cost_weight=1.0):
     """A* from start to goal, (row, col) cells: a Path of cell centres (length in cells).
-    occupancy: an (H, W) array-like (nonzero = obstacle) or a Map."""
+    occupancy: an (H, W) array-like (nonzero = obstacle) or a Map. A Map's costs count with
+    NavFn's model (50 + 0.8 c per cell; Path.cost) unless cost_weight is 0."""
     return _hbvp._astar(_map_input(occupancy), _cells(start, "start"), _cells(goal, "goal"),
-                        connectivity)
+                        connectivity, _weight(cost_weight))
 
 
-def dijkstra(occupancy, goals=None, connectivity=8):
+def dijkstra(occupancy, goals=None, connectivity=8, cost_weight=1.0):
     """Path length (cells) from every cell to the nearest goal, float64 (H, W); inf where
     unreachable. The full field a Dijkstra planner (ROS navfn) computes. goals None: a Map's
-    own goals."""
+    own goals. With a Map's costs (cost_weight > 0): NavFn's cost, in free steps."""
     m = _map_input(occupancy)
-    return _hbvp._dijkstra(m, _goal_cells(goals, m.shape), connectivity)
+    return _hbvp._dijkstra(m, _goal_cells(goals, m.shape), connectivity, _weight(cost_weight))
+
+
+class Exploration:
+    """What explore() found: the field whose goals are the frontier (solution), the path from
+    the start (path), where it ended (frontier: a (row, col) cell, or None when the path did
+    not reach one), that cluster's size in cells (cluster_size, 0 when none) and every
+    cluster (frontiers: a list of (K, 2) int64 (row, col) arrays)."""
+
+    def __init__(self, solution, path, frontier, cluster, frontiers):
+        self.solution = solution
+        self.path = path
+        self.frontier = frontier
+        self.frontiers = frontiers
+        self.cluster_size = 0 if cluster is None else len(frontiers[cluster])
+
+    def __repr__(self):
+        where = "no frontier reached" if self.frontier is None else \
+            f"frontier {self.frontier}, a cluster of {self.cluster_size} cells"
+        return f"<hbvp.Exploration {len(self.frontiers)} clusters, {where}>"
+
+
+def explore(map, start, *, min_cluster_size=5, epsilon=0.0, direction=(1.0, 0.0),
+            cost_weight=1.0, method="hbvp", tolerance=None, time_limit=None, threads=None):
+    """Leads the robot from start ((row, col), sub-cell allowed) to the frontier: the goals
+    are the free cells next to unknown ones, in 8-connected clusters of at least
+    min_cluster_size cells, and one field is solved for all of them (unknown cells are
+    obstacles). Raises ValueError for a start outside the map or not on a free cell, and for
+    a map with no frontier. Returns an Exploration."""
+    if not isinstance(map, Map):
+        raise TypeError("map: expected an hbvp.Map (read_map), whose unknown cells it explores")
+    if isinstance(min_cluster_size, bool) or not isinstance(min_cluster_size, numbers.Integral):
+        raise TypeError(f"min_cluster_size: expected an integer, got {min_cluster_size!r}")
+    args = _solve_args(epsilon, direction, method, tolerance, time_limit, threads, cost_weight)
+    out = _hbvp._explore(map, _point(start, "start"), int(min_cluster_size), **args)
+    return Exploration(*out)
 
 
 def write_png(path, solution, paths=(), *, scale=0, arrows=False):
@@ -233,12 +310,12 @@ class Replanner:
     """
 
     def __init__(self, occupancy, goals=None, *, epsilon=0.0, direction=(1.0, 0.0),
-                 tolerance=None, threads=None):
+                 tolerance=None, threads=None, cost_weight=1.0):
         m, cells = _problem_input(occupancy, goals)
         self._shape = m.shape
-        args = _solve_args(epsilon, direction, "hbvp", tolerance, None, threads)
+        args = _solve_args(epsilon, direction, "hbvp", tolerance, None, threads, cost_weight)
         self._cpp = _hbvp._Replanner(m, cells, args["epsilon"], args["direction"],
-                                     args["tolerance"], args["threads"])
+                                     args["tolerance"], args["threads"], args["cost_weight"])
 
     def _rects(self, mask_or_rects):
         shape = self._shape

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common.hpp"
+#include "hbvp/costs.hpp"
 #include "hbvp/error.hpp"
 #include "hbvp/io/map_reader.hpp"
 
@@ -77,6 +78,18 @@ top of the picture), so cell (row, col) is the CLI's X,Y = col,row.)doc")
           },
           "(H, W) bool: the goal cells the map declares (goal pixels); none for most formats")
       .def_property_readonly(
+          "costs",
+          [](const MapData& d) {
+            if (d.map.costs.empty()) {
+              py::array_t<std::uint8_t> zeros({d.map.height(), d.map.width()});
+              std::fill_n(zeros.mutable_data(), zeros.size(), std::uint8_t{0});
+              return zeros;
+            }
+            return gridArray(d.map.costs);
+          },
+          "(H, W) uint8: each cell's traversal cost, nav2's 0 (free) to 252; 0 where the map "
+          "has none")
+      .def_property_readonly(
           "shape", [](const MapData& d) { return py::make_tuple(d.map.height(), d.map.width()); })
       .def_property_readonly(
           "resolution",
@@ -128,8 +141,33 @@ top of the picture), so cell (row, col) is the CLI's X,Y = col,row.)doc")
       py::arg("occupancy"));
 
   m.def(
+      "_with_costs",
+      [](const MapPtr& map, const CostArray& costs) {
+        auto d = std::make_shared<MapData>(*map);
+        const auto r = costs.unchecked<2>();
+        Grid<std::uint8_t> layer(static_cast<int>(r.shape(1)), static_cast<int>(r.shape(0)));
+        std::copy_n(costs.data(), layer.size(), layer.values().begin());
+        layCosts(d->map, layer);
+        return MapPtr(std::move(d));
+      },
+      py::arg("map"), py::arg("costs"));
+
+  m.def(
+      "_inflated",
+      [](const MapPtr& map, double radius, double factor, double inscribed) {
+        auto d = std::make_shared<MapData>(*map);
+        const InflationOptions o{radius, factor, inscribed};
+        const py::gil_scoped_release nogil;
+        inflate(d->map, o);
+        return MapPtr(std::move(d));
+      },
+      py::arg("map"), py::arg("inflation_radius"), py::arg("cost_scaling_factor"),
+      py::arg("inscribed_radius"));
+
+  m.def(
       "_read_map",
-      [](const std::string& path, const std::string& unknown, std::optional<int> goal_value) {
+      [](const std::string& path, const std::string& unknown, std::optional<int> goal_value,
+         bool costmap) {
         auto d = std::make_shared<MapData>();
         if (unknown != "obstacle" && unknown != "free") {
           throw InputError("unknown = '" + unknown + "': must be 'obstacle' or 'free'");
@@ -139,10 +177,10 @@ top of the picture), so cell (row, col) is the CLI's X,Y = col,row.)doc")
         o.goal_value = goal_value;
         o.validate();
         const py::gil_scoped_release nogil;
-        d->map = io::readMap(path, o);
+        d->map = costmap ? io::readCostmap(path) : io::readMap(path, o);
         return MapPtr(std::move(d));
       },
-      py::arg("path"), py::arg("unknown"), py::arg("goal_value"));
+      py::arg("path"), py::arg("unknown"), py::arg("goal_value"), py::arg("costmap"));
 }
 
 }  // namespace hbvp::python

@@ -89,6 +89,14 @@ void bindPaths(py::module_& m) {
                                if (p.expanded < 0) return py::none();
                                return py::int_(p.expanded);
                              })
+      .def_property_readonly(
+          "cost",
+          [](const PathData& p) -> py::object {
+            if (p.cost < 0) return py::none();
+            return py::float_(p.cost);
+          },
+          "A*: what it minimised, the length, or with costs NavFn's 50 + 0.8 c per cell in free "
+          "steps; None for streamlines")
       .def("__repr__", [](const PathData& p) {
         char text[160];
         std::snprintf(text, sizeof text, "<hbvp.Path %s, %zu points, length %.1f cells>",
@@ -129,7 +137,8 @@ the map raises ValueError; a solve that did not converge raises hbvp.Error.)doc"
 
   m.def(
       "_astar",
-      [](const MapPtr& map, const CellArray& start, const CellArray& goal, int connectivity) {
+      [](const MapPtr& map, const CellArray& start, const CellArray& goal, int connectivity,
+         double cost_weight) {
         const Connectivity conn = connectivityOf(connectivity);
         const std::vector<Cell> g = goalCells(*map, goal);
         const std::vector<Cell> s = cellsFrom(start);
@@ -138,9 +147,8 @@ the map raises ValueError; a solve that did not converge raises hbvp.Error.)doc"
             "start (" + std::to_string(s[0].y) + ", " + std::to_string(s[0].x) + ")";
         if (!map->map.cells.contains(s[0])) throw InputError(where + " is outside the map");
         const py::gil_scoped_release nogil;
-        ProblemOptions po;
-        po.unknown = map->unknown;
-        const Problem problem = makeProblem(map->map, g, po);
+        const Problem problem =
+            makeProblem(map->map, g, problemOptions(*map, 0.0, {0, 1}, cost_weight));
         if (problem.nodes[s[0]] == Node::Obstacle) {
           throw InputError(where + " is inside an obstacle");
         }
@@ -152,26 +160,27 @@ the map raises ValueError; a solve that did not converge raises hbvp.Error.)doc"
         for (Cell c : r.cells) p.points.push_back(centre(c));
         p.metrics = measurePath(p.points, clearanceMap(problem));
         p.metrics.length_cells = r.length;  // the search's own length (octile or 4-connected)
+        p.cost = r.cost;
         p.expanded = r.expanded;
         return p;
       },
-      py::arg("map"), py::arg("start"), py::arg("goal"), py::arg("connectivity"));
+      py::arg("map"), py::arg("start"), py::arg("goal"), py::arg("connectivity"),
+      py::arg("cost_weight"));
 
   m.def(
       "_dijkstra",
-      [](const MapPtr& map, const CellArray& goals, int connectivity) {
+      [](const MapPtr& map, const CellArray& goals, int connectivity, double cost_weight) {
         const Connectivity conn = connectivityOf(connectivity);
         const std::vector<Cell> cells = goalCells(*map, goals);
         Grid<double> d;
         {
           const py::gil_scoped_release nogil;
-          ProblemOptions po;
-          po.unknown = map->unknown;
-          d = dijkstraField(makeProblem(map->map, cells, po), conn);
+          d = dijkstraField(
+              makeProblem(map->map, cells, problemOptions(*map, 0.0, {0, 1}, cost_weight)), conn);
         }
         return adoptGrid(std::move(d));
       },
-      py::arg("map"), py::arg("goals"), py::arg("connectivity"));
+      py::arg("map"), py::arg("goals"), py::arg("connectivity"), py::arg("cost_weight"));
 
   m.def(
       "_write_png",

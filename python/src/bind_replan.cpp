@@ -15,12 +15,9 @@ class PyReplanner {
  public:
   PyReplanner(const MapPtr& map, const CellArray& goals, double epsilon,
               std::pair<double, double> direction, std::optional<double> tolerance,
-              std::optional<int> threads)
+              std::optional<int> threads, double cost_weight)
       : unknown_(map->unknown) {
-    ProblemOptions po;
-    po.unknown = map->unknown;
-    po.perturbation.epsilon = epsilon;
-    po.perturbation.direction = {direction.second, direction.first};
+    const ProblemOptions po = problemOptions(*map, epsilon, direction, cost_weight);
     SolverOptions so;
     if (tolerance) so.tolerance = *tolerance;
     if (threads) so.threads = *threads;
@@ -112,9 +109,9 @@ class PyReplanner {
 void bindReplan(py::module_& m) {
   py::class_<PyReplanner>(m, "_Replanner")
       .def(py::init<const MapPtr&, const CellArray&, double, std::pair<double, double>,
-                    std::optional<double>, std::optional<int>>(),
+                    std::optional<double>, std::optional<int>, double>(),
            py::arg("map"), py::arg("goals"), py::arg("epsilon"), py::arg("direction"),
-           py::arg("tolerance"), py::arg("threads"))
+           py::arg("tolerance"), py::arg("threads"), py::arg("cost_weight"))
       .def("set_obstacles",
            [](PyReplanner& r, const CellArray& rects) { r.edit(rects, EditKind::Obstacle); })
       .def("set_free",

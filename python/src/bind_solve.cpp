@@ -15,13 +15,6 @@ const Grid<double>& SolutionData::clearance() {
   return clearance_;
 }
 
-namespace {
-
-// JSON text to Python objects, through the json module: to_dict() is then exactly the CLI's.
-py::object toPython(const nlohmann::json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
-
 // The solve options of the Python keywords (None: the library's default).
 // As the CLI's: the paper's methods (GS, SOR, HBVP in paper mode) stop on the paper's update
 // norm at 1e-3, the default on its relative residual.
@@ -45,13 +38,21 @@ SolverOptions solverOptions(const std::string& method, bool paper, std::optional
   return o;
 }
 
-Problem problemOf(const MapData& map, const CellArray& goals, double epsilon,
-                  std::pair<double, double> direction_rc) {
+ProblemOptions problemOptions(const MapData& map, double epsilon,
+                              std::pair<double, double> direction_rc, double cost_weight) {
   ProblemOptions po;
   po.unknown = map.unknown;
   po.perturbation.epsilon = epsilon;
   po.perturbation.direction = {direction_rc.second, direction_rc.first};
-  return makeProblem(map.map, goalCells(map, goals), po);
+  po.cost_weight = cost_weight;
+  return po;
+}
+
+namespace {
+
+// JSON text to Python objects, through the json module: to_dict() is then exactly the CLI's.
+py::object toPython(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
 }
 
 // The Python object of a SolutionData: its field array views the C++ buffer.
@@ -140,13 +141,14 @@ void bindSolve(py::module_& m) {
       [](const MapPtr& map, const CellArray& goals, double epsilon,
          std::pair<double, double> direction, const std::string& method, bool paper,
          std::optional<double> tolerance, std::optional<double> time_limit,
-         std::optional<int> threads, std::optional<int> max_iterations) {
+         std::optional<int> threads, std::optional<int> max_iterations, double cost_weight) {
         const SolverOptions o =
             solverOptions(method, paper, tolerance, time_limit, threads, max_iterations);
         auto s = std::make_shared<SolutionData>();
         {
           const py::gil_scoped_release nogil;
-          s->problem = problemOf(*map, goals, epsilon, direction);
+          s->problem = makeProblem(map->map, goalCells(*map, goals),
+                                   problemOptions(*map, epsilon, direction, cost_weight));
           s->map = map;
           Solution sol = solve(s->problem, o);
           s->field = std::move(sol.field);
@@ -158,14 +160,15 @@ void bindSolve(py::module_& m) {
       },
       py::arg("map"), py::arg("goals"), py::arg("epsilon"), py::arg("direction"), py::arg("method"),
       py::arg("paper"), py::arg("tolerance"), py::arg("time_limit"), py::arg("threads"),
-      py::arg("max_iterations"));
+      py::arg("max_iterations"), py::arg("cost_weight"));
 
   m.def(
       "_solve_anytime",
       [](const MapPtr& map, const CellArray& goals, double epsilon,
          std::pair<double, double> direction, const std::string& method, bool paper,
          std::optional<double> tolerance, std::optional<double> time_limit,
-         std::optional<int> threads, int levels, int min_side, const py::object& on_level) {
+         std::optional<int> threads, int levels, int min_side, const py::object& on_level,
+         double cost_weight) {
         AnytimeOptions ao;
         ao.solver = solverOptions(method, paper, tolerance, time_limit, threads, std::nullopt);
         ao.levels = levels;
@@ -189,7 +192,8 @@ void bindSolve(py::module_& m) {
         std::vector<LevelField> out;
         try {
           const py::gil_scoped_release nogil;
-          const Problem fine = problemOf(*map, goals, epsilon, direction);
+          const Problem fine = makeProblem(map->map, goalCells(*map, goals),
+                                           problemOptions(*map, epsilon, direction, cost_weight));
           out = solveAnytime(fine, ao, observer);
         } catch (const CallbackFailed&) {
           throw py::error_already_set();
@@ -211,7 +215,7 @@ void bindSolve(py::module_& m) {
       },
       py::arg("map"), py::arg("goals"), py::arg("epsilon"), py::arg("direction"), py::arg("method"),
       py::arg("paper"), py::arg("tolerance"), py::arg("time_limit"), py::arg("threads"),
-      py::arg("levels"), py::arg("min_side"), py::arg("on_level"));
+      py::arg("levels"), py::arg("min_side"), py::arg("on_level"), py::arg("cost_weight"));
 
   py::class_<ValidityReport>(m, "CheckReport",
                              "How many reachable free cells descend to a goal (`hbvp check`)")

@@ -17,6 +17,7 @@
 #include "hbvp/occupancy_map.hpp"
 #include "hbvp/path.hpp"
 #include "hbvp/problem.hpp"
+#include "hbvp/solve_options.hpp"
 #include "hbvp/solve_report.hpp"
 
 namespace hbvp::python {
@@ -25,6 +26,8 @@ namespace py = pybind11;
 
 /// uint8 (H, W), C order: 0 free, 1 obstacle (what hbvp/__init__.py makes of any input).
 using OccupancyArray = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>;
+/// uint8 (H, W), C order: nav2's cost values (hbvp/costs.hpp).
+using CostArray = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>;
 /// int64 (K, 2): (row, col) cells.
 using CellArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
 /// float64 (N, 2): (row, col) points in cells.
@@ -70,6 +73,7 @@ struct PathData {
   std::string reason;  // why not reached, else empty
   PathMetrics metrics;
   std::int64_t expanded = -1;  // A*: nodes expanded; -1 for streamlines
+  double cost = -1.0;          // A*: what it minimised (SearchResult::cost); -1 for streamlines
 };
 
 MapPtr mapFrom(const OccupancyArray& occupancy);
@@ -99,6 +103,16 @@ void bindMaps(py::module_& m);
 void bindSolve(py::module_& m);
 void bindPaths(py::module_& m);
 void bindReplan(py::module_& m);
+void bindExplore(py::module_& m);
+
+/// The problem of a solve on `map`: its unknown policy, the drift eps v (v as (d_row, d_col))
+/// and the cost weight W (ProblemOptions::cost_weight).
+ProblemOptions problemOptions(const MapData& map, double epsilon,
+                              std::pair<double, double> direction_rc, double cost_weight);
+/// SolverOptions from the Python arguments, validated, with Ctrl-C polled (signalPoll).
+SolverOptions solverOptions(const std::string& method, bool paper, std::optional<double> tolerance,
+                            std::optional<double> time_limit, std::optional<int> threads,
+                            std::optional<int> max_iterations);
 
 /// Traces the streamline from `start` on `s` (no GIL needed): a start on an obstacle gives an
 /// unreached path with the reason; outside the map, InputError.

@@ -124,4 +124,5 @@ PYBIND11_MODULE(_hbvp, m) {
   bindSolve(m);
   bindPaths(m);
   bindReplan(m);
+  bindExplore(m);
 }

@@ -28,13 +28,14 @@ namespace hbvp::server {
 
 /// Limits and defaults of the service. validate() names the field, the value and the rule.
 struct ServiceOptions {
-  int max_starts = 64;                              // per plan request
-  int max_goals = 64;                               // per plan request
-  int max_rects = 4096;                             // per edit request
-  double time_limit_s = 30.0;                       // per solve (a GS solve for show stops there)
-  int threads = 0;                                  // of each solve; 0 = all hardware threads
-  std::size_t max_events = 256;                     // events kept for listeners that fall behind
-  UnknownPolicy unknown = UnknownPolicy::Obstacle;  // how the map's unknown cells are planned
+  int max_starts = 64;                                // per plan request
+  int max_goals = 64;                                 // per plan request
+  int max_rects = 4096;                               // per edit request
+  double time_limit_s = 30.0;                         // per solve (a GS solve for show stops there)
+  int threads = 0;                                    // of each solve; 0 = all hardware threads
+  std::size_t max_events = 256;                       // events kept for listeners that fall behind
+  UnknownPolicy unknown = UnknownPolicy::Obstacle;    // how the map's unknown cells are planned
+  double cost_weight = ProblemOptions{}.cost_weight;  // where the map has costs
   void validate() const;
 };
 

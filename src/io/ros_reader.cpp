@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "hbvp/costs.hpp"
 #include "hbvp/io/map_reader.hpp"
 #include "io/parse_util.hpp"
 
@@ -221,6 +222,37 @@ OccupancyMap parseRosMap(const std::string& yaml_text, const std::string& name,
   const RosMapInfo info = parseYaml(yaml_text, name, yaml_dir);
   const std::string image_name = info.image.string();
   return toMap(info, decodeImage(readFileBytes(info.image), image_name));
+}
+
+OccupancyMap readRosCostmap(const std::filesystem::path& yaml_file) {
+  const std::string name = yaml_file.string();
+  const std::string text = readFileBytes(yaml_file, std::uintmax_t{1} << 20);
+  const RosMapInfo info = parseYaml(text, name, yaml_file.parent_path());
+  if (info.mode != RosMode::Raw) {
+    throw InputError(name +
+                     ": a costmap's YAML must say mode: raw (map_saver_cli --mode raw "
+                     "on the costmap topic)");
+  }
+  GreyImage img = decodeImage(readFileBytes(info.image), info.image.string());
+  // The costmap topic is a nav_msgs/OccupancyGrid: nav2 publishes its costs 1-252 as 1-98,
+  // 253 (inscribed) as 99, 254 (lethal) as 100 and 255 (unknown) as -1, which a raw image
+  // stores as 255. Back to costs with the inverse of nav2's translation.
+  for (std::size_t i = 0; i < img.grey.size(); ++i) {
+    std::uint8_t& v = img.grey[i];
+    if (v == 0 || v == kCostUnknown) continue;
+    if (v > 100) {
+      throw InputError(info.image.string() + ": pixel (" + std::to_string(i % img.width) + "," +
+                       std::to_string(i / img.width) + ") = " + std::to_string(v) +
+                       ": a raw costmap holds occupancy values 0-100 and 255 (unknown); for "
+                       "costmap_2d's 0-255 costs, pass the image itself with --costmap");
+    }
+    v = v == 99    ? kCostInscribed
+        : v == 100 ? kCostLethal
+                   : static_cast<std::uint8_t>(1 + (251 * (v - 1)) / 97);
+  }
+  OccupancyMap map = costmapToMap(Grid<std::uint8_t>::fromValues(img.width, img.height, img.grey));
+  map.geometry = MapGeometry{info.resolution, info.origin};
+  return map;
 }
 
 OccupancyMap readRosMap(const std::filesystem::path& yaml_file) {

@@ -28,6 +28,24 @@ Node coarseNode(const QLevel& fine, int I, int J, CoarseMask mode) {
   return centre == Node::Obstacle ? Node::Obstacle : Node::Free;
 }
 
+// The stencils of a non-uniform coarse level: eq. (2) for each node's direction, times the
+// absorption of its extra decay kappa (ln q per cell of this level; empty `kappas`: none).
+// Empty `dirs`: uniform, none.
+std::vector<Stencil> levelStencils(const QLevel& L, double eps, const std::vector<Vec2>& dirs,
+                                   const std::vector<double>& kappas) {
+  std::vector<Stencil> out;
+  if (dirs.empty()) return out;
+  out.resize(L.padded());
+  for (int J = 1; J <= L.h; ++J) {
+    for (int I = 1; I <= L.w; ++I) {
+      const std::size_t i = L.at(I, J);
+      const Stencil s = stencilFor(eps, dirs[i]);
+      out[i] = kappas.empty() ? s : scaled(s, absorptionFactor(kappas[i]));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<QLevel> buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt) {
@@ -41,12 +59,20 @@ void buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt,
   std::size_t count = 1;  // levels built so far; the rest of `levels` is spare buffers
   if (levels.empty()) levels.emplace_back();
   makeFineLevel(pb, levels[0]);
-  std::vector<Vec2> dirs;  // padded per-node directions of the current level (non-uniform)
+  // Padded per-node directions and cost decays kappa of the current level (non-uniform
+  // problems): a coarse node takes the direction of the fine node it sits on, and twice the
+  // mean kappa of its 2 x 2 block (a coarse cell spans two fine ones).
+  std::vector<Vec2> dirs;
+  std::vector<double> kappas;
   if (!pb.uniform()) {
     dirs.assign(levels[0].padded(), pb.direction);
+    if (pb.weighted()) kappas.assign(levels[0].padded(), 0.0);
     for (int y = 0; y < pb.height(); ++y) {
-      for (int x = 0; x < pb.width(); ++x)
-        dirs[levels[0].at(x + 1, y + 1)] = pb.direction_field(x, y);
+      for (int x = 0; x < pb.width(); ++x) {
+        const std::size_t i = levels[0].at(x + 1, y + 1);
+        if (!pb.direction_field.empty()) dirs[i] = pb.direction_field(x, y);
+        if (pb.weighted()) kappas[i] = pb.cost_weight * pb.costs(x, y) / 252.0;
+      }
     }
   }
   double eps = pb.epsilon;
@@ -58,17 +84,25 @@ void buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt,
     QLevel& coarse = levels[count];
     allocateLevel(coarse, fw / 2, fh / 2);
     std::vector<Vec2> cdirs;
+    std::vector<double> ckappas;
     if (!dirs.empty()) cdirs.assign(coarse.padded(), pb.direction);
+    if (!kappas.empty()) ckappas.assign(coarse.padded(), 0.0);
     for (int J = 1; J <= coarse.h; ++J) {
       for (int I = 1; I <= coarse.w; ++I) {
-        coarse.node[coarse.at(I, J)] = coarseNode(fine, I, J, opt.coarse_mask);
-        if (!dirs.empty()) cdirs[coarse.at(I, J)] = dirs[fine.at(2 * I, 2 * J)];
+        const std::size_t c = coarse.at(I, J);
+        coarse.node[c] = coarseNode(fine, I, J, opt.coarse_mask);
+        if (!dirs.empty()) cdirs[c] = dirs[fine.at(2 * I, 2 * J)];
+        if (kappas.empty()) continue;
+        const std::size_t f = fine.at(2 * I - 1, 2 * J - 1), s1 = f + 1;
+        const std::size_t f2 = f + static_cast<std::size_t>(fine.stride);
+        ckappas[c] = 0.5 * (kappas[f] + kappas[s1] + kappas[f2] + kappas[f2 + 1]);
       }
     }
     eps = std::min(2.0 * eps, kMaxCoarseEpsilon);
-    finishLevel(coarse, eps, pb.direction, cdirs);
+    finishLevel(coarse, eps, pb.direction, levelStencils(coarse, eps, cdirs, ckappas));
     ++count;
     dirs = std::move(cdirs);
+    kappas = std::move(ckappas);
   }
   levels.resize(count);
 }
