@@ -178,7 +178,7 @@ TEST(Costs, InflationFollowsNav2sLayer) {
   OccupancyMap map;
   map.cells = Grid<Occupancy>(60, 41, Occupancy::Free);
   for (int y = 0; y < 41; ++y) map.cells(0, y) = Occupancy::Obstacle;
-  map.geometry = MapGeometry{.resolution = 0.1};
+  map.geometry = MapGeometry{.resolution = 0.1, .origin = {}};
   inflate(map, {.inflation_radius = 2.0, .cost_scaling_factor = 3.0, .inscribed_radius = 0.25});
   // Along row 20, 2.1 m from the map's edges above and below: distances in metres from the
   // wall at x = 0 (0.1 m a cell).

@@ -59,7 +59,7 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
       break;
     }
     band.clear();
-    marchFrom(pp, l, done, front, level - extent, band);
+    marchFrom(pp, l, done, front, level - extent, band, s.march);
     if (band.empty()) break;
     ++stats.bands;
     // Band cells are marked done by the march; unmark them (they are unknowns now).

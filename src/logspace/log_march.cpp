@@ -1,7 +1,7 @@
 #include "logspace/log_march.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <queue>
 #include <utility>
 
 namespace hbvp::detail {
@@ -34,10 +34,17 @@ double tentative(const PaddedProblem& pp, const std::vector<double>& l,
 
 void marchFrom(const PaddedProblem& pp, std::vector<double>& l, std::vector<std::uint8_t>& done,
                const std::vector<std::uint32_t>& seeds, double stop_below,
-               std::vector<std::uint32_t>& order) {
-  using Entry = std::pair<double, std::uint32_t>;  // (tentative l, padded index), max-heap
-  std::priority_queue<Entry> heap;
-  std::vector<std::uint32_t> touched;
+               std::vector<std::uint32_t>& order, MarchScratch& scratch) {
+  // A binary max-heap on the scratch's vector (std::push_heap / pop_heap, as
+  // std::priority_queue does), so that its memory is reused.
+  auto& heap = scratch.heap;
+  auto& touched = scratch.touched;
+  heap.clear();
+  touched.clear();
+  auto push = [&](double t, std::uint32_t j) {
+    heap.emplace_back(t, j);
+    std::push_heap(heap.begin(), heap.end());
+  };
   auto relaxNeighbours = [&](std::size_t i) {
     for (int k = 0; k < 4; ++k) {
       const std::size_t j = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + pp.offset[k]);
@@ -48,14 +55,15 @@ void marchFrom(const PaddedProblem& pp, std::vector<double>& l, std::vector<std:
       if (t != l[j]) {
         if (l[j] == kNegInf) touched.push_back(static_cast<std::uint32_t>(j));
         l[j] = t;
-        heap.emplace(t, static_cast<std::uint32_t>(j));
+        push(t, static_cast<std::uint32_t>(j));
       }
     }
   };
   for (std::uint32_t s : seeds) relaxNeighbours(s);
   while (!heap.empty()) {
-    const auto [t, j] = heap.top();
-    heap.pop();
+    std::pop_heap(heap.begin(), heap.end());
+    const auto [t, j] = heap.back();
+    heap.pop_back();
     if (done[j] || t != l[j]) continue;
     if (t < stop_below) break;
     done[j] = 1;

@@ -1,6 +1,7 @@
 #pragma once
 // Initial estimate of l = ln q by a Dijkstra-like march from the goals (one pass, O(n log n)).
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "logspace/log_common.hpp"
@@ -20,8 +21,15 @@ namespace hbvp::detail {
 /// `seeds` lists those whose neighbours start the march. Stops before the first cell whose
 /// value would fall below `stop_below`; cells not finalized are left at -inf. Appends the
 /// finalized cells to `order`.
+/// The march's own memory, kept across the band sweep's many marches (a heap of a band's size
+/// allocated per march was unmapped and faulted back in on every band).
+struct MarchScratch {
+  std::vector<std::pair<double, std::uint32_t>> heap;  // (tentative l, padded index), max-heap
+  std::vector<std::uint32_t> touched;
+};
+
 void marchFrom(const PaddedProblem& pp, std::vector<double>& l, std::vector<std::uint8_t>& done,
                const std::vector<std::uint32_t>& seeds, double stop_below,
-               std::vector<std::uint32_t>& order);
+               std::vector<std::uint32_t>& order, MarchScratch& scratch);
 
 }  // namespace hbvp::detail

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "logspace/log_common.hpp"
+#include "logspace/log_march.hpp"
 #include "logspace/w_amg.hpp"
 #include "logspace/w_krylov.hpp"
 #include "logspace/w_system.hpp"
@@ -59,6 +60,7 @@ struct BandScratch {
   std::vector<double> l, lc;
   std::vector<std::uint8_t> done;
   std::vector<std::uint32_t> front, band, next_front;
+  MarchScratch march;
 };
 
 /// Everything one log-space solve allocates but its result, kept by a Solver between solves
