@@ -53,12 +53,21 @@ set(HBVP_MAP_TESTS
     test_solve_shared_maps
     test_threads
     test_validity_maps)
+# The direct-solve oracle, compiled once (Eigen's SparseLU is slow to compile).
+add_library(hbvp_test_oracle STATIC solve_oracle.cpp)
+target_link_libraries(hbvp_test_oracle PUBLIC hbvp::core PRIVATE hbvp::build_settings Eigen3::Eigen)
 foreach(name ${HBVP_TESTS})
   add_executable(${name} ${name}.cpp)
   # src/ too: a few tests check internal components (test_galerkin).
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE hbvp::build_settings hbvp::core hbvp::io
-                                        GTest::gtest_main Eigen3::Eigen)
+                                        hbvp_test_oracle GTest::gtest_main)
+  # GoogleTest's header, parsed once for every test file (2 s a file).
+  if(name STREQUAL test_anytime)
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h>)
+  else()
+    target_precompile_headers(${name} REUSE_FROM test_anytime)
+  endif()
   target_compile_definitions(${name} PRIVATE HBVP_SHARED_DIR="${HBVP_SHARED_DIR}"
                                              HBVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              HBVP_CLI_PATH="$<TARGET_FILE:hbvp>")

@@ -1,13 +1,13 @@
 // Core tests of the log-space solvers (Method::Hbvp default and Method::LogGs). No files.
 #include <gtest/gtest.h>
 
-#include <Eigen/SparseLU>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "hbvp/reachability.hpp"
 #include "hbvp/solver.hpp"
+#include "solve_oracle.hpp"
 #include "test_logspace_util.hpp"
 
 namespace hbvp {
@@ -31,48 +31,11 @@ Problem problemFor(const OccupancyMap& map, Cell goal, double eps, Vec2 v) {
   return makeProblem(m, std::span<const Cell>(&goal, 1), po);
 }
 
-// Oracle: q from a sparse direct solve of eq. (2) in double (small maps only).
+// Oracle: ln q from a sparse direct solve of eq. (2) in double (small maps only); cells cut off
+// from every goal have q = 0 there, so -inf here.
 Grid<double> directLogQ(const Problem& pb) {
-  const int w = pb.width(), h = pb.height();
-  const Grid<std::uint8_t> reach = reachableFromGoals(pb);
-  Grid<int> id(w, h, -1);
-  int n = 0;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      if (pb.nodes(x, y) == Node::Free && reach(x, y)) id(x, y) = n++;
-    }
-  }
-  std::vector<Eigen::Triplet<double>> trips;
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const int i = id(x, y);
-      if (i < 0) continue;
-      trips.emplace_back(i, i, 1.0);
-      const Stencil s = pb.stencil(x, y);
-      const int nx[4] = {x - 1, x + 1, x, x};
-      const int ny[4] = {y, y, y - 1, y + 1};
-      const double a[4] = {s.left, s.right, s.up, s.down};
-      for (int k = 0; k < 4; ++k) {
-        const Node nd = pb.at({nx[k], ny[k]});
-        if (nd == Node::Goal) rhs[i] += a[k];
-        if (nd == Node::Free && id(nx[k], ny[k]) >= 0)
-          trips.emplace_back(i, id(nx[k], ny[k]), -a[k]);
-      }
-    }
-  }
-  Eigen::SparseMatrix<double> A(n, n);
-  A.setFromTriplets(trips.begin(), trips.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(A);
-  const Eigen::VectorXd q = lu.solve(rhs);
-  Grid<double> l(w, h, -std::numeric_limits<double>::infinity());
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      if (pb.nodes(x, y) == Node::Goal) l(x, y) = 0.0;
-      if (id(x, y) >= 0) l(x, y) = std::log(q[id(x, y)]);
-    }
-  }
+  Grid<double> l = testing::directSolveQ(pb);
+  for (double& v : l.values()) v = std::log(v);
   return l;
 }
 
