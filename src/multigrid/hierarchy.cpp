@@ -93,9 +93,9 @@ void buildHierarchy(const Problem& pb, const PaperMultigridOptions& opt,
         coarse.node[c] = coarseNode(fine, I, J, opt.coarse_mask);
         if (!dirs.empty()) cdirs[c] = dirs[fine.at(2 * I, 2 * J)];
         if (kappas.empty()) continue;
-        const std::size_t f = fine.at(2 * I - 1, 2 * J - 1), s1 = f + 1;
-        const std::size_t f2 = f + static_cast<std::size_t>(fine.stride);
-        ckappas[c] = 0.5 * (kappas[f] + kappas[s1] + kappas[f2] + kappas[f2 + 1]);
+        const std::size_t top = fine.at(2 * I - 1, 2 * J - 1);
+        const std::size_t bottom = top + static_cast<std::size_t>(fine.stride);
+        ckappas[c] = 0.5 * (kappas[top] + kappas[top + 1] + kappas[bottom] + kappas[bottom + 1]);
       }
     }
     eps = std::min(2.0 * eps, kMaxCoarseEpsilon);

@@ -104,11 +104,14 @@ SearchResult search(const Problem& pb, Cell start, std::int64_t goal_index, cons
   result.cost = ws.g(found);
   for (std::int32_t i = found; i >= 0; i = ws.parent(i)) result.cells.push_back(pb.nodes.cellAt(i));
   std::reverse(result.cells.begin(), result.cells.end());
-  result.length = pb.costs.empty() ? result.cost : 0.0;
-  for (std::size_t i = 1; pb.costs.empty() == false && i < result.cells.size(); ++i) {
-    const bool diagonal =
-        result.cells[i].x != result.cells[i - 1].x && result.cells[i].y != result.cells[i - 1].y;
-    result.length += diagonal ? detail::kSqrt2 : 1.0;
+  result.length = result.cost;
+  if (!pb.costs.empty()) {  // the cost is NavFn's: the length is the moves' own
+    result.length = 0.0;
+    for (std::size_t i = 1; i < result.cells.size(); ++i) {
+      const bool diagonal =
+          result.cells[i].x != result.cells[i - 1].x && result.cells[i].y != result.cells[i - 1].y;
+      result.length += diagonal ? detail::kSqrt2 : 1.0;
+    }
   }
   return result;
 }
