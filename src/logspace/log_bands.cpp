@@ -68,7 +68,11 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
       done[i] = 0;
       lref = std::max(lref, l[i]);
     }
-    ws.build(pp, band, l);
+    if (!ws.build(pp, band, l, stop)) {  // the band's cells stay unknown (-inf)
+      for (std::uint32_t i : band) l[i] = kNegInf;
+      stats.timed_out = true;
+      break;
+    }
     const std::size_t n = sys.n;
     lc.assign(n + 1, lref);
     lc[n] = kNegInf;

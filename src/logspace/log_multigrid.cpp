@@ -35,6 +35,25 @@ constexpr int kWarmKrylovPerCycle = 60;
 // moved l by more than a few cycles can follow (each may shrink q by at most 1 / kFloor).
 constexpr int kMaxWarmCycles = 6;
 
+// The estimate `l` (the band sweep's field, or a warm start's) as it stood when a time limit or
+// an interrupt stopped the solve before the cycles' system and preconditioner were set up (0.4
+// s on a 1025^2 clutter map): its residual, and ln q = -inf where no band reached.
+Solution stopped(const Problem& problem, const LogScratch& s, const std::vector<double>& l,
+                 const SolverOptions& options, const Stopwatch& clock, const BandStats& bands) {
+  Solution sol{unpadField(s.pp, l), {}};
+  SolveReport& rep = sol.report;
+  rep.method = Method::Hbvp;
+  rep.path = SolvePath::LogSpace;
+  rep.criterion = options.criterion;
+  rep.reason = StopReason::TimeLimit;
+  rep.max_relative_residual = maxRelativeResidualPadded(s.pp, l);
+  rep.residual = rep.max_relative_residual;
+  rep.time_ms = clock.ms();
+  rep.per_level.push_back(
+      {problem.width(), problem.height(), bands.krylov_iterations, rep.residual, rep.time_ms});
+  return sol;
+}
+
 /// Step 2 from the padded estimate `init` on the cells of `order` (goal side first): polish
 /// cycles until the stopping rule holds, then the field and its report. In s's workspace
 /// (prepared for `problem`).
@@ -44,7 +63,9 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
                 int krylov_per_cycle, bool give_up_when_slow) {
   const PaddedProblem& pp = s.pp;
   LogWorkspace& ws = *s.ws;
-  ws.build(pp, order, init);
+  if (!ws.build(pp, order, init, [&] { return options.stopRequested(1e-3 * clock.ms()); })) {
+    return stopped(problem, s, init, options, clock, bands);
+  }
   WSystem& sys = ws.sys;
   WAmg& amg = ws.amg;
   std::vector<double>& d = ws.d;
@@ -127,25 +148,6 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
   rep.per_level.push_back({problem.width(), problem.height(),
                            rep.iterations + bands.krylov_iterations, rep.residual, rep.time_ms});
   sol.report = std::move(rep);
-  return sol;
-}
-
-// The band sweep's field as it stood when a time limit or an interrupt stopped it, without the
-// system and preconditioner the cycles would need (their setup took 0.4 s on a 1025^2 clutter
-// map): its residual, and ln q = -inf where no band reached.
-Solution stopped(const Problem& problem, const LogScratch& s, const std::vector<double>& l,
-                 const SolverOptions& options, const Stopwatch& clock, const BandStats& bands) {
-  Solution sol{unpadField(s.pp, l), {}};
-  SolveReport& rep = sol.report;
-  rep.method = Method::Hbvp;
-  rep.path = SolvePath::LogSpace;
-  rep.criterion = options.criterion;
-  rep.reason = StopReason::TimeLimit;
-  rep.max_relative_residual = maxRelativeResidualPadded(s.pp, l);
-  rep.residual = rep.max_relative_residual;
-  rep.time_ms = clock.ms();
-  rep.per_level.push_back(
-      {problem.width(), problem.height(), bands.krylov_iterations, rep.residual, rep.time_ms});
   return sol;
 }
 

@@ -8,6 +8,7 @@
 // builds only overwrite memory that is already mapped.
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -40,13 +41,18 @@ struct LogWorkspace {
   LogWorkspace& operator=(const LogWorkspace&) = delete;
 
   /// Builds the system for `order` (goal side first) at the fixed values `fixed`, its AMG
-  /// hierarchy and Krylov vectors of the new size.
-  void build(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
-             const std::vector<double>& fixed) {
-    sys.build(pp, order, fixed, compact);
-    amg.build(pp.width);
+  /// hierarchy and Krylov vectors of the new size. `stop` (a time limit or an interrupt) is
+  /// asked between the steps and the AMG levels: false when it stopped the build (the setup
+  /// of the whole map's system took 0.4 s on a 1025^2 clutter map).
+  bool build(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
+             const std::vector<double>& fixed, const std::function<bool()>& stop = {}) {
+    if (!sys.build(pp, order, fixed, compact, stop) || (stop && stop()) ||
+        !amg.build(pp.width, stop)) {
+      return false;
+    }
     work.resize(sys.n + 1);
     d.assign(sys.n + 1, 0.0);
+    return true;
   }
 };
 

@@ -110,7 +110,7 @@ WAmg::WAmg(const WSystem& fine, int padded_width) : fine_(fine) {
 
 WAmg::~WAmg() = default;
 
-void WAmg::build(int padded_width) {
+bool WAmg::build(int padded_width, const std::function<bool()>& stop) {
   const WSystem& fine = fine_;
   const std::size_t n0 = fine.n;
   count_ = 0;
@@ -145,6 +145,7 @@ void WAmg::build(int padded_width) {
   std::size_t entries = 5 * n0;
   std::size_t nf = n0;
   while (nf > kCoarsestDense && static_cast<int>(count_) < kMaxLevels) {
+    if (stop && stop()) return false;
     if (levels_.size() <= count_) levels_.emplace_back();
     Level& lv = levels_[count_];
     buildCoarse(p, entries, lv.agg, lv.rowptr, lv.col, lv.entry_map, lv.bx, lv.by, *scratch_);
@@ -168,6 +169,7 @@ void WAmg::build(int padded_width) {
     p.by = &c.by;
     entries = c.col.size();
   }
+  return true;
 }
 
 void WAmg::reserve(std::size_t size) {

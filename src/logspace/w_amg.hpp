@@ -8,6 +8,7 @@
 // the DILU solve of WSystem (exact on tree-shaped corridors), coarse smoothers symmetric
 // Gauss-Seidel, the coarsest level a dense LU.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -20,8 +21,10 @@ class WAmg {
   /// Builds the aggregates and coarse sparsity patterns (once per solve).
   WAmg(const WSystem& fine, int padded_width);
   ~WAmg();
-  /// Rebuilds for the current state of `fine` (reusing all storage).
-  void build(int padded_width);
+  /// Rebuilds for the current state of `fine` (reusing all storage). `stop`, when given, is
+  /// asked before each level: true leaves the hierarchy unfinished and returns false (build
+  /// again before use).
+  bool build(int padded_width, const std::function<bool()>& stop = {});
   /// Capacity for fine systems of up to `size` (n + 1) unknowns and their coarse levels, so
   /// that later builds allocate nothing.
   void reserve(std::size_t size);

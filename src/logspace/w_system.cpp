@@ -7,18 +7,15 @@
 
 namespace hbvp::detail {
 
-void WSystem::build(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
-                    const std::vector<double>& fixed, std::vector<std::uint32_t>& compact) {
+bool WSystem::build(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
+                    const std::vector<double>& fixed, std::vector<std::uint32_t>& compact,
+                    const std::function<bool()>& stop) {
   n = order.size();
   constexpr std::uint32_t kNone = 0xffffffffu;
-  if (compact.size() != pp.size()) compact.assign(pp.size(), kNone);
-  cell.assign(n + 1, 0);
-  for (std::size_t pos = 0; pos < n; ++pos) {
-    const std::size_t j = n - 1 - pos;
-    cell[j] = order[pos];
-    compact[order[pos]] = static_cast<std::uint32_t>(j);
-  }
+  // The fills first (most of a large build's time: 0.2 s at 1M unknowns, first touch
+  // included), asking `stop` between them, before `compact` is touched.
   for (int k = 0; k < 4; ++k) {
+    if (stop && stop()) return false;
     nb[k].assign(n + 1, static_cast<std::uint32_t>(n));
     a[k].assign(n + 1, 0.0);
     b[k].assign(n + 1, 0.0);
@@ -28,6 +25,14 @@ void WSystem::build(const PaddedProblem& pp, const std::vector<std::uint32_t>& o
   rhs.assign(n + 1, 0.0);
   inv_diag.assign(n + 1, 0.0);
   scratch_.assign(n + 1, 0.0);
+  if (stop && stop()) return false;
+  if (compact.size() != pp.size()) compact.assign(pp.size(), kNone);
+  cell.assign(n + 1, 0);
+  for (std::size_t pos = 0; pos < n; ++pos) {
+    const std::size_t j = n - 1 - pos;
+    cell[j] = order[pos];
+    compact[order[pos]] = static_cast<std::uint32_t>(j);
+  }
   for (std::size_t j = 0; j < n; ++j) {
     const std::size_t i = cell[j];
     for (int k = 0; k < 4; ++k) {
@@ -53,6 +58,7 @@ void WSystem::build(const PaddedProblem& pp, const std::vector<std::uint32_t>& o
     }
     inv_diag[j] = 1.0 / d;
   }
+  return true;
 }
 
 void WSystem::reserve(std::size_t size) {

@@ -14,6 +14,7 @@
 // (DILU; a 5-point grid graph has no triangles, so ILU(0) only changes the diagonal) is an
 // exact factorisation on any tree-shaped region such as a perfect maze of 1-wide corridors.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "logspace/log_common.hpp"
@@ -36,9 +37,12 @@ struct WSystem {
   /// neighbour with a finite value in `fixed` (padded ln q; goals hold 0) is a Dirichlet
   /// condition, the rest count as q = 0. `compact` is scratch of pp.size() entries, all
   /// 0xffffffff (allocated here if empty) and left so, so that a band costs O(band), not O(map).
-  /// Builds in place (keeps the vectors' capacity: no allocation once reserved).
-  void build(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
-             const std::vector<double>& fixed, std::vector<std::uint32_t>& compact);
+  /// Builds in place (keeps the vectors' capacity: no allocation once reserved). `stop`, when
+  /// given, is asked once the vectors are filled: true leaves the system unfinished and returns
+  /// false (build again before use; `compact` stays clean).
+  bool build(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
+             const std::vector<double>& fixed, std::vector<std::uint32_t>& compact,
+             const std::function<bool()>& stop = {});
 
   /// Capacity for `size` entries per vector (n + 1), so that later builds allocate nothing.
   void reserve(std::size_t size);
