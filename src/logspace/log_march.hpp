@@ -21,8 +21,8 @@ namespace hbvp::detail {
 /// `seeds` lists those whose neighbours start the march. Stops before the first cell whose
 /// value would fall below `stop_below`; cells not finalized are left at -inf. Appends the
 /// finalized cells to `order`.
-/// The march's own memory, kept across the band sweep's many marches (a heap of a band's size
-/// allocated per march was unmapped and faulted back in on every band).
+/// The march's own memory, kept across the band sweep's many marches so that they allocate
+/// nothing.
 struct MarchScratch {
   std::vector<std::pair<double, std::uint32_t>> heap;  // (tentative l, padded index), max-heap
   std::vector<std::uint32_t> touched;

@@ -42,8 +42,8 @@ struct LogWorkspace {
 
   /// Builds the system for `order` (goal side first) at the fixed values `fixed`, its AMG
   /// hierarchy and Krylov vectors of the new size. `stop` (a time limit or an interrupt) is
-  /// asked between the steps and the AMG levels: false when it stopped the build (the setup
-  /// of the whole map's system took 0.4 s on a 1025^2 clutter map).
+  /// asked between the steps and the AMG levels, since the whole map's setup is long: false
+  /// when it stopped the build.
   bool build(const PaddedProblem& pp, const std::vector<std::uint32_t>& order,
              const std::vector<double>& fixed, const std::function<bool()>& stop = {}) {
     if (!sys.build(pp, order, fixed, compact, stop) || (stop && stop()) ||
