@@ -83,3 +83,18 @@ def test_explore_ends_at_the_frontier():
         hbvp.explore(m, (50, 20), min_cluster_size=0)
     with pytest.raises(TypeError):
         hbvp.explore(np.zeros((4, 4), dtype=bool), (1, 1))
+
+
+def test_replanner_and_anytime_take_costs():
+    m = hbvp.read_map(TWO_ROUTES)
+    costed = m.with_costs(upper_corridor_layer(m.shape))
+    r = hbvp.Replanner(costed, [(3, 3)], cost_weight=4)
+    cold = r.solve()
+    assert cold.trace((3, 60)).points[:, 0].max() > 30  # the free, lower route
+    r.set_obstacles([(33, 30, 39, 31)])  # close the lower route: the costly one is left
+    warm = r.solve()
+    assert warm.report.converged
+    assert warm.trace((3, 60)).points[:, 0].max() < 10
+    levels = hbvp.solve_anytime(costed, [(3, 3)], cost_weight=4)
+    assert levels[-1].report.converged
+    assert levels[-1].trace((3, 60)).points[:, 0].max() > 30
