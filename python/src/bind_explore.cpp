@@ -40,7 +40,14 @@ void bindExplore(py::module_& m) {
           s->report = std::move(e.solution.report);
           s->map = map;
           s->ready_ms = s->report.time_ms;
-          path = tracePath(*s, pointFrom(start), eo.streamline.step);
+          // The path explore() traced, as a Path (tracePath's fields, without a second trace).
+          path.reached = e.path.reached();
+          path.status = toString(e.path.status);
+          path.reason = std::move(e.path.reason);
+          path.points = std::move(e.path.points);
+          const std::optional<double> res =
+              map->map.geometry ? std::optional(map->map.geometry->resolution) : std::nullopt;
+          path.metrics = measurePath(path.points, s->clearance(), res);
         }
         rethrowIfInterrupted(s->report);
         py::list frontiers;
