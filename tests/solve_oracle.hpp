@@ -1,7 +1,7 @@
 #pragma once
 // Test-only oracle: the exact discrete solution q = 1 - p of eq. (2) by Eigen's SparseLU,
-// compiled once (solve_oracle.cpp, the library hbvp_test_oracle): Eigen's SparseLU took about
-// 10 s to compile in each test file that included it.
+// compiled once (solve_oracle.cpp, the library hbvp_test_oracle) because SparseLU is slow to
+// compile.
 
 #include "hbvp/grid.hpp"
 #include "hbvp/problem.hpp"

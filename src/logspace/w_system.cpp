@@ -12,8 +12,8 @@ bool WSystem::build(const PaddedProblem& pp, const std::vector<std::uint32_t>& o
                     const std::function<bool()>& stop) {
   n = order.size();
   constexpr std::uint32_t kNone = 0xffffffffu;
-  // The fills first (most of a large build's time: 0.2 s at 1M unknowns, first touch
-  // included), asking `stop` between them, before `compact` is touched.
+  // The fills first (most of a large build's time, first touch included), asking `stop`
+  // between them, before `compact` is touched.
   for (int k = 0; k < 4; ++k) {
     if (stop && stop()) return false;
     nb[k].assign(n + 1, static_cast<std::uint32_t>(n));

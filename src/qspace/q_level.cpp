@@ -215,8 +215,7 @@ void makeFineLevel(const Problem& pb, QLevel& L, const Gauge* gauge) {
   allocateLevel(L, pb.width(), pb.height(), false);  // f = 0: none stored
   std::vector<Stencil> stencils;
   if (!pb.uniform()) stencils.assign(L.padded(), stencilFor(pb.epsilon, pb.direction));
-  // Problem::stencil's absorption factors, one per cost value (a cosh per cell cost 20 ms at
-  // 1M cells).
+  // Problem::stencil's absorption factors, one per cost value, rather than a cosh per cell.
   std::array<double, kMaxCost + 1> absorption{};
   if (pb.weighted()) {
     for (int c = 0; c <= kMaxCost; ++c)
