@@ -119,10 +119,25 @@ TEST(SolverReuse, RejectsInvalidOptionsAtConstruction) {
   EXPECT_THROW(Solver s(o), InputError);
 }
 
-// Freed level arrays of 2 MiB and more are kept for the next array of the same rounded size
-// (level_memory.cpp), so that a fresh solve after another finds its memory faulted in, and
-// the memory kept is bounded: of five freed 64 MiB blocks (320 MiB), four (256 MiB) come
-// back. The blocks are never touched, so they cost address space only.
+// The memory solves reuse belongs to its owner: a Solver's levels live in its slabs
+// (level_memory.cpp) while it lives, and destroying it gives them back (at most the slab being
+// carved stays). Under AddressSanitizer there are no slabs: every array is its own allocation.
+TEST(LevelMemory, ASolverGivesItsMemoryBackWhenDestroyed) {
+  const Problem p = problemOf(randomBlockMap(300, 260, 0.15, 3, 8));
+  const std::size_t before = detail::slabBytesHeld();
+  std::size_t during = 0;
+  {
+    Solver solver;
+    ASSERT_TRUE(solver.solve(p).report.converged());
+    during = detail::slabBytesHeld();
+  }
+  const std::size_t slab = std::size_t{2} << 20;
+#if !defined(__SANITIZE_ADDRESS__)
+  EXPECT_GE(during, before + 4 * slab);  // 300 x 260 levels: arrays of 16 KiB to 2 MiB
+#endif
+  EXPECT_LE(detail::slabBytesHeld(), before + slab);
+}
+
 // solve() keeps one workspace per thread: solves on several threads at once, and a solve
 // entered again from inside one (here from the interrupt hook), give the fields of a fresh
 // Solver, bit for bit.

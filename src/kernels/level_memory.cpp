@@ -17,7 +17,6 @@ constexpr std::size_t kAlign = 64;  // a cache line, and the vector kernels' 8 d
 // Arrays of at least this size share slabs; smaller ones (coarse levels near the bottom, a few
 // pages at most) come from the heap.
 constexpr std::size_t kSlabMin = std::size_t{16} << 10;
-constexpr int kSpareSlabs = 16;  // empty slabs kept for the next solve (32 MiB)
 // A large array's tail shorter than this stays in small pages (allocateLevelMemory).
 constexpr std::size_t kSmallTail = std::size_t{64} << 10;
 
@@ -31,7 +30,10 @@ void adviseHuge([[maybe_unused]] void* p, [[maybe_unused]] std::size_t bytes) {
 // 2 MiB-aligned and advised for one huge page, so that a fresh process pays one huge-page
 // fault per 2 MiB rather than one fault per 4 KiB (measured on the development VM: 2.8 ms
 // against 0.075 ms per MB first touched; a fresh `hbvp plan` spent most of its solve in page
-// faults). A slab's header counts its live arrays; the slab is emptied when the last is freed.
+// faults). A slab's header counts its live arrays; when the last is freed the slab goes back to
+// the heap, except the one being carved, which is reused from its start. The pool keeps no
+// memory of its own between solves: what solves reuse is kept by its owner (a Solver's levels,
+// the thread's workspace of hbvp::solve()), whose arrays keep their slabs live.
 struct Slab {
   std::size_t used;  // bytes from the slab's start, header included
   std::size_t live;  // arrays not yet freed
@@ -56,26 +58,27 @@ class SlabPool {
     if (--s->live > 0) return;
     if (s == current_) {
       s->used = kHeader;  // reuse from the start
-    } else if (spares_ < kSpareSlabs) {
-      s->used = kHeader;
-      spare_[spares_++] = s;
     } else {
       std::free(s);
+      --slabs_;
     }
+  }
+  std::size_t heldBytes() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return slabs_ * kHugePage;
   }
 
  private:
   Slab* fresh() {
-    if (spares_ > 0) return spare_[--spares_];
     void* m = std::aligned_alloc(kHugePage, kHugePage);
     if (m == nullptr) throw std::bad_alloc();
     adviseHuge(m, kHugePage);
+    ++slabs_;
     return new (m) Slab{kHeader, 0};
   }
   std::mutex mutex_;
   Slab* current_ = nullptr;
-  Slab* spare_[kSpareSlabs] = {};
-  int spares_ = 0;
+  std::size_t slabs_ = 0;  // slabs allocated and not freed, the current one included
 };
 
 SlabPool& pool() {
@@ -126,6 +129,10 @@ void freeLevelMemory(void* p, std::size_t bytes) noexcept {
   } else {
     std::free(p);
   }
+}
+
+std::size_t slabBytesHeld() {
+  return pool().heldBytes();
 }
 
 Grid<double> outputGrid(int width, int height, double fill) {

@@ -10,12 +10,13 @@
 // - arrays of 2 MiB and more get their own 2 MiB-aligned block of whole huge pages, all
 //   advised (a tail under 64 KiB in the last one stays in small pages);
 // - arrays from 16 KiB up to 2 MiB are carved from shared 2 MiB slabs, each one huge page;
-//   a slab is reused once all its arrays are freed (16 empty slabs are kept). A first
-//   `hbvp plan` on umass spent 70-90 ms of its solve's setup in small-page faults, 18-31 ms
-//   with slabs;
+//   a slab goes back to the heap once all its arrays are freed (the one being carved is
+//   reused instead). A first `hbvp plan` on umass spent 70-90 ms of its solve's setup in
+//   small-page faults, 18-31 ms with slabs;
 // - smaller arrays come from the heap.
-// Memory a solve reuses is kept by its owner, not here: a Solver keeps its levels between
-// solves, and hbvp::solve() keeps one workspace per thread (solver/solver.cpp).
+// The pool keeps no memory for later solves: what solves reuse is kept by its owner, a Solver's
+// workspace (its levels) or, for hbvp::solve(), one workspace per thread (solver/solver.cpp),
+// and destroying the owner gives it back.
 // Where the kernel has no transparent huge pages (or another OS), the advice is ignored and
 // the arrays are ordinary memory. Under AddressSanitizer every array is its own allocation.
 #include <algorithm>
@@ -43,6 +44,9 @@ std::vector<double> outputValues(std::size_t n);
 /// `bytes` of memory, 64-byte aligned from 16 KiB, as above. Thread-safe. Throws std::bad_alloc.
 void* allocateLevelMemory(std::size_t bytes);
 void freeLevelMemory(void* p, std::size_t bytes) noexcept;
+/// The bytes of the slabs allocated and not yet given back: those of live arrays, and at most
+/// one slab more (the one being carved). 0 under AddressSanitizer, which has no slabs.
+std::size_t slabBytesHeld();
 
 template <class T>
 struct LevelAllocator {
