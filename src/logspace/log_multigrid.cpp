@@ -63,6 +63,34 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
                 int krylov_per_cycle, bool give_up_when_slow) {
   const PaddedProblem& pp = s.pp;
   LogWorkspace& ws = *s.ws;
+  // The field the cycles start from: ln q of the cells of `order`, 0 on the goals.
+  std::vector<double>& padded = s.padded;
+  padded.assign(pp.size(), kNegInf);
+  for (std::size_t i = 0; i < pp.size(); ++i) {
+    if (pp.nodes[i] == Node::Goal) padded[i] = 0.0;
+  }
+  for (const std::uint32_t c : order) padded[c] = init[c];
+  // Where that field meets the stopping rule already (the band sweep's, on most maps), the
+  // cycles' system and preconditioner over every reachable cell are not built: on a 1025^2
+  // clutter map that build, mostly fills and first touch, was a quarter of the solve.
+  if (options.criterion == StopCriterion::RelativeResidual && !bands.timed_out) {
+    const double res = maxRelativeResidualPadded(pp, padded);
+    if (res <= options.tolerance) {
+      Solution sol{unpadField(pp, padded), {}};
+      SolveReport& rep = sol.report;
+      rep.method = Method::Hbvp;
+      rep.path = SolvePath::LogSpace;
+      rep.criterion = options.criterion;
+      rep.reason = StopReason::Converged;
+      rep.history = {res};
+      rep.residual = res;
+      rep.max_relative_residual = res;
+      rep.time_ms = clock.ms();
+      rep.per_level.push_back(
+          {problem.width(), problem.height(), bands.krylov_iterations, res, rep.time_ms});
+      return sol;
+    }
+  }
   if (!ws.build(pp, order, init, [&] { return options.stopRequested(1e-3 * clock.ms()); })) {
     return stopped(problem, s, init, options, clock, bands);
   }
@@ -130,11 +158,6 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
       rep.history.push_back(update);
       rep.residual = update;
     }
-  }
-  std::vector<double>& padded = s.padded;
-  padded.assign(pp.size(), kNegInf);
-  for (std::size_t i = 0; i < pp.size(); ++i) {
-    if (pp.nodes[i] == Node::Goal) padded[i] = 0.0;
   }
   for (std::size_t j = 0; j < n; ++j) padded[sys.cell[j]] = l[j];
   Solution sol{unpadField(pp, padded), {}};
