@@ -72,7 +72,7 @@ inline void writePerformanceMd(const std::filesystem::path& file, const Report& 
        "cycles "
        "on the "
        "finest level, its `LevelReport::time_ms` / (cycles x fine cells), the coarse levels "
-       "included; the yardstick is the issue's >= ~119 B per fine cell for one V(1,1) cycle (a "
+       "included; the yardstick is a lower bound of ~119 B per fine cell for one V(1,1) cycle (a "
        "V(3,4) cycle does more sweeps, so the implied figure flatters it).\n\n"
     << "| n | kernel | ns / cell | bytes / cell (lower bound) | implied GB/s | % of triad | runs "
        "|\n|---|---|---|---|---|---|---|\n";
@@ -83,7 +83,8 @@ inline void writePerformanceMd(const std::filesystem::path& file, const Report& 
       << ") |\n";
   }
   o << "\n## The limit\n\n"
-    << "The issue's estimate: one V(1,1) cycle streams at least ~119 bytes per fine cell; at "
+    << "The estimate of the traffic: one V(1,1) cycle streams at least ~119 bytes per fine cell; "
+       "at "
        "~20 GB/s one FMG pass costs about 2.3 ms at 513² and 9 ms at 1025². With the triad "
        "bandwidth measured here ("
     << fmt("%.2f", bw)

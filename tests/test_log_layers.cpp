@@ -74,15 +74,18 @@ TEST(LogLayers, CorridorsOfManyWidthsMatchSparseLu) {
     for (const double eps : {0.0, 1.5}) {
       SCOPED_TRACE("corridors " + std::to_string(k) + ", eps " + std::to_string(eps));
       const Problem pb = withGoals(m, {{1, 1}}, eps, {0.6, 0.8});
-      const std::optional<Solution> s = layers(pb);
+      detail::LayerScratch scratch;
+      const std::optional<Solution> s = detail::solveLogLayers(pb, {}, scratch);
       ASSERT_TRUE(s.has_value());
       expectExactField(pb, *s);
       expectSparseLu(pb, *s, 8 * k * k);
-      // The note's "groups of at most N cells": N > 40 reaches the generic loop.
-      const std::size_t at = s->report.note.find("at most ");
-      ASSERT_NE(at, std::string::npos) << s->report.note;
-      const int largest = std::stoi(s->report.note.substr(at + 8));
-      EXPECT_GT(largest, k == 22 ? 40 : 8) << s->report.note;
+      // The largest group (group_at: each group's first member): more than 40 cells reaches
+      // the generic loop.
+      std::size_t largest = 0;
+      for (std::size_t g = 0; g + 1 < scratch.group_at.size(); ++g) {
+        largest = std::max<std::size_t>(largest, scratch.group_at[g + 1] - scratch.group_at[g]);
+      }
+      EXPECT_GT(largest, k == 22 ? 40u : 8u);
     }
   }
 }
