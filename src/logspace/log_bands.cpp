@@ -13,6 +13,7 @@ constexpr double kAcceptRange = 25.0;   // accept w >= e^-25 relative to the fro
 constexpr double kCutMargin = 8.0;      // and l >= l_cut + 8 (truncation error ~ e^-16)
 constexpr double kPolishTarget = 1e-9;  // relative residual of the second, w-form solve
 constexpr int kPolishKrylov = 60;
+constexpr int kRetryKrylov = 400;  // the second stage's budget for a band retried (below)
 constexpr double kInitialExtent = 30.0;
 constexpr int kBandKrylov = 300;
 
@@ -52,6 +53,7 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
   }
   double level = 0.0;
   double extent = kInitialExtent;
+  int stage2_budget = kPolishKrylov;
   const std::function<bool()> stop = [&] { return options.stopRequested(1e-3 * clock.ms()); };
   while (!front.empty()) {
     if (options.stopRequested(1e-3 * clock.ms())) {
@@ -98,7 +100,7 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
     sys.setCoefficients(lc);
     amg.update();
     const KrylovResult k2 =
-        solveBicgstab(sys, amg, d, ws.work, kPolishTarget, kPolishKrylov, 0.05, 0.0, false, stop);
+        solveBicgstab(sys, amg, d, ws.work, kPolishTarget, stage2_budget, 0.05, 0.0, false, stop);
     stats.krylov_iterations += k2.iterations;
     for (std::size_t j = 0; j < n; ++j) lc[j] += std::log(std::max(1.0 + d[j], 0.05));
     // Cells that do not satisfy eq. (2) to a small relative residual fail too (a meaningless
@@ -142,6 +144,15 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
         l[i] = kNegInf;
       }
     }
+    // Nothing accepted because cells near the front failed, not because the band ended too
+    // soon: the second stage stopped at its budget short of the target. The same band once more
+    // with a larger budget; a wider band, as below, only makes that stage harder (on rooms
+    // joined by one-cell doors at 2049^2 the bands grew to most of the map and never passed).
+    if (accepted == 0 && lcut_fail >= lcut_end && stage2_budget == kPolishKrylov) {
+      stage2_budget = kRetryKrylov;
+      continue;
+    }
+    stage2_budget = kPolishKrylov;
     if (accepted == 0) {
       extent *= 2.0;
       continue;
