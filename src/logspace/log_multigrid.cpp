@@ -35,23 +35,33 @@ constexpr int kWarmKrylovPerCycle = 60;
 // moved l by more than a few cycles can follow (each may shrink q by at most 1 / kFloor).
 constexpr int kMaxWarmCycles = 6;
 
-// The estimate `l` (the band sweep's field, or a warm start's) as it stood when a time limit or
-// an interrupt stopped the solve before the cycles' system and preconditioner were set up (0.4
-// s on a 1025^2 clutter map): its residual, and ln q = -inf where no band reached.
-Solution stopped(const Problem& problem, const LogScratch& s, const std::vector<double>& l,
-                 const SolverOptions& options, const Stopwatch& clock, const BandStats& bands) {
+// The estimate `l` (the band sweep's field, or a warm start's) as the solve's answer, without
+// the cycles' system and preconditioner (0.4 s to set up on a 1025^2 clutter map): where it
+// already meets the stopping rule (`reason` Converged, `residual` its relative residual), or
+// where a time limit or an interrupt stopped the solve first (TimeLimit; ln q = -inf where no
+// band reached).
+Solution fromEstimate(const Problem& problem, const LogScratch& s, const std::vector<double>& l,
+                      const SolverOptions& options, const Stopwatch& clock, const BandStats& bands,
+                      StopReason reason, double residual) {
   Solution sol{unpadField(s.pp, l), {}};
   SolveReport& rep = sol.report;
   rep.method = Method::Hbvp;
   rep.path = SolvePath::LogSpace;
   rep.criterion = options.criterion;
-  rep.reason = StopReason::TimeLimit;
-  rep.max_relative_residual = maxRelativeResidualPadded(s.pp, l);
-  rep.residual = rep.max_relative_residual;
+  rep.reason = reason;
+  rep.max_relative_residual = residual;
+  rep.residual = residual;
+  if (reason == StopReason::Converged) rep.history = {residual};
   rep.time_ms = clock.ms();
   rep.per_level.push_back(
       {problem.width(), problem.height(), bands.krylov_iterations, rep.residual, rep.time_ms});
   return sol;
+}
+
+Solution stopped(const Problem& problem, const LogScratch& s, const std::vector<double>& l,
+                 const SolverOptions& options, const Stopwatch& clock, const BandStats& bands) {
+  return fromEstimate(problem, s, l, options, clock, bands, StopReason::TimeLimit,
+                      maxRelativeResidualPadded(s.pp, l));
 }
 
 /// Step 2 from the padded estimate `init` on the cells of `order` (goal side first): polish
@@ -76,19 +86,7 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
   if (options.criterion == StopCriterion::RelativeResidual && !bands.timed_out) {
     const double res = maxRelativeResidualPadded(pp, padded);
     if (res <= options.tolerance) {
-      Solution sol{unpadField(pp, padded), {}};
-      SolveReport& rep = sol.report;
-      rep.method = Method::Hbvp;
-      rep.path = SolvePath::LogSpace;
-      rep.criterion = options.criterion;
-      rep.reason = StopReason::Converged;
-      rep.history = {res};
-      rep.residual = res;
-      rep.max_relative_residual = res;
-      rep.time_ms = clock.ms();
-      rep.per_level.push_back(
-          {problem.width(), problem.height(), bands.krylov_iterations, res, rep.time_ms});
-      return sol;
+      return fromEstimate(problem, s, padded, options, clock, bands, StopReason::Converged, res);
     }
   }
   if (!ws.build(pp, order, init, [&] { return options.stopRequested(1e-3 * clock.ms()); })) {
