@@ -9,9 +9,10 @@
 // How: starting from the goals, march a band of cells whose estimate lies within `extent` of
 // the current front level L; solve the LINEAR system for w = q / e^L on that band (AMG-
 // preconditioned BiCGStab), with the accepted cells behind as Dirichlet data and q = 0 beyond
-// the band; accept the cells that are accurate: w >= e^-18 (well inside double's relative
-// accuracy of the solve) and at least 5 above the largest value next to the cut (the q = 0
-// cut perturbs a cell by about e^(-2 (l - l_cut)) relatively). Repeat from the new front.
+// the band; accept the cells that are accurate: w >= e^-25 (well inside double's relative
+// accuracy of the solve), a relative residual of at most 1e-6, and at least 8 above the
+// largest value next to the cut (the q = 0 cut perturbs a cell by about e^(-2 (l - l_cut))
+// relatively). Repeat from the new front.
 // Every band is a well scaled problem, whatever the global range of q.
 #include <vector>
 

@@ -335,9 +335,10 @@ void GalerkinHierarchy::solveCoarsest() {
 // coarse correction and post-smoothing only. (The textbook W-cycle, pre-smoothing included,
 // measured the same cycle counts on the shared maps and cost more.)
 // The smoother is lexicographic Gauss-Seidel (galerkin_smooth.cpp): one pass streams the 9
-// coefficients of each node once (a four-colour sweep, the 9-point analogue of red-black,
-// reads each cache line of the coefficients about twice and measured 3x slower as a scalar
-// loop). Each residual is taken in the pass of the smoothing before it.
+// coefficients of each node once. A four-colour sweep (parallel with the same bits) ran as
+// fast per sweep once vectorised, but changed the cycle counts for 5% more time on one core
+// over the map families (docs/notes/numerics-experiments.md). Each residual is taken in the
+// pass of the smoothing before it.
 // `residual_after`: leave the residual of the final u in L.r (a revisit follows).
 void GalerkinHierarchy::cycle(std::size_t l, bool residual_after) {
   if (l + 1 == levels_.size()) {
