@@ -1,29 +1,25 @@
 #pragma once
 // When the default solver's q-space attempt (fmg_linear.cpp, solveLinearAttempt) stops early:
 // the finest level records every cycle's stopping norm (max relative residual), the number of
-// reachable cells at q = 0 and the smallest q > 0, and gives up as soon as the tolerance is
-// out of reach, so that a failed attempt costs a few cycles before the next path:
+// reachable cells at q = 0 and the smallest q > 0, and gives up when the tolerance is out of
+// reach, so that a failed attempt costs a bounded number of cycles before the next path:
 // - cells at q = 0 whose number has stopped falling fast: q underflows there for real (a
 //   region q has not reached yet shrinks by more each cycle);
-// - the smallest q falling by at least 4x in each of the last kChase cycles (the correction's
-//   floor, GalerkinHierarchy::correct, allows 10x) while the norm stays above 1: the
-//   corrections chase a tail of q far below the iterate's, about a decade per cycle, and
-//   eq. (2) holds nowhere near it. Before this rule small_maze and large_maze spent 44 and 45
-//   cycles on it (norms swinging between 1 and 1e10). A tail front that converges keeps the
-//   norm below 1 (AR0500SR: 0.3 over 15 such cycles, then converged at cycle 23);
-// - no new lowest norm for kNoise cycles, over which the norm spans more than a factor 3:
-//   noise around a floor it cannot go below (nav2_warehouse: about 1e-4 from cycle 20 on,
-//   which the window rule below saw at cycle 51), not a front moving through the tail of q,
-//   whose norm stays flat (8room_000: 0.19-0.20 for 27 cycles, converged at cycle 52);
-// - a norm that fell by less than 10% over the whole window: stagnation (nav2_warehouse
-//   plateaus for about 10 cycles and then converges).
-// Slow but steady convergence is not cut short: the max-norm of the relative residual is set
-// by the tail of q, which the coarse corrections cannot resolve (it is below their rounding
-// error) and which converges late, after wild swings (Milan_1_1024: 1e33 at cycle 6, 6e8 at
-// cycle 16, 5e-8 at cycle 22). A 12-cycle window measured worse than 32: it gave up on
-// 8room_000 (1357 against 554 ms) and AR0500SR (148 against 90 ms), which converge in 52 and
-// 23 cycles, and saved less on the mazes that cannot converge. The rules were chosen from
-// the cycle traces of all 16 shared maps (docs/numerics.md).
+// - from cycle kPatience on, the pace of convergence:
+//   - the smallest q falling by at least 4x in each of the last kChase cycles (the
+//     correction's floor, GalerkinHierarchy::correct, allows 10x) while the norm stays above
+//     1: the corrections chase a tail of q far below the iterate's, about a decade per cycle,
+//     and eq. (2) holds nowhere near it;
+//   - no new lowest norm for kNoise cycles, over which the norm spans more than a factor 3:
+//     noise around a floor it cannot go below, not a front moving through the tail of q,
+//     whose norm stays flat;
+//   - a norm that fell by less than 10% over the whole window: stagnation.
+// Why the pace rules wait: a front moving into deep rooms settles about 10 units of ln q a
+// cycle, and its max-norm swings and plateaus on the way, so no rule over a few dozen cycles
+// tells a slow attempt from a hopeless one; and a log-space solve costs hundreds of q-space
+// cycles, so an attempt that may still converge is worth kPatience of them (docs/numerics.md,
+// "When the q-space attempt gives up"). The underflow rule, which sees q leave double's range
+// for good, stays immediate.
 #include <algorithm>
 #include <limits>
 #include <string>
@@ -34,6 +30,8 @@ namespace hbvp::detail {
 
 class AttemptMonitor {
  public:
+  /// The cycles before the pace rules apply (above).
+  static constexpr int kPatience = 150;
   /// After cycle j (1, 2, ...): its norm, underflowed count and smallest q > 0. True when
   /// the attempt should give up.
   bool record(int j, double n, long long underflowed, double min_q) {
@@ -47,6 +45,7 @@ class AttemptMonitor {
       why_ = std::to_string(underflowed) + " cells underflow to q = 0";
       return j >= 3 && 10 * (lost_[kWindow - 2] - underflowed) < lost_[kWindow - 2];
     }
+    if (j < kPatience) return false;
     if (chasing(j)) {
       why_ = "smallest q falling " + std::to_string(kChase) +
              " cycles in a row at relative residual > 1: q spans more than the corrections "
