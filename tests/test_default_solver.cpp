@@ -268,7 +268,7 @@ TEST(DefaultSolver, DeepRoomsConvergeInQSpaceAfterALongPlateau) {
   const Problem pb = makeProblem(map, map.goals, {});
   const Solution s = solve(pb);
   EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
-  EXPECT_GT(s.report.iterations, 46);  // where the old rules gave up
+  EXPECT_EQ(s.report.attempts.size(), 1u) << s.report.note;  // no log-space fallback
   expectComplete(pb, s);
 }
 
