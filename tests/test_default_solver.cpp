@@ -222,54 +222,42 @@ TEST(DefaultSolver, GaugedAttemptMatchesTheDirectSolve) {
   EXPECT_GT(compared, pb.width() * pb.height() / 2);
 }
 
-// The q-space attempt's give-up rules (multigrid/attempt_monitor.hpp) on synthetic cycle
-// traces: the norm, the cells at q = 0 and the smallest q > 0 of each fine cycle.
-TEST(AttemptMonitor, StagnationGivesUpOnlyFromThePatienceCycleOn) {
-  detail::AttemptMonitor m;
-  constexpr int kPatience = detail::AttemptMonitor::kPatience;
-  for (int j = 1; j < kPatience; ++j) ASSERT_FALSE(m.record(j, 0.5, 0, 1e-30)) << "cycle " << j;
-  EXPECT_TRUE(m.record(kPatience, 0.5, 0, 1e-30));
-  EXPECT_NE(m.why().find("converging too slowly"), std::string::npos) << m.why();
-}
-
-TEST(AttemptMonitor, AChaseOfTheTailWaitsToo) {
-  detail::AttemptMonitor m;
-  constexpr int kPatience = detail::AttemptMonitor::kPatience;
-  double min_q = 1e-20;
-  for (int j = 1; j < kPatience; ++j) {
-    min_q *= 0.2;  // falling faster than 4x a cycle at a norm above 1
-    ASSERT_FALSE(m.record(j, j % 2 == 0 ? 3.0 : 30.0, 0, min_q)) << "cycle " << j;
-  }
-  EXPECT_TRUE(m.record(kPatience, 3.0, 0, 0.2 * min_q));
-  EXPECT_NE(m.why().find("smallest q falling"), std::string::npos) << m.why();
-}
-
-TEST(AttemptMonitor, UnderflowThatStaysGivesUpAtOnce) {
-  detail::AttemptMonitor shrinking, staying;
+// The q-space attempt's give-up rule (multigrid/attempt_monitor.hpp): the reachable cells at
+// q = 0 after each fine cycle.
+TEST(AttemptMonitor, OnlyLastingUnderflowGivesUp) {
+  detail::AttemptMonitor converging, shrinking, staying;
+  // No cell at q = 0: the attempt runs to its budget, however slow (no pace rule).
+  for (int j = 1; j <= 200; ++j) ASSERT_FALSE(converging.record(j, 0)) << "cycle " << j;
   // A region q has not reached yet shrinks fast: no verdict.
-  EXPECT_FALSE(shrinking.record(1, 1e9, 5000, 1e-300));
-  EXPECT_FALSE(shrinking.record(2, 1e6, 2000, 1e-300));
-  EXPECT_FALSE(shrinking.record(3, 1e3, 500, 1e-300));
+  EXPECT_FALSE(shrinking.record(1, 5000));
+  EXPECT_FALSE(shrinking.record(2, 2000));
+  EXPECT_FALSE(shrinking.record(3, 500));
+  EXPECT_FALSE(shrinking.record(4, 0));
   // q below double's range for good.
-  EXPECT_FALSE(staying.record(1, 1e9, 5000, 1e-300));
-  EXPECT_FALSE(staying.record(2, 1e6, 4900, 1e-300));
-  EXPECT_TRUE(staying.record(3, 1e3, 4800, 1e-300));
+  EXPECT_FALSE(staying.record(1, 5000));
+  EXPECT_FALSE(staying.record(2, 4900));
+  EXPECT_TRUE(staying.record(3, 4800));
   EXPECT_NE(staying.why().find("underflow"), std::string::npos) << staying.why();
 }
 
 TEST(DefaultSolver, DeepRoomsConvergeInQSpaceAfterALongPlateau) {
-  // Rooms joined by one-cell doors: the max-norm plateaus near 0.2 for dozens of cycles while
-  // the front moves through the deep rooms, then converges. Rules that judged the pace from the
-  // first cycle gave up here and paid for the log-space path, 7 times slower.
+  // Rooms joined by one-cell doors: the max-norm plateaus while the front moves through the
+  // deep rooms, then converges (eps = 0: near 0.2 for about 30 cycles, 78 in all; eps = 1: at
+  // 0.31-0.33 from cycle 21 to 131, 150 in all). Rules that judged the pace gave up here and
+  // paid for the log-space path, 5-7 times slower.
 #ifdef HBVP_SANITIZED_BUILD
-  GTEST_SKIP() << "513^2, 80 cycles: Release build only";
+  GTEST_SKIP() << "513^2, up to 150 cycles: Release build only";
 #endif
   const OccupancyMap map = generateRooms({.width = 513, .height = 513, .seed = 2});
-  const Problem pb = makeProblem(map, map.goals, {});
-  const Solution s = solve(pb);
-  EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
-  EXPECT_EQ(s.report.attempts.size(), 1u) << s.report.note;  // no log-space fallback
-  expectComplete(pb, s);
+  for (const double eps : {0.0, 1.0}) {
+    ProblemOptions po;
+    po.perturbation.epsilon = eps;
+    const Problem pb = makeProblem(map, map.goals, po);
+    const Solution s = solve(pb);
+    EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << "eps " << eps << ": " << s.report.note;
+    EXPECT_EQ(s.report.attempts.size(), 1u) << "eps " << eps << ": " << s.report.note;
+    expectComplete(pb, s);
+  }
 }
 
 TEST(DefaultSolver, DriftThatDefeatsTheQSpaceAttemptIsSolvedForU) {

@@ -32,8 +32,8 @@ constexpr int kAttemptCoarseCycles = 20;
 class LinearFmg {
  public:
   /// `attempt`: the default solver's first try (solveLinearAttempt): intermediate levels get
-  /// at most kAttemptCoarseCycles, and the finest level gives up as soon as the tolerance is
-  /// out of reach (multigrid/attempt_monitor.hpp).
+  /// at most kAttemptCoarseCycles, and the finest level gives up where q underflows for good
+  /// (multigrid/attempt_monitor.hpp).
   /// `ws` (may be null): the levels are built in its buffers (Galerkin levels updated around
   /// the cells that changed since its last problem, where few did) and handed back by the
   /// destructor. `gauge` (Galerkin levels only, may be null): solve for u = q / g.
@@ -70,9 +70,9 @@ class LinearFmg {
   LinearFmg(const LinearFmg&) = delete;
   LinearFmg& operator=(const LinearFmg&) = delete;
 
-  /// Attempt mode: the finest level gave up because its residual stopped falling (not
-  /// because q underflows).
-  bool stagnated() const { return gave_up_ && !gave_up_underflow_; }
+  /// Attempt mode: the finest level spent its budget of cycles without meeting the tolerance
+  /// (it did not give up: q did not underflow).
+  bool ranOutOfCycles() const { return out_of_cycles_; }
 
   /// Algorithm 1 from scratch, or (initial != nullptr) V-cycles from an earlier field.
   Solution run(const Field* initial = nullptr) {
@@ -290,8 +290,8 @@ class LinearFmg {
     StopReason reason = StopReason::IterationLimit;
     double first = 0.0, n = 0.0;
     int j = 0;
-    // Attempt mode: the finest level gives up when the tolerance is out of reach; the
-    // intermediate levels only prepare the finest one's start and get a few cycles.
+    // Attempt mode: the finest level gives up where q underflows for good; the intermediate
+    // levels only prepare the finest one's start and get a few cycles.
     AttemptMonitor monitor;
     const int cycles = attempt_ && !finest ? std::min(eta, kAttemptCoarseCycles) : eta;
     L.prev = L.u;  // same size: copies, never allocates
@@ -318,9 +318,8 @@ class LinearFmg {
         reason = StopReason::Converged;
         break;
       }
-      if (attempt_ && finest && monitor.record(j, n, underflowed_, min_q_)) {
+      if (attempt_ && finest && monitor.record(j, underflowed_)) {
         gave_up_ = true;
-        gave_up_underflow_ = underflowed_ > 0;
         break;
       }
       if (finest && fitNow(n)) {
@@ -339,6 +338,7 @@ class LinearFmg {
     if (finest) {
       rep.iterations = j;
       rep.residual = n;
+      out_of_cycles_ = attempt_ && !gave_up_ && reason == StopReason::IterationLimit;
     }
     if (gave_up_) {
       rep.residual = n;
@@ -513,7 +513,7 @@ class LinearFmg {
   bool gave_up_ = false;
   bool bands_off_ = false;  // a band cycle did not lower the norm: every row from then on
   bool fit_done_ = false;   // the coarse levels were fitted to the field (kFitBelow)
-  bool gave_up_underflow_ = false;
+  bool out_of_cycles_ = false;
   Clock::time_point start_;
   double setup_ms_ = 0.0;
 };
@@ -580,16 +580,16 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   s.report.method = Method::Hbvp;
   s.report.path = gauge != nullptr ? SolvePath::GaugedQSpaceFmg : SolvePath::QSpaceFmg;
   // Their corrections can stall in the tail of q, where dilated-mask V-cycles, whose coarse
-  // levels see no tail at all, still converge. Near the tolerance (nav2_warehouse once stalled
-  // at a relative residual of 3e-4 after 51 cycles) they continue from the field reached so
-  // far. Far from it nothing is tried: a dilated FMG from the start was the remedy for
-  // small_maze (2e5, q wrong by whole factors in the tail; 0.6 s), which the layer solver now
-  // takes, and on the 16 shared maps at eps 0 and 1 it never converged since (measured
+  // levels see no tail at all, still converge. Where the attempt spent its cycles near the
+  // tolerance (nav2_warehouse once stalled at a relative residual of 3e-4) they continue from
+  // the field reached so far. Far from it nothing is tried: a dilated FMG from the start was the
+  // remedy for small_maze (2e5, q wrong by whole factors in the tail; 0.6 s), which the layer
+  // solver now takes, and on the 16 shared maps at eps 0 and 1 it never converged since (measured
   // 2026-12-16: it gave up or diverged on AR0500SR, Berlin_0_512, small_mine, large_mine,
   // willow_garage and nav2_warehouse at eps = 1, costing up to 1.8 s before the log-space
   // solver ran).
   constexpr double kContinueBelow = 1e-2;
-  if (!fmg.stagnated() || !withinTime(options, s.report.time_ms) ||
+  if (!fmg.ranOutOfCycles() || !withinTime(options, s.report.time_ms) ||
       !(s.report.residual <= kContinueBelow)) {
     return s;
   }
