@@ -9,8 +9,8 @@
 // around a floor, stagnation over 32 cycles), chosen from the shared maps' cycle traces, gave
 // up on generated maps and on shared maps at eps > 0 that converge later: a front moving into
 // deep rooms settles about 10 units of ln q a cycle, and its max-norm plateaus and swings on
-// the way (rooms513-s2 at eps = 1 sits at 0.31-0.33 from cycle 21 to 131 and converges at
-// 150), so no rule over a few dozen cycles tells a slow attempt from a hopeless one. A
+// the way (on a generated rooms map at eps = 1 it stays flat for over 100 cycles, then
+// converges), so no rule over a few dozen cycles tells a slow attempt from a hopeless one. A
 // log-space solve costs hundreds of q-space cycles, so the budget alone bounds what a hopeless
 // attempt costs (docs/numerics.md, "When the q-space attempt gives up").
 #include <string>
