@@ -581,13 +581,9 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   s.report.path = gauge != nullptr ? SolvePath::GaugedQSpaceFmg : SolvePath::QSpaceFmg;
   // Their corrections can stall in the tail of q, where dilated-mask V-cycles, whose coarse
   // levels see no tail at all, still converge. Where the attempt spent its cycles near the
-  // tolerance (nav2_warehouse once stalled at a relative residual of 3e-4) they continue from
-  // the field reached so far. Far from it nothing is tried: a dilated FMG from the start was the
-  // remedy for small_maze (2e5, q wrong by whole factors in the tail; 0.6 s), which the layer
-  // solver now takes, and on the 16 shared maps at eps 0 and 1 it never converged since (measured
-  // 2026-12-16: it gave up or diverged on AR0500SR, Berlin_0_512, small_mine, large_mine,
-  // willow_garage and nav2_warehouse at eps = 1, costing up to 1.8 s before the log-space
-  // solver ran).
+  // tolerance they continue from the field reached so far. Far from it nothing is tried: a
+  // dilated FMG from the start did not converge on the shared maps where this attempt fails
+  // (docs/numerics.md, "Two paths").
   constexpr double kContinueBelow = 1e-2;
   if (!fmg.ranOutOfCycles() || !withinTime(options, s.report.time_ms) ||
       !(s.report.residual <= kContinueBelow)) {
