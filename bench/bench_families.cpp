@@ -85,9 +85,15 @@ std::vector<Case> cases(bool quick, int seeds, int min_size, int max_size,
       }
     }
     if (want("rooms")) {
-      for (int n : all) {
-        out.push_back({"rooms", "rooms" + std::to_string(n) + ss,
-                       [=] { return generateRooms({.width = n, .height = n, .seed = seed}); }});
+      // Walls 1 cell thick, and 3 (a building's walls at 5 cm a cell).
+      for (int wall : {1, 3}) {
+        const std::string kind = wall == 1 ? "rooms" : "rooms-w" + std::to_string(wall) + "-";
+        for (int n : all) {
+          out.push_back({"rooms", kind + std::to_string(n) + ss, [=] {
+                           return generateRooms(
+                               {.width = n, .height = n, .seed = seed, .wall = wall});
+                         }});
+        }
       }
     }
     if (want("warehouse")) {

@@ -112,6 +112,15 @@ TEST(MapFamilies, RoomsAreAllJoined) {
   EXPECT_EQ(cells, 100 * 81 + 99);
   const OccupancyMap loops = generateRooms({.width = 101, .height = 101, .room = 9});
   EXPECT_GT(cellsAndEdges(loops).first, cells);
+  // Walls 3 thick: 8 x 8 rooms of 9 x 9 (pitch 12), each door a tunnel of 3 cells.
+  const OccupancyMap thick =
+      generateRooms({.width = 101, .height = 101, .room = 9, .extra_doors = 0, .wall = 3});
+  const auto [thick_cells, thick_edges] = cellsAndEdges(thick);
+  EXPECT_EQ(reachableCells(thick), thick_cells);
+  EXPECT_EQ(thick_cells, 64 * 81 + 63 * 3);
+  EXPECT_EQ(thick_edges, 64 * 144 + 63 * 4);  // a room's 2 * 9 * 8 edges; a tunnel's 4
+  EXPECT_EQ(thick.at({2, 3}), Occupancy::Obstacle);
+  EXPECT_EQ(thick.at({3, 3}), Occupancy::Free);
 }
 
 TEST(MapFamilies, WarehouseHasWallsRacksAndPallets) {
@@ -143,6 +152,7 @@ TEST(MapFamilies, ValidateNamesTheField) {
               generateRooms({.width = 5, .height = 5, .room = 9});
             }).find("rooms.width x height = 5x5"),
             std::string::npos);
+  EXPECT_EQ(message([] { generateRooms({.wall = 0}); }), "rooms.wall = 0: must be >= 1");
   EXPECT_EQ(message([] { generateWarehouse({.aisle = 0}); }), "warehouse.aisle = 0: must be >= 1");
   EXPECT_EQ(message([] { generateCave({.width = 3, .height = 3, .fill = 1.0, .steps = 0}); }),
             "cave: no free cell left for the goal");
@@ -168,6 +178,8 @@ std::vector<FamilyCase> familyCases() {
       {"maze3", [] { return generateMaze({.width = 129, .height = 129, .corridor = 3}); }},
       {"maze5", [] { return generateMaze({.width = 129, .height = 129, .corridor = 5}); }},
       {"rooms", [] { return generateRooms({.width = 129, .height = 129, .room = 14}); }},
+      {"rooms3",
+       [] { return generateRooms({.width = 129, .height = 129, .room = 14, .wall = 3}); }},
       {"warehouse", [] { return generateWarehouse({.width = 160, .height = 129}); }},
   };
 }
@@ -187,7 +199,7 @@ TEST_P(FamilySolve, ValidWithinTolerance) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Families, FamilySolve,
-                         ::testing::Combine(::testing::Range(0, 10),
+                         ::testing::Combine(::testing::Range(0, 11),
                                             ::testing::Values(0.0, 0.5, 1.0, 1.9)));
 
 }  // namespace

@@ -46,15 +46,17 @@ struct MazeOptions {
 };
 OccupancyMap generateMaze(const MazeOptions& options);
 
-/// Rooms of `room` x `room` cells behind walls 1 cell thick, each wall between two
-/// neighbouring rooms holding a door 1 cell wide: on a random spanning tree of the rooms
-/// (all rooms are joined), and on each other wall with probability `extra_doors` (loops).
+/// Rooms of `room` x `room` cells behind walls `wall` cells thick, each wall between two
+/// neighbouring rooms holding a door 1 cell wide (a tunnel through a thicker wall): on a random
+/// spanning tree of the rooms (all rooms are joined), and on each other wall with probability
+/// `extra_doors` (loops).
 struct RoomsOptions {
   int width = 1025;   // cells
   int height = 1025;  // cells
   std::uint64_t seed = 1;
   int room = 30;             // room side, cells, >= 2
   double extra_doors = 0.3;  // probability of a door in a wall off the tree, [0, 1]
+  int wall = 1;              // wall thickness, cells, >= 1 (buildings' walls: 2-3 cells of 5 cm)
   void validate() const;
 };
 OccupancyMap generateRooms(const RoomsOptions& options);

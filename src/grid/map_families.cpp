@@ -53,18 +53,21 @@ void fillRect(Grid<Occupancy>& g, int x0, int y0, int x1, int y1, Occupancy o) {
   }
 }
 
-// Square blocks of `side` cells behind walls 1 cell thick, block (i, j) with its top-left cell
-// at (1 + i pitch, 1 + j pitch): the corridors of a maze, the rooms of a floor plan. What the
-// lattice leaves at the right and bottom edges stays wall.
+// Square blocks of `side` cells behind walls `wall` cells thick (1 unless said), block (i, j)
+// with its top-left cell at (wall + i pitch, wall + j pitch): the corridors of a maze, the rooms
+// of a floor plan. What the lattice leaves at the right and bottom edges stays wall.
 struct Lattice {
-  int side, pitch, nx, ny;
-  Lattice(int side_cells, int width, int height)
+  int side, wall, pitch, nx, ny;
+  Lattice(int side_cells, int width, int height, int wall_cells = 1)
       : side(side_cells),
-        pitch(side_cells + 1),
-        nx((width - 1) / pitch),
-        ny((height - 1) / pitch) {}
+        wall(wall_cells),
+        pitch(side_cells + wall_cells),
+        nx((width - wall_cells) / pitch),
+        ny((height - wall_cells) / pitch) {}
+  // Block (i, j): its first cell, after the wall before it.
+  int origin(int i) const { return wall + i * pitch; }
   void carve(Grid<Occupancy>& g, int i, int j) const {
-    fillRect(g, 1 + i * pitch, 1 + j * pitch, i * pitch + side, j * pitch + side, Occupancy::Free);
+    fillRect(g, origin(i), origin(j), origin(i) + side - 1, origin(j) + side - 1, Occupancy::Free);
   }
 };
 
@@ -204,15 +207,16 @@ OccupancyMap generateMaze(const MazeOptions& o) {
 
 void RoomsOptions::validate() const {
   requireAtLeast("rooms", "room", room, 2);
-  requireSize("rooms", width, height, room + 2);
+  requireAtLeast("rooms", "wall", wall, 1);
+  requireSize("rooms", width, height, room + 2 * wall);
   requireUnit("rooms", "extra_doors", extra_doors, 1.0);
 }
 
 OccupancyMap generateRooms(const RoomsOptions& o) {
   o.validate();
   detail::SplitMix64 rng(o.seed);
-  const Lattice lattice(o.room, o.width, o.height);
-  const int s = o.room, pitch = lattice.pitch, nx = lattice.nx, ny = lattice.ny;
+  const Lattice lattice(o.room, o.width, o.height, o.wall);
+  const int s = o.room, t = o.wall, pitch = lattice.pitch, nx = lattice.nx, ny = lattice.ny;
   OccupancyMap map = filled(o.width, o.height, Occupancy::Obstacle);
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) lattice.carve(map.cells, i, j);
@@ -235,11 +239,14 @@ OccupancyMap generateRooms(const RoomsOptions& o) {
     const int a = wall.j * nx + wall.i, b = wall.vertical ? a + 1 : a + nx;
     const bool tree = rooms.join(a, b);
     if (!tree && !(rng.unit() < o.extra_doors)) continue;
+    // The door: a tunnel 1 cell wide through the wall's t cells.
     const int offset = rng.uniform(0, s - 1);
     if (wall.vertical) {
-      map.cells((wall.i + 1) * pitch, 1 + wall.j * pitch + offset) = Occupancy::Free;
+      const int x = (wall.i + 1) * pitch, y = lattice.origin(wall.j) + offset;
+      fillRect(map.cells, x, y, x + t - 1, y, Occupancy::Free);
     } else {
-      map.cells(1 + wall.i * pitch + offset, (wall.j + 1) * pitch) = Occupancy::Free;
+      const int x = lattice.origin(wall.i) + offset, y = (wall.j + 1) * pitch;
+      fillRect(map.cells, x, y, x, y + t - 1, Occupancy::Free);
     }
   }
   detail::placeGoal(map, rng, "rooms");
