@@ -225,7 +225,8 @@ TEST(DefaultSolver, GaugedAttemptMatchesTheDirectSolve) {
 // The q-space attempt's give-up rule (multigrid/attempt_monitor.hpp): the reachable cells at
 // q = 0 after each fine cycle.
 TEST(AttemptMonitor, OnlyLastingUnderflowGivesUp) {
-  detail::AttemptMonitor converging, shrinking, staying;
+  constexpr int W = detail::AttemptMonitor::kWindow;
+  detail::AttemptMonitor converging, shrinking, slow, staying;
   // No cell at q = 0: the attempt runs to its budget, however slow (no pace rule).
   for (int j = 1; j <= 200; ++j) ASSERT_FALSE(converging.record(j, 0)) << "cycle " << j;
   // A region q has not reached yet shrinks fast: no verdict.
@@ -233,11 +234,31 @@ TEST(AttemptMonitor, OnlyLastingUnderflowGivesUp) {
   EXPECT_FALSE(shrinking.record(2, 2000));
   EXPECT_FALSE(shrinking.record(3, 500));
   EXPECT_FALSE(shrinking.record(4, 0));
-  // q below double's range for good.
-  EXPECT_FALSE(staying.record(1, 5000));
-  EXPECT_FALSE(staying.record(2, 4900));
-  EXPECT_TRUE(staying.record(3, 4800));
+  // One that shrinks by 2% a cycle (behind thick walls, the first cycles): 10% within the
+  // window, so no verdict either.
+  long long n = 100000;
+  for (int j = 1; j <= 3 * W; ++j, n = n * 98 / 100) {
+    ASSERT_FALSE(slow.record(j, n)) << "cycle " << j;
+  }
+  // q below double's range for good: the count levels off, and the window tells.
+  for (int j = 1; j <= W; ++j) ASSERT_FALSE(staying.record(j, 5000 - 10 * j)) << "cycle " << j;
+  EXPECT_TRUE(staying.record(W + 1, 4900));
   EXPECT_NE(staying.why().find("underflow"), std::string::npos) << staying.why();
+}
+
+TEST(DefaultSolver, RoomsBehindThickWallsStayInQSpace) {
+  // Walls 3 cells thick: the FMG start leaves most cells at q = 0 and the first cycles fill
+  // them slowly (1-3% a cycle), yet q stays inside double's range (ln q >= -430). A give-up
+  // rule that looked two cycles back sent this map to the log-space path, 14 times slower.
+#ifdef HBVP_SANITIZED_BUILD
+  GTEST_SKIP() << "513^2, 34 cycles: Release build only";
+#endif
+  const OccupancyMap map = generateRooms({.width = 513, .height = 513, .seed = 1, .wall = 3});
+  const Problem pb = makeProblem(map, map.goals);
+  const Solution s = solve(pb);
+  EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
+  EXPECT_EQ(s.report.attempts.size(), 1u) << s.report.note;
+  expectComplete(pb, s);
 }
 
 TEST(DefaultSolver, DeepRoomsConvergeInQSpaceAfterALongPlateau) {
