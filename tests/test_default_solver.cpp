@@ -261,6 +261,23 @@ TEST(DefaultSolver, RoomsBehindThickWallsStayInQSpace) {
   expectComplete(pb, s);
 }
 
+TEST(DefaultSolver, FittedCoarseLevelsStayFiniteOnDeepSmallRooms) {
+  // Rooms of 8 cells behind walls 2 thick, ln q down to -625: refitted to that field, some
+  // coarse rows' centres fell below float's range, 1 / centre was infinite, and the next cycle
+  // turned the whole field to NaN (then reported as diverging, and the log-space path ran).
+  // Such rows are now dead (galerkin_setup.cpp, kLiveCentre).
+#ifdef HBVP_SANITIZED_BUILD
+  GTEST_SKIP() << "513^2, 58 cycles: Release build only";
+#endif
+  const OccupancyMap map =
+      generateRooms({.width = 513, .height = 513, .seed = 1, .room = 8, .wall = 2});
+  const Problem pb = makeProblem(map, map.goals);
+  const Solution s = solve(pb);
+  EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
+  EXPECT_EQ(s.report.attempts.size(), 1u) << s.report.note;
+  expectComplete(pb, s);
+}
+
 TEST(DefaultSolver, DeepRoomsConvergeInQSpaceAfterALongPlateau) {
   // Rooms joined by one-cell doors: the max-norm plateaus while the front moves through the
   // deep rooms, then converges (eps = 0: near 0.2 for about 30 cycles, 78 in all; eps = 1: at

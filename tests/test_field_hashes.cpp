@@ -52,7 +52,7 @@ const std::map<std::pair<std::string, int>, std::uint64_t>& expected() {
       {{"large_maze", 0}, 0xa4f260dc5bc96bfaull},
       {{"large_maze", 1}, 0x23fd16407900d6c0ull},
       {{"small_mine", 0}, 0x6680bf5c5f5a970cull},
-      {{"small_mine", 1}, 0x316ccabf9d66c105ull},
+      {{"small_mine", 1}, 0x457c14ea4f091d70ull},
       {{"large_mine", 0}, 0x504bca92f05bb237ull},
       {{"large_mine", 1}, 0x406fc64fed95e440ull},
       {{"willow_garage", 0}, 0xc78a57c23e5a73b4ull},

@@ -249,7 +249,9 @@ HBVP_SIMD_KERNEL(void, apRow,
 
 // A_c(C, C + e) = sum over the 9 fine nodes f = 2C + (a, b) of R(C, f) (A P)(f, C + e). f's
 // A P row: fine row 2J + b, column parity of 2I + a at index I - 1 (a = -1) or I, with key
-// e + 1 + (C - owner(f)). A row whose centre does not dominate 1e-6 of its sum is dead.
+// e + 1 + (C - owner(f)). A row whose centre does not dominate 1e-6 of its sum is dead, and
+// so is one whose centre is below kLiveCentre (the coefficients are stored as float).
+constexpr double kLiveCentre = 1e-30;
 struct RapArgs {
   const float* rt[kTransfer];  // restriction planes at coarse row J
   const double* ap[3][2][16];  // A P of fine rows 2J - 1 .. 2J + 1, parity, key
@@ -289,7 +291,10 @@ template <bool kNine, class V>
   });
   V sum = V{} + 0.0;
   for (const V& v : acc) sum += magnitude(v);
-  const V bound = 1e-6 * sum;
+  // Dead too where the centre is below kLiveCentre: such a row's coefficients are float
+  // subnormals or 0, and 1 / centre would reach 1e44 or infinity.
+  const V relative = 1e-6 * sum;
+  const V bound = relative < kLiveCentre ? V{} + kLiveCentre : relative;
   for (int k = 0; k < 9; ++k) stf(g.a[k] + I, ifGreater(acc[4], bound, acc[k]));
   st(g.dinv + I, ifGreater(acc[4], bound, 1.0 / roundToFloat(acc[4])));
 }
