@@ -3,6 +3,7 @@
 // stopping rule, give the same field, and say which one ran. No files on disk.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <string>
@@ -276,6 +277,27 @@ TEST(DefaultSolver, FittedCoarseLevelsStayFiniteOnDeepSmallRooms) {
   EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
   EXPECT_EQ(s.report.attempts.size(), 1u) << s.report.note;
   expectComplete(pb, s);
+}
+
+TEST(DefaultSolver, FieldsBelowDoublesRangeStayInQSpace) {
+  // Clutter of 30% at 513^2: ln q falls to -829, below double's e^-708. The q-space attempt
+  // solves for u = q e^600 (q_level.hpp, kRangeShift), representable down to ln q = -1308, so
+  // it converges there instead of giving up on underflow for the log-space path.
+#ifdef HBVP_SANITIZED_BUILD
+  GTEST_SKIP() << "513^2, 58 cycles: Release build only";
+#endif
+  const OccupancyMap map =
+      generateClutter({.width = 513, .height = 513, .seed = 2, .density = 0.3});
+  const Problem pb = makeProblem(map, map.goals);
+  const Solution s = solve(pb);
+  EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
+  EXPECT_EQ(s.report.attempts.size(), 1u) << s.report.note;
+  expectComplete(pb, s);
+  double deepest = 0.0;
+  for (const double l : s.field.log_q.values()) {
+    if (std::isfinite(l)) deepest = std::min(deepest, l);
+  }
+  EXPECT_LT(deepest, -708.0);  // the test means something: q itself would underflow
 }
 
 TEST(DefaultSolver, DeepRoomsConvergeInQSpaceAfterALongPlateau) {

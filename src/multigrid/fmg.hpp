@@ -27,10 +27,11 @@ struct FmgScratch {
 Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options,
                               FmgScratch* scratch = nullptr);
 /// The default solver's first try: the q-space FMG with Galerkin coarse levels to the
-/// relative-residual tolerance (dilated-mask V-cycles continue from its field if it stagnates
-/// near the tolerance), giving up early (with a note) when it cannot get there. With `initial`
-/// (replanning): V-cycles on the finest level from that field instead of the FMG. `gauge`: the
-/// Galerkin FMG solves for u = q / g (q_level.hpp; the dilated continuation, if any, in q).
+/// relative-residual tolerance (dilated-mask V-cycles continue from its field if it spent its
+/// cycles near the tolerance), giving up early (with a note) when it cannot get there. With
+/// `initial` (replanning): V-cycles on the finest level from that field instead of the FMG.
+/// The Galerkin FMG solves for u = q / g: g = `gauge`, or without one the range shift
+/// (q_level.hpp, rangeShift); the dilated continuation, if any, in q.
 Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options,
                             const Field* initial = nullptr, FmgScratch* scratch = nullptr,
                             const Gauge* gauge = nullptr);

@@ -209,7 +209,8 @@ class LinearFmg {
   // finest level's cycle of norm n (see kFitBelow).
   bool fitNow(double n) const {
     return attempt_ && galerkin_ && !fit_done_ && dropsConverged() && levels_[0].epsilon == 0.0 &&
-           !levels_[0].gauge.active() && n < kFitBelow && min_q_ < kFitDeeperThan;
+           !levels_[0].gauge.drift() && n < kFitBelow &&
+           min_q_ * std::exp(levels_[0].gauge.shift) < kFitDeeperThan;  // q, not u
   }
 
   // After a fine cycle of norm n (update: its update norm) that missed the tolerance: where few
@@ -556,6 +557,14 @@ PaperMultigridOptions attemptCycles(const DefaultSolverOptions& hbvp,
   return mg;
 }
 
+// True when every finite ln q of `f` is above -690 (ln 1e-300): q itself is representable.
+bool representableInQ(const Field& f) {
+  for (const double l : f.log_q.values()) {
+    if (std::isfinite(l) && l < -690.0) return false;
+  }
+  return true;
+}
+
 SolverOptions attemptOptions(const SolverOptions& options) {
   SolverOptions o = options;
   o.criterion = StopCriterion::RelativeResidual;
@@ -575,7 +584,9 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   // Galerkin levels first: 2-5x fewer cycles than dilated masks on the shared maps.
   using Mask = PaperMultigridOptions::CoarseMask;
   const SolverOptions attempt = attemptOptions(options);
-  LinearFmg fmg(problem, attempt, attemptCycles(options.hbvp, Mask::Galerkin), true, ws, gauge);
+  const Gauge shifted = rangeShift();
+  LinearFmg fmg(problem, attempt, attemptCycles(options.hbvp, Mask::Galerkin), true, ws,
+                gauge != nullptr ? gauge : &shifted);
   Solution s = fmg.run(initial);
   s.report.method = Method::Hbvp;
   s.report.path = gauge != nullptr ? SolvePath::GaugedQSpaceFmg : SolvePath::QSpaceFmg;
@@ -583,10 +594,11 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   // levels see no tail at all, still converge. Where the attempt spent its cycles near the
   // tolerance they continue from the field reached so far. Far from it nothing is tried: a
   // dilated FMG from the start did not converge on the shared maps where this attempt fails
-  // (docs/numerics.md, "Two paths").
+  // (docs/numerics.md, "Two paths"). The dilated levels solve for q itself, unshifted: only
+  // where q is representable.
   constexpr double kContinueBelow = 1e-2;
   if (!fmg.ranOutOfCycles() || !withinTime(options, s.report.time_ms) ||
-      !(s.report.residual <= kContinueBelow)) {
+      !(s.report.residual <= kContinueBelow) || !representableInQ(s.field)) {
     return s;
   }
   SolverOptions dilated = attempt;

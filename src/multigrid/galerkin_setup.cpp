@@ -37,7 +37,7 @@ struct Fine {
   /// its gauged stencil (q_level.hpp, Gauge), inherited by R A P with R = P^T.
   bool symmetric() const {
     if constexpr (std::is_same_v<Level, QLevel>) {
-      return L.epsilon == 0.0 || L.gauge.active();
+      return L.epsilon == 0.0 || L.gauge.drift();
     } else {
       return L.symmetric;
     }

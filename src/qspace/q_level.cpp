@@ -206,7 +206,7 @@ std::optional<Gauge> symmetricGauge(const Problem& pb) {
 
 Stencil fineStencil(const Problem& pb, const Gauge* gauge) {
   const Stencil s = stencilFor(pb.epsilon, pb.direction);
-  if (gauge == nullptr || !gauge->active()) return s;
+  if (gauge == nullptr || !gauge->drift()) return s;
   const double lr = std::sqrt(s.left * s.right), ud = std::sqrt(s.up * s.down);
   return {lr, lr, ud, ud};
 }
@@ -233,9 +233,10 @@ void makeFineLevel(const Problem& pb, QLevel& L, const Gauge* gauge) {
   }
   finishLevel(L, pb.epsilon, pb.direction, stencils);
   L.gauge = {};
-  if (gauge == nullptr || !gauge->active() || !L.uniform) return;
+  // A drift gauge needs one stencil for every cell; a shift alone does not.
+  if (gauge == nullptr || !gauge->active() || (gauge->drift() && !L.uniform)) return;
   L.gauge = *gauge;
-  L.s = fineStencil(pb, gauge);
+  if (L.uniform) L.s = fineStencil(pb, gauge);
   const auto stride = static_cast<std::size_t>(L.stride);
   for (std::size_t i : L.goals) {
     L.u[i] =

@@ -24,19 +24,36 @@ struct NodeRun {
   std::uint8_t reached;  // on a root: its component touches a goal
 };
 
-/// A change of unknown q = g u with g = exp(ax (px - x0) + ay (py - y0)) (padded coordinates
-/// px, py). For a uniform eps * v, ax = ln(w_l / w_r) / 2 and ay = ln(w_u / w_d) / 2 turn eq.
-/// (2) into u_c = sum c_nb u_nb with the symmetric weights c = sqrt(w_l w_r) (left, right) and
-/// sqrt(w_u w_d) (up, down), which sum to less than 1. q's exponential fall against the drift
-/// moves into g, which the field ln q = ln g + ln u takes exactly: at eps = 1 the q-space FMG
-/// gave up on Berlin_0_512 (relative residual 0.36 after 41 cycles) and random512-10-0 (q
-/// underflows), and converges on u (docs/numerics.md, "The drift's exponential").
+/// A change of unknown q = g u with g = exp(shift + ax (px - x0) + ay (py - y0)) (padded
+/// coordinates px, py). For a uniform eps * v, ax = ln(w_l / w_r) / 2 and ay = ln(w_u / w_d) / 2
+/// turn eq. (2) into u_c = sum c_nb u_nb with the symmetric weights c = sqrt(w_l w_r) (left,
+/// right) and sqrt(w_u w_d) (up, down), which sum to less than 1. q's exponential fall against
+/// the drift moves into g, which the field ln q = ln g + ln u takes exactly: at eps = 1 the
+/// q-space FMG gave up on Berlin_0_512 (relative residual 0.36 after 41 cycles) and
+/// random512-10-0 (q underflows), and converges on u (docs/numerics.md, "The drift's
+/// exponential"). A shift alone leaves the equation as it is and moves its range (rangeShift).
 struct Gauge {
   double ax = 0.0, ay = 0.0;  // per cell
-  double x0 = 0.0, y0 = 0.0;  // padded coordinates where g = 1: the map's centre
-  bool active() const { return ax != 0.0 || ay != 0.0; }
-  double logAt(double px, double py) const { return ax * (px - x0) + ay * (py - y0); }
+  double x0 = 0.0, y0 = 0.0;  // padded coordinates where g = e^shift: the map's centre
+  double shift = 0.0;         // ln g at (x0, y0)
+  bool active() const { return ax != 0.0 || ay != 0.0 || shift != 0.0; }
+  /// A drift gauge: the fine stencil becomes symmetric (a shift alone keeps it).
+  bool drift() const { return ax != 0.0 || ay != 0.0; }
+  double logAt(double px, double py) const { return shift + ax * (px - x0) + ay * (py - y0); }
 };
+/// The plain q-space attempt solves for u = q e^kRangeShift: eq. (2) is linear and homogeneous,
+/// so the cycles are the same and only the range moves. q <= 1, so u <= e^600 leaves e^109 of
+/// double's range above it, and below it q is representable down to e^-1308 (e^-1345 as
+/// subnormals) instead of e^-708: clutter of 20% at 1025^2 (ln q down to -923) converges in q
+/// space in 48 cycles instead of taking the log-space path (docs/numerics.md, "The range
+/// shift").
+constexpr double kRangeShift = 600.0;
+inline Gauge rangeShift() {
+  Gauge g;
+  g.shift = -kRangeShift;
+  return g;
+}
+
 /// The gauge that makes the fine operator of `problem` symmetric, or none: eps = 0 (already
 /// symmetric), a per-cell direction field, or a map so wide that g would leave e^+-600
 /// (u = q / g must stay far from overflow, and from underflow where q is not tiny).

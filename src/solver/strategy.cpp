@@ -23,11 +23,11 @@
 namespace hbvp::detail {
 namespace {
 
-// True when every finite ln q of `f` is far above double's underflow (ln 1e-300 = -690.8):
-// then q itself is representable and a q-space solve can start from it.
+// True when every finite ln q of `f` is far above the underflow of the q-space attempt's
+// unknown u = q e^kRangeShift (ln 1e-300 - kRangeShift): a q-space solve can start from it.
 bool withinDoubleRange(const Field& f) {
   for (const double l : f.log_q.values()) {
-    if (std::isfinite(l) && l < -690.0) return false;
+    if (std::isfinite(l) && l < -690.0 - kRangeShift) return false;
   }
   return true;
 }
