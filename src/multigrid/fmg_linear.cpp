@@ -311,7 +311,11 @@ class LinearFmg {
       if (!band.covers(L.h) && !(n < before)) bands_off_ = true;
       band = nextBand(k);
       if (finest) rep.history.push_back(n);
-      if (isDiverging(update, first) || !std::isfinite(n)) {
+      // A norm of +inf is not divergence: solved for u = q e^600 (rangeShift), a cell just
+      // above underflow beside neighbours e^700 larger has a relative residual past double's
+      // range, which later cycles settle. NaN is a breakdown; an infinite update is caught by
+      // isDiverging.
+      if (isDiverging(update, first) || std::isnan(n)) {
         reason = StopReason::Diverging;
         break;
       }
