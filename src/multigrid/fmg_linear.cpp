@@ -561,14 +561,6 @@ PaperMultigridOptions attemptCycles(const DefaultSolverOptions& hbvp,
   return mg;
 }
 
-// True when every finite ln q of `f` is above -690 (ln 1e-300): q itself is representable.
-bool representableInQ(const Field& f) {
-  for (const double l : f.log_q.values()) {
-    if (std::isfinite(l) && l < -690.0) return false;
-  }
-  return true;
-}
-
 SolverOptions attemptOptions(const SolverOptions& options) {
   SolverOptions o = options;
   o.criterion = StopCriterion::RelativeResidual;
@@ -602,7 +594,7 @@ Solution solveLinearAttempt(const Problem& problem, const SolverOptions& options
   // where q is representable.
   constexpr double kContinueBelow = 1e-2;
   if (!fmg.ranOutOfCycles() || !withinTime(options, s.report.time_ms) ||
-      !(s.report.residual <= kContinueBelow) || !representableInQ(s.field)) {
+      !(s.report.residual <= kContinueBelow) || !logQAtLeast(s.field, kRepresentableLogQ)) {
     return s;
   }
   SolverOptions dilated = attempt;

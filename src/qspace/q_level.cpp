@@ -244,6 +244,13 @@ void makeFineLevel(const Problem& pb, QLevel& L, const Gauge* gauge) {
   }
 }
 
+bool logQAtLeast(const Field& field, double floor) {
+  for (const double l : field.log_q.values()) {
+    if (std::isfinite(l) && l < floor) return false;
+  }
+  return true;
+}
+
 QLevel makeFineLevel(const Problem& pb) {
   QLevel L;
   makeFineLevel(pb, L);

@@ -48,6 +48,10 @@ struct Gauge {
 /// space in 48 cycles instead of taking the log-space path (docs/numerics.md, "The range
 /// shift").
 constexpr double kRangeShift = 600.0;
+/// ln 1e-300: where q (unshifted) is still far above double's underflow.
+constexpr double kRepresentableLogQ = -690.0;
+/// True when every finite ln q of `field` is at or above `floor`.
+bool logQAtLeast(const Field& field, double floor);
 inline Gauge rangeShift() {
   Gauge g;
   g.shift = -kRangeShift;

@@ -24,12 +24,9 @@ namespace hbvp::detail {
 namespace {
 
 // True when every finite ln q of `f` is far above the underflow of the q-space attempt's
-// unknown u = q e^kRangeShift (ln 1e-300 - kRangeShift): a q-space solve can start from it.
+// unknown u = q e^kRangeShift: a q-space solve can start from it.
 bool withinDoubleRange(const Field& f) {
-  for (const double l : f.log_q.values()) {
-    if (std::isfinite(l) && l < -690.0 - kRangeShift) return false;
-  }
-  return true;
+  return logQAtLeast(f, kRepresentableLogQ - kRangeShift);
 }
 
 // A q-space attempt's field is kept only when it meets the stopping rule the log-space path
