@@ -58,6 +58,16 @@ void expectComplete(const Problem& pb, const Solution& s) {
   testutil::expectInfExactlyAtCutCells(pb, s.field);
 }
 
+// The default solver on `map` and its own goal: its one q-space attempt kept, complete.
+Solution expectOneQSpaceAttempt(const OccupancyMap& map) {
+  const Problem pb = makeProblem(map, map.goals);
+  Solution s = solve(pb);
+  EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
+  EXPECT_EQ(s.report.attempts.size(), 1u) << s.report.note;
+  expectComplete(pb, s);
+  return s;
+}
+
 TEST(DefaultSolver, OpenEnvironmentsTakeTheLinearPathAndAgreeWithLogSpace) {
   for (const int n : {65, 129, 257}) {
     SCOPED_TRACE("n = " + std::to_string(n));
@@ -254,12 +264,7 @@ TEST(DefaultSolver, RoomsBehindThickWallsStayInQSpace) {
 #ifdef HBVP_SANITIZED_BUILD
   GTEST_SKIP() << "513^2, 34 cycles: Release build only";
 #endif
-  const OccupancyMap map = generateRooms({.width = 513, .height = 513, .seed = 1, .wall = 3});
-  const Problem pb = makeProblem(map, map.goals);
-  const Solution s = solve(pb);
-  EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
-  EXPECT_EQ(s.report.attempts.size(), 1u) << s.report.note;
-  expectComplete(pb, s);
+  expectOneQSpaceAttempt(generateRooms({.width = 513, .height = 513, .seed = 1, .wall = 3}));
 }
 
 TEST(DefaultSolver, FittedCoarseLevelsStayFiniteOnDeepSmallRooms) {
@@ -270,13 +275,8 @@ TEST(DefaultSolver, FittedCoarseLevelsStayFiniteOnDeepSmallRooms) {
 #ifdef HBVP_SANITIZED_BUILD
   GTEST_SKIP() << "513^2, 58 cycles: Release build only";
 #endif
-  const OccupancyMap map =
-      generateRooms({.width = 513, .height = 513, .seed = 1, .room = 8, .wall = 2});
-  const Problem pb = makeProblem(map, map.goals);
-  const Solution s = solve(pb);
-  EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
-  EXPECT_EQ(s.report.attempts.size(), 1u) << s.report.note;
-  expectComplete(pb, s);
+  expectOneQSpaceAttempt(
+      generateRooms({.width = 513, .height = 513, .seed = 1, .room = 8, .wall = 2}));
 }
 
 TEST(DefaultSolver, FieldsBelowDoublesRangeStayInQSpace) {
@@ -286,13 +286,8 @@ TEST(DefaultSolver, FieldsBelowDoublesRangeStayInQSpace) {
 #ifdef HBVP_SANITIZED_BUILD
   GTEST_SKIP() << "513^2, 58 cycles: Release build only";
 #endif
-  const OccupancyMap map =
-      generateClutter({.width = 513, .height = 513, .seed = 2, .density = 0.3});
-  const Problem pb = makeProblem(map, map.goals);
-  const Solution s = solve(pb);
-  EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
-  EXPECT_EQ(s.report.attempts.size(), 1u) << s.report.note;
-  expectComplete(pb, s);
+  const Solution s = expectOneQSpaceAttempt(
+      generateClutter({.width = 513, .height = 513, .seed = 2, .density = 0.3}));
   double deepest = 0.0;
   for (const double l : s.field.log_q.values()) {
     if (std::isfinite(l)) deepest = std::min(deepest, l);
