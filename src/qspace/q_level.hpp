@@ -44,9 +44,8 @@ struct Gauge {
 /// The plain q-space attempt solves for u = q e^kRangeShift: eq. (2) is linear and homogeneous,
 /// so the cycles are the same and only the range moves. q <= 1, so u <= e^600 leaves e^109 of
 /// double's range above it, and below it q is representable down to e^-1308 (e^-1345 as
-/// subnormals) instead of e^-708: clutter of 20% at 1025^2 (ln q down to -923) converges in q
-/// space in 48 cycles instead of taking the log-space path (docs/numerics.md, "The range
-/// shift").
+/// subnormals) instead of e^-708, so fields that fall below double's own range stay in q space
+/// (docs/numerics.md, "The range shift").
 constexpr double kRangeShift = 600.0;
 /// ln 1e-300: where q (unshifted) is still far above double's underflow.
 constexpr double kRepresentableLogQ = -690.0;
