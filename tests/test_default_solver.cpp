@@ -173,22 +173,27 @@ TEST(DefaultSolver, SymmetricGaugeOnlyForAUniformDriftWithinRange) {
   ASSERT_TRUE(g);
   EXPECT_DOUBLE_EQ(g->ax, 0.5 * std::log(1.0 / 3.0));  // w_l / w_r = (1/8) / (3/8)
   EXPECT_EQ(g->ay, 0.0);
-  EXPECT_DOUBLE_EQ(g->logAt(g->x0, g->y0), 0.0);
   detail::QLevel L;
   detail::makeFineLevel(pb, L, &*g);
   EXPECT_DOUBLE_EQ(L.s.left, std::sqrt(3.0) / 8.0);
   EXPECT_EQ(L.s.left, L.s.right);
   EXPECT_EQ(L.s.up, L.s.down);
+  // q = 1 at the goals, and the largest goal value of u = q / g is e^kRangeShift (u never
+  // exceeds it: the rest of double's range lies below).
+  double top = 0.0;
   for (const std::size_t i : L.goals) {
     const auto px = static_cast<double>(i % static_cast<std::size_t>(L.stride));
     const auto py = static_cast<double>(i / static_cast<std::size_t>(L.stride));
-    EXPECT_DOUBLE_EQ(L.u[i], std::exp(-g->logAt(px, py)));  // q = 1 at the goal
+    EXPECT_DOUBLE_EQ(L.u[i], std::exp(-g->logAt(px, py)));
+    top = std::max(top, -g->logAt(px, py));
   }
+  EXPECT_NEAR(top, detail::kRangeShift, 1e-9);
   // Per-cell directions: no single exponential to factor out.
   Problem field = pb;
   field.direction_field = Grid<Vec2>(pb.width(), pb.height(), Vec2{0.0, 1.0});
   EXPECT_FALSE(detail::symmetricGauge(field));
-  // g over e^600 on the map: u = q / g could overflow, or underflow where q does not.
+  // A corner farther along the drift from the goal than double's range: there u = q / g
+  // underflows for certain (it falls by |ax| = 1.83 a cell, 3,660 over the map).
   Problem wide = pb;
   wide.nodes = Grid<Node>(2000, 3, Node::Free);
   wide.nodes[{0, 1}] = Node::Goal;
@@ -326,6 +331,28 @@ TEST(DefaultSolver, DriftThatDefeatsTheQSpaceAttemptIsSolvedForU) {
   EXPECT_FALSE(s.report.attempts[0].kept);
   EXPECT_TRUE(s.report.attempts[1].kept);
   EXPECT_LE(s.report.attempts[0].time_ms + s.report.attempts[1].time_ms, s.report.time_ms);
+  expectComplete(pb, s);
+}
+
+TEST(DefaultSolver, GaugedAttemptKeepsTheRangeBelowItsGoal) {
+  // A strip 601 cells long at eps = 1.9 with the goal near its upwind end: q falls by about
+  // e^-3.7 a cell downwind, past even the shifted range, and u = q / g by e^-1.83. With g = 1
+  // at the map's centre the goal's u would be e^-531 and u would underflow within 100 cells;
+  // with the largest goal value at e^600 u stays in range over the whole strip.
+  OccupancyMap m;
+  m.cells = Grid<Occupancy>(601, 33, Occupancy::Free);
+  for (int x = 0; x < m.width(); x += 7) m.cells[{x, (x * 5) % 33}] = Occupancy::Obstacle;
+  m.goals = {{10, 16}};
+  ProblemOptions po;
+  po.perturbation.epsilon = 1.9;
+  const Problem pb = makeProblem(m, {}, po);
+  const Solution s = solve(pb);
+  EXPECT_EQ(s.report.path, SolvePath::GaugedQSpaceFmg) << s.report.note;
+  double deepest = 0.0;
+  for (const double l : s.field.log_q.values()) {
+    if (std::isfinite(l)) deepest = std::min(deepest, l);
+  }
+  EXPECT_LT(deepest, -1400.0);  // below the plain attempt's shifted range
   expectComplete(pb, s);
 }
 

@@ -42,7 +42,7 @@ const std::map<std::pair<std::string, int>, std::uint64_t>& expected() {
       {{"Berlin_0_512", 0}, 0x338adfe312b2e5c0ull},
       {{"Berlin_0_512", 1}, 0xdb8d2c9ccc1a6a78ull},
       {{"Milan_1_1024", 0}, 0xf2b3f60abe66847aull},
-      {{"Milan_1_1024", 1}, 0xedddc630520f6a7full},
+      {{"Milan_1_1024", 1}, 0x4acf4b2767a44abaull},
       {{"umass", 0}, 0x489952c14d3858d7ull},
       {{"umass", 1}, 0x7b3c79c3f9847fb6ull},
       {{"c_space", 0}, 0x7e42679e2ca5bef2ull},
@@ -60,7 +60,7 @@ const std::map<std::pair<std::string, int>, std::uint64_t>& expected() {
       {{"turtlebot3_world", 0}, 0xe59faead05aaf8b0ull},
       {{"turtlebot3_world", 1}, 0xcde2dd6348041745ull},
       {{"nav2_warehouse", 0}, 0x8ceea91acdce30abull},
-      {{"nav2_warehouse", 1}, 0xaec784e349a9dd6aull},
+      {{"nav2_warehouse", 1}, 0x96e888ae14e37696ull},
   };
   return table;
 }

@@ -193,14 +193,34 @@ std::optional<Gauge> symmetricGauge(const Problem& pb) {
   Gauge g;
   g.ax = 0.5 * std::log(s.left / s.right);
   g.ay = 0.5 * std::log(s.up / s.down);
-  // Interior padded columns 1..w: g = 1 at the centre, |ln g| <= (|ax| w + |ay| h) / 2.
+  if (!g.drift()) return std::nullopt;
   g.x0 = 0.5 * (pb.width() + 1);
   g.y0 = 0.5 * (pb.height() + 1);
-  constexpr double kMaxLogGauge = 600.0;
-  if (!g.active() ||
-      0.5 * (std::abs(g.ax) * pb.width() + std::abs(g.ay) * pb.height()) > kMaxLogGauge) {
-    return std::nullopt;
+  // u <= max over the goals of 1 / g (the gauged weights sum to less than 1), so the shift
+  // puts the largest goal value at e^kRangeShift, as the plain attempt's range shift does: the
+  // rest of double's range lies below it. In open space u falls by |ax| a cell along x and |ay|
+  // along y away from the goal (the absorption of the gauged stencil), so a corner farther than
+  // kRangeShift + 700 from every goal by that measure underflows for certain: no gauge there.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double w = pb.width(), h = pb.height();
+  const double corners[4][2] = {{1.0, 1.0}, {w, 1.0}, {1.0, h}, {w, h}};  // padded
+  double top = -kInf;                            // max over the goals of -ln g (shift 0)
+  double nearest[4] = {kInf, kInf, kInf, kInf};  // per corner: the nearest goal's drift decay
+  for (int y = 0; y < pb.height(); ++y) {
+    for (int x = 0; x < pb.width(); ++x) {
+      if (pb.nodes(x, y) != Node::Goal) continue;
+      const double px = x + 1.0, py = y + 1.0;
+      top = std::max(top, -g.logAt(px, py));
+      for (int k = 0; k < 4; ++k) {
+        nearest[k] = std::min(nearest[k], std::abs(g.ax) * std::abs(corners[k][0] - px) +
+                                              std::abs(g.ay) * std::abs(corners[k][1] - py));
+      }
+    }
   }
+  if (top == -kInf) return std::nullopt;    // no goal (Problem::validate rejects it)
+  constexpr double kUnderflowLogU = 700.0;  // below ln u = 0: double's normal range ends at -708
+  if (*std::max_element(nearest, nearest + 4) > kRangeShift + kUnderflowLogU) return std::nullopt;
+  g.shift = top - kRangeShift;
   return g;
 }
 

@@ -58,8 +58,10 @@ inline Gauge rangeShift() {
 }
 
 /// The gauge that makes the fine operator of `problem` symmetric, or none: eps = 0 (already
-/// symmetric), a per-cell direction field, or a map so wide that g would leave e^+-600
-/// (u = q / g must stay far from overflow, and from underflow where q is not tiny).
+/// symmetric), a per-cell direction field, or a map whose corners lie so far from every goal
+/// along the drift that u = q / g underflows there for certain. Its shift puts the largest
+/// goal value 1 / g at e^kRangeShift (u never exceeds it), which leaves the rest of double's
+/// range below.
 std::optional<Gauge> symmetricGauge(const Problem& problem);
 
 /// The first and last interior column (padded) of one row holding a node that a smoother
