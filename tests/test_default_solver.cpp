@@ -356,6 +356,25 @@ TEST(DefaultSolver, GaugedAttemptKeepsTheRangeBelowItsGoal) {
   expectComplete(pb, s);
 }
 
+TEST(DefaultSolver, LogSpacePolishSweepsWhereItsKrylovSolveDiverges) {
+#ifdef HBVP_SANITIZED_BUILD
+  GTEST_SKIP() << "513^2 in log space: Release build only";
+#endif
+  // Clutter of 40% at eps = 1.9: both q-space attempts underflow, and the band sweep leaves a
+  // relative residual of 1.5e-6. The polish's BiCGStab, preconditioned by the aggregation
+  // V-cycle, diverges from its first iteration on this drift; applying its last iterate made
+  // every cycle worse (1e6 after five: "diverging", 20% of the cells valid). Its best iterate
+  // is d = 0, so the polish goes on by downwind Gauss-Seidel sweeps, and one suffices.
+  const OccupancyMap m = generateClutter({.width = 513, .height = 513, .seed = 1, .density = 0.4});
+  ProblemOptions po;
+  po.perturbation.epsilon = 1.9;
+  const Problem pb = makeProblem(m, m.goals, po);
+  const Solution s = solve(pb);
+  EXPECT_EQ(s.report.path, SolvePath::LogSpace) << s.report.note;
+  EXPECT_NE(s.report.note.find("Gauss-Seidel sweeps"), std::string::npos) << s.report.note;
+  expectComplete(pb, s);
+}
+
 TEST(DefaultSolver, WarmStartKeepsThePathOfTheColdSolve) {
   // Open map: the previous field is within double's range, so V-cycles in q-space from it.
   EnvironmentOptions eo;

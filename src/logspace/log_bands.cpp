@@ -84,8 +84,9 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
     for (std::size_t j = 0; j < n; ++j) {
       sys.rhs[j] += 1.0 - sys.b[0][j] - sys.b[1][j] - sys.b[2][j] - sys.b[3][j];
     }
-    const KrylovResult kr =
-        solveBicgstab(sys, amg, d, ws.work, 0.0, kBandKrylov, 1e-300, 1e-13, true, stop);
+    const KrylovResult kr = solveBicgstab(
+        sys, amg, d, ws.work,
+        {.max_iterations = kBandKrylov, .floor = 1e-300, .rel2 = 1e-13, .solve_for_w = true}, stop);
     stats.krylov_iterations += kr.iterations;
     if (stop()) {  // no second stage for a band whose first one was cut short
       for (std::uint32_t i : band) l[i] = kNegInf;
@@ -99,8 +100,9 @@ const std::vector<double>& bandSweep(const PaddedProblem& pp, LogWorkspace& ws, 
     for (std::size_t j = 0; j < n; ++j) lc[j] = d[j] >= wmin ? lref + std::log(d[j]) : kNegInf;
     sys.setCoefficients(lc);
     amg.update();
-    const KrylovResult k2 =
-        solveBicgstab(sys, amg, d, ws.work, kPolishTarget, stage2_budget, 0.05, 0.0, false, stop);
+    const KrylovResult k2 = solveBicgstab(
+        sys, amg, d, ws.work,
+        {.target = kPolishTarget, .max_iterations = stage2_budget, .floor = 0.05}, stop);
     stats.krylov_iterations += k2.iterations;
     for (std::size_t j = 0; j < n; ++j) lc[j] += std::log(std::max(1.0 + d[j], 0.05));
     // Cells that do not satisfy eq. (2) to a small relative residual fail too (a meaningless

@@ -1,6 +1,7 @@
 #pragma once
 // Shared pieces of the log-space solvers: a padded copy of the problem (one ring of obstacle
 // cells around the map, so neighbour access needs no bounds checks) and report helpers.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -32,6 +33,18 @@ struct PaddedProblem {
            static_cast<std::size_t>(x + 1);
   }
 };
+
+/// Eq. (2) for l = ln q at free cell i: the log-sum-exp of its neighbours' l + ln a, which
+/// never under- or overflows however small q is; -inf where every neighbour is -inf.
+inline double logRelaxed(const PaddedProblem& pp, const std::vector<double>& l, std::size_t i) {
+  const double n0 = l[i + pp.offset[0]], n1 = l[i + pp.offset[1]], n2 = l[i + pp.offset[2]],
+               n3 = l[i + pp.offset[3]];
+  const double m = std::max(std::max(n0, n1), std::max(n2, n3));
+  if (m == kNegInf) return kNegInf;
+  const double s = pp.weight[0][i] * std::exp(n0 - m) + pp.weight[1][i] * std::exp(n1 - m) +
+                   pp.weight[2][i] * std::exp(n2 - m) + pp.weight[3][i] * std::exp(n3 - m);
+  return m + std::log(s);
+}
 
 /// Copies the interior of a padded l array into a Field (ln q) of the map's size.
 Field unpadField(const PaddedProblem& pp, const std::vector<double>& l);

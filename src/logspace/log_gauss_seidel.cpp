@@ -23,12 +23,8 @@ double sweepColour(const PaddedProblem& pp, std::vector<double>& l, int colour) 
     for (int x = x0; x < pp.width - 1; x += 2) {
       const std::size_t i = static_cast<std::size_t>(y * w + x);
       if (pp.nodes[i] != Node::Free) continue;
-      const double n0 = l[i - 1], n1 = l[i + 1], n2 = l[i - w], n3 = l[i + w];
-      const double m = std::max(std::max(n0, n1), std::max(n2, n3));
-      if (m == kNegInf) continue;  // not reached yet: q stays 0
-      const double s = pp.weight[0][i] * std::exp(n0 - m) + pp.weight[1][i] * std::exp(n1 - m) +
-                       pp.weight[2][i] * std::exp(n2 - m) + pp.weight[3][i] * std::exp(n3 - m);
-      const double v = m + std::log(s);
+      const double v = logRelaxed(pp, l, i);
+      if (v == kNegInf) continue;  // not reached yet: q stays 0
       const double d =
           l[i] == kNegInf ? std::numeric_limits<double>::infinity() : std::abs(v - l[i]);
       change = std::max(change, d);

@@ -28,6 +28,9 @@ namespace {
 // poor inner solve cannot produce NaN or throw cells to -inf.
 constexpr double kFloor = 0.05;
 constexpr int kMaxKrylovPerCycle = 400;
+// A polish solve stops after this many BiCGStab iterations that found no iterate with a smaller
+// predicted residual, and keeps its best (w_krylov.hpp, KrylovOptions::stall).
+constexpr int kKrylovStall = 100;
 // A warm start is worth it only while it is much cheaper than the cold path: it gets a few
 // short cycles and must be near the tolerance after three, else the cold path takes over.
 constexpr int kWarmKrylovPerCycle = 60;
@@ -62,6 +65,25 @@ Solution stopped(const Problem& problem, const LogScratch& s, const std::vector<
                  const SolverOptions& options, const Stopwatch& clock, const BandStats& bands) {
   return fromEstimate(problem, s, l, options, clock, bands, StopReason::TimeLimit,
                       maxRelativeResidualPadded(s.pp, l));
+}
+
+/// One Gauss-Seidel sweep of eq. (2) in log space over the unknowns of `sys`, goal side first
+/// (the reverse of their numbering), in `padded` (which holds l on those cells on return, as
+/// `l` does). Returns max |change of l|.
+double downwindSweep(const PaddedProblem& pp, const WSystem& sys, std::vector<double>& l,
+                     std::vector<double>& padded) {
+  const std::size_t n = sys.n;
+  for (std::size_t j = 0; j < n; ++j) padded[sys.cell[j]] = l[j];
+  double change = 0.0;
+  for (std::size_t j = n; j-- > 0;) {
+    const std::size_t i = sys.cell[j];
+    const double v = std::min(logRelaxed(pp, padded, i), 0.0);  // q < 1 at every free cell
+    if (v == kNegInf) continue;
+    change = std::max(change, std::abs(v - padded[i]));
+    padded[i] = v;
+    l[j] = v;
+  }
+  return change;
 }
 
 /// Step 2 from the padded estimate `init` on the cells of `order` (goal side first): polish
@@ -112,6 +134,13 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
   int cycles = 0;
   double first = -1.0;
   double last_update = std::numeric_limits<double>::infinity();
+  // Where the w-system's Krylov solve finds no iterate better than d = 0 (at eps = 1.9 on
+  // clutter of 40% the preconditioned BiCGStab diverged from its first iteration, and the
+  // cycles that applied its last iterate anyway diverged with it), the remaining cycles are
+  // downwind Gauss-Seidel sweeps in log space: eq. (2) cell by cell from the goal outwards,
+  // the way the drift carries information.
+  bool sweeping = false;
+  int sweeps = 0;
   for (;;) {
     const double res = n == 0 ? 0.0 : sys.setCoefficients(l);
     if (first < 0.0) first = res;
@@ -139,17 +168,28 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
     if (give_up_when_slow && cycles >= 3 && res > 1e3 * options.tolerance) {
       break;  // too far from converging for a warm start (IterationLimit: the caller goes cold)
     }
-    const int budget = std::min(krylov_per_cycle, options.max_iterations - rep.iterations);
-    amg.update();
-    const KrylovResult kr = solveBicgstab(sys, amg, d, ws.work, target, budget, kFloor, 0.0, false,
-                                          [&] { return options.stopRequested(1e-3 * clock.ms()); });
-    rep.iterations += std::max(kr.iterations, 1);
+    if (!sweeping) {
+      const int budget = std::min(krylov_per_cycle, options.max_iterations - rep.iterations);
+      amg.update();
+      const KrylovResult kr = solveBicgstab(
+          sys, amg, d, ws.work,
+          {.target = target, .max_iterations = budget, .floor = kFloor, .stall = kKrylovStall},
+          [&] { return options.stopRequested(1e-3 * clock.ms()); });
+      rep.iterations += std::max(kr.iterations, 1);
+      sweeping = !(kr.predicted < res);
+    }
     ++cycles;
     double update = 0.0;
-    for (std::size_t j = 0; j < n; ++j) {
-      const double step = std::log(std::max(1.0 + d[j], kFloor));
-      update = std::max(update, std::abs(step));
-      l[j] = std::min(l[j] + step, 0.0);  // q < 1 at every free cell
+    if (sweeping) {
+      update = downwindSweep(pp, sys, l, padded);
+      ++sweeps;
+      ++rep.iterations;
+    } else {
+      for (std::size_t j = 0; j < n; ++j) {
+        const double step = std::log(std::max(1.0 + d[j], kFloor));
+        update = std::max(update, std::abs(step));
+        l[j] = std::min(l[j] + step, 0.0);  // q < 1 at every free cell
+      }
     }
     last_update = update;
     if (!by_residual) {
@@ -160,6 +200,10 @@ Solution polish(const Problem& problem, LogScratch& s, const std::vector<std::ui
   for (std::size_t j = 0; j < n; ++j) padded[sys.cell[j]] = l[j];
   Solution sol{unpadField(pp, padded), {}};
   rep.max_relative_residual = maxRelativeResidualPadded(pp, padded);
+  if (sweeps > 0) {
+    rep.note = "the polish's Krylov solve made no progress: " + std::to_string(sweeps) +
+               " downwind Gauss-Seidel sweeps in log space instead";
+  }
   rep.time_ms = clock.ms();
   // One entry per grid: the aggregation levels have no width x height, so they are reported
   // as (unknowns x 1); their time is part of the fine level's (the cycles are not split).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "util/worst.hpp"
 
@@ -28,12 +29,21 @@ double predicted(const std::vector<double>& res, const std::vector<double>& d, s
 }  // namespace
 
 KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d, KrylovWork& w,
-                           double target, int max_iterations, double floor, double rel2,
-                           bool solve_for_w, const std::function<bool()>& stop) {
-  const double shift = solve_for_w ? 0.0 : 1.0;
+                           const KrylovOptions& o, const std::function<bool()>& stop) {
+  const double shift = o.solve_for_w ? 0.0 : 1.0;
+  const double target = o.target, floor = o.floor;
   const std::size_t n = sys.n;
   KrylovResult res;
   std::fill(d.begin(), d.end(), 0.0);
+  // With o.stall: the least predicted residual so far, its iterate in w.best, and when.
+  double least = std::numeric_limits<double>::infinity();
+  int least_at = 0;
+  const auto keep = [&](double predicted) {
+    if (o.stall == 0 || !(predicted < least)) return;
+    least = predicted;
+    least_at = res.iterations;
+    std::copy(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(n), w.best.begin());
+  };
   w.r = sys.rhs;
   w.r[n] = 0.0;
   w.rhat = w.r;
@@ -41,9 +51,11 @@ KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d
   std::fill(w.v.begin(), w.v.end(), 0.0);
   double rho = 1.0, alpha = 1.0, omega = 1.0;
   res.predicted = predicted(w.r, d, n, floor, shift);
-  const double stop2 = rel2 * rel2 * dot(w.r, w.r, n);
-  while (res.predicted > target && res.iterations < max_iterations) {
+  keep(res.predicted);
+  const double stop2 = o.rel2 * o.rel2 * dot(w.r, w.r, n);
+  while (res.predicted > target && res.iterations < o.max_iterations) {
     if (stop && stop()) break;  // a time limit or an interrupt, between iterations
+    if (o.stall > 0 && res.iterations - least_at >= o.stall) break;
     const double rho_new = dot(w.rhat, w.r, n);
     if (rho_new == 0.0 || !std::isfinite(rho_new)) {
       res.breakdown = true;
@@ -64,6 +76,7 @@ KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d
     ++res.iterations;
     for (std::size_t j = 0; j < n; ++j) d[j] += alpha * w.phat[j];
     const double ps = predicted(w.s, d, n, floor, shift);
+    keep(ps);
     if (ps <= target || dot(w.s, w.s, n) <= stop2) {
       res.predicted = ps;
       break;
@@ -82,11 +95,16 @@ KrylovResult solveBicgstab(const WSystem& sys, WAmg& amg, std::vector<double>& d
       w.r[j] = w.s[j] - omega * w.t[j];
     }
     res.predicted = predicted(w.r, d, n, floor, shift);
+    keep(res.predicted);
     if (dot(w.r, w.r, n) <= stop2) break;
     if (omega == 0.0) {
       res.breakdown = true;
       break;
     }
+  }
+  if (o.stall > 0 && least < res.predicted) {
+    std::copy(w.best.begin(), w.best.begin() + static_cast<std::ptrdiff_t>(n), d.begin());
+    res.predicted = least;
   }
   d[n] = 0.0;
   return res;
