@@ -16,6 +16,7 @@
 #include "multigrid/attempt_monitor.hpp"
 #include "multigrid/fmg.hpp"
 #include "qspace/q_level.hpp"
+#include "shared_maps.hpp"
 #include "solve_oracle.hpp"
 #include "test_field_checks.hpp"
 #include "test_logspace_util.hpp"
@@ -302,9 +303,9 @@ TEST(DefaultSolver, FieldsBelowDoublesRangeStayInQSpace) {
 
 TEST(DefaultSolver, DeepRoomsConvergeInQSpaceAfterALongPlateau) {
   // Rooms joined by one-cell doors: the max-norm plateaus while the front moves through the
-  // deep rooms, then converges (eps = 0: near 0.2 for about 30 cycles, 78 in all; eps = 1: at
-  // 0.31-0.33 from cycle 21 to 131, 150 in all). Rules that judged the pace gave up here and
-  // paid for the log-space path, 5-7 times slower.
+  // deep rooms, then converges (eps = 0: near 0.2 for about 30 cycles, 78 in all; eps = 1, for
+  // u = q / g: 125 cycles; for q it stayed at 0.31-0.33 from cycle 21 to 131, 150 in all).
+  // Rules that judged the pace gave up here and paid for the log-space path, 5-7 times slower.
 #ifdef HBVP_SANITIZED_BUILD
   GTEST_SKIP() << "513^2, up to 150 cycles: Release build only";
 #endif
@@ -314,23 +315,44 @@ TEST(DefaultSolver, DeepRoomsConvergeInQSpaceAfterALongPlateau) {
     po.perturbation.epsilon = eps;
     const Problem pb = makeProblem(map, map.goals, po);
     const Solution s = solve(pb);
-    EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << "eps " << eps << ": " << s.report.note;
+    EXPECT_EQ(s.report.path, eps == 0.0 ? SolvePath::QSpaceFmg : SolvePath::GaugedQSpaceFmg)
+        << "eps " << eps << ": " << s.report.note;
     EXPECT_EQ(s.report.attempts.size(), 1u) << "eps " << eps << ": " << s.report.note;
     expectComplete(pb, s);
   }
 }
 
 TEST(DefaultSolver, DriftThatDefeatsTheQSpaceAttemptIsSolvedForU) {
-  // At eps = 1.9 the q-space FMG diverges on this map (q spans too much range); the FMG on
-  // u = q / g converges, so the log-space solver is not needed.
+  // At eps = 1.9 the q-space FMG for q diverges on this map (q spans too much range); the FMG
+  // on u = q / g, which goes first where the gauge is offered, converges, so neither the
+  // attempt for q nor the log-space solver runs.
   const Problem pb = environment(513, 1.9);
+  EXPECT_FALSE(detail::solveLinearAttempt(pb, SolverOptions{}).report.converged());
   const Solution s = solve(pb);
   EXPECT_EQ(s.report.path, SolvePath::GaugedQSpaceFmg) << s.report.note;
+  ASSERT_EQ(s.report.attempts.size(), 1u);
+  EXPECT_TRUE(s.report.attempts[0].kept);
+  expectComplete(pb, s);
+}
+
+TEST(DefaultSolver, AttemptForQFollowsWhereUUnderflows) {
+#ifdef HBVP_SANITIZED_BUILD
+  GTEST_SKIP() << "512^2, two q-space attempts: Release build only";
+#endif
+  // 8room_000 at eps = 1.9: u = q / g underflows in the dead-end rooms against the drift
+  // while q stays in range, so the attempt for q, second, keeps the field.
+  const OccupancyMap m = testing::loadSharedMap("8room_000");
+  ProblemOptions po;
+  po.perturbation.epsilon = 1.9;
+  const Problem pb = makeProblem(m, m.goals, po);
+  const Solution s = solve(pb);
+  EXPECT_EQ(s.report.path, SolvePath::QSpaceFmg) << s.report.note;
   ASSERT_EQ(s.report.attempts.size(), 2u);
-  EXPECT_EQ(s.report.attempts[0].path, SolvePath::QSpaceFmg);
+  EXPECT_EQ(s.report.attempts[0].path, SolvePath::GaugedQSpaceFmg);
   EXPECT_FALSE(s.report.attempts[0].kept);
   EXPECT_TRUE(s.report.attempts[1].kept);
   EXPECT_LE(s.report.attempts[0].time_ms + s.report.attempts[1].time_ms, s.report.time_ms);
+  EXPECT_NE(s.report.note.find("solved for q"), std::string::npos) << s.report.note;
   expectComplete(pb, s);
 }
 

@@ -57,9 +57,9 @@ SolveReport checkMap(const std::string& name, const OccupancyMap& map, double ep
   EXPECT_LE(mrr, 1e-3);                       // the issue's bound
   EXPECT_LE(mrr, SolverOptions{}.tolerance);  // and the default tolerance is honoured
   testutil::expectInfExactlyAtCutCells(pb, s.field);
-  // Issue 3 (e): every cycle of the log-space polish contracts. (The q-space path stops
-  // on the max-norm of the relative residual, which is not monotone in its first cycles.)
-  if (s.report.path != SolvePath::QSpaceFmg) {
+  // Issue 3 (e): every cycle of the log-space polish contracts. (The q-space paths stop
+  // on the max-norm of the relative residual, which is not monotone in their first cycles.)
+  if (s.report.path == SolvePath::LogSpace) {
     for (std::size_t i = 1; i < s.report.history.size(); ++i) {
       EXPECT_LT(s.report.history[i], s.report.history[i - 1]) << "cycle " << i;
     }

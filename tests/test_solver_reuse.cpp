@@ -71,8 +71,11 @@ TEST(SolverReuse, SameFieldsAsFreshSolvesAcrossMapSizes) {
       const Solution reused = solver.solve(*p);
       expectSameField(fresh, reused);
       if (o.method == Method::Hbvp && o.hbvp.linear_first) {
-        // The default took the q-space path, the one that uses the workspace.
-        EXPECT_EQ(reused.report.path, SolvePath::QSpaceFmg) << reused.report.note;
+        // The default took a q-space path, the one that uses the workspace (for u = q / g
+        // where eps > 0).
+        EXPECT_EQ(reused.report.path,
+                  p->epsilon > 0.0 ? SolvePath::GaugedQSpaceFmg : SolvePath::QSpaceFmg)
+            << reused.report.note;
       }
     }
   }

@@ -1,7 +1,7 @@
 // The default solver's strategy (Method::Hbvp), and the dispatch of every
 // method: the free cells' box first, then an exact elimination where free space is a tree
-// (of cells or of corridors), else the q-space FMG, for eps > 0 a second q-space attempt for
-// u = q / g, and the log-space multigrid where q leaves double's range (docs/numerics.md).
+// (of cells or of corridors), else the q-space FMG (for eps > 0 first for u = q / g, then for
+// q), and the log-space multigrid where q leaves double's range (docs/numerics.md).
 #include "solver/strategy.hpp"
 
 #include <algorithm>
@@ -100,38 +100,41 @@ Solution solveDefault(const Problem& problem, const SolverOptions& options, Solv
     s.report.attempts = {attemptOf(s.report, true, false)};
     return s;
   }
-  Solution fast = solveLinearAttempt(problem, options, nullptr, fmgScratch(ws));
-  const bool fast_kept = meetsTolerance(fast, options);
-  // Kept, or no time left for another path (its field, not converged, is what there is).
-  if (fast_kept || fast.report.reason == StopReason::TimeLimit) {
-    fast.report.attempts = {attemptOf(fast.report, true, false)};
-    return fast;
-  }
-  std::string why = whyNotKept(fast.report);
-  std::vector<SolveAttempt> tried = {attemptOf(fast.report, false, false, why)};
-  double spent_ms = fast.report.time_ms;
   // With a drift (eps > 0), q falls exponentially against it, which the q-space cycles can
   // neither represent (underflow) nor converge on in relative terms. The same FMG on u = q / g
   // (q_level.hpp, Gauge) solves the same problem with a symmetric operator, an absorption in
-  // place of the drift. It is the second try, so every map that converged in q keeps that
-  // field (8room_000 at eps = 1 underflows in u instead).
-  if (const std::optional<Gauge> gauge = symmetricGauge(problem)) {
-    Solution gauged = solveLinearAttempt(problem, withTimeSpent(options, spent_ms), nullptr,
-                                         fmgScratch(ws), &*gauge);
-    const bool kept = meetsTolerance(gauged, options);
-    if (kept || gauged.report.reason == StopReason::TimeLimit) {
-      gauged.report.attempts = {attemptOf(gauged.report, true, false)};
-      after(std::move(tried), gauged);
-      gauged.report.time_ms += spent_ms;
-      gauged.report.note = why +
-                           (kept ? ": solved for u = q / g, the drift's exponential g factored out"
-                                 : "; the attempt for u = q / g hit the time limit") +
-                           (gauged.report.note.empty() ? "" : "; " + gauged.report.note);
-      return gauged;
+  // place of the drift, and goes first where the gauge is offered: at eps = 1 it converged
+  // wherever the attempt for q did, in 1.1-2.2 times less time on the generated 513^2 maps,
+  // and at eps = 1.9 it spares the attempt for q that mostly fails there (docs/numerics.md,
+  // "The drift's exponential"). The attempt for q follows where it was not kept (8room_000 at
+  // eps = 1.9: u underflows, q converges).
+  const std::optional<Gauge> gauge = symmetricGauge(problem);
+  std::vector<const Gauge*> gauges;  // null: the attempt for q itself
+  if (gauge) gauges.push_back(&*gauge);
+  gauges.push_back(nullptr);
+  std::vector<SolveAttempt> tried;
+  std::string why;
+  double spent_ms = 0.0;
+  for (const Gauge* g : gauges) {
+    Solution attempt =
+        solveLinearAttempt(problem, withTimeSpent(options, spent_ms), nullptr, fmgScratch(ws), g);
+    const bool kept = meetsTolerance(attempt, options);
+    // Kept, or no time left for another path (its field, not converged, is what there is).
+    if (kept || attempt.report.reason == StopReason::TimeLimit) {
+      attempt.report.attempts = {attemptOf(attempt.report, true, false)};
+      after(std::move(tried), attempt);
+      attempt.report.time_ms += spent_ms;
+      if (!why.empty()) {
+        attempt.report.note = why +
+                              (kept ? ": solved for q" : "; the attempt for q hit the time limit") +
+                              (attempt.report.note.empty() ? "" : "; " + attempt.report.note);
+      }
+      return attempt;
     }
-    tried.push_back(attemptOf(gauged.report, false, false, whyNotKept(gauged.report)));
-    why += "; for u = q / g, " + whyNotKept(gauged.report);
-    spent_ms += gauged.report.time_ms;
+    const std::string failed = whyNotKept(attempt.report);
+    tried.push_back(attemptOf(attempt.report, false, false, failed));
+    why += g != nullptr ? "for u = q / g, " + failed : (why.empty() ? "" : "; ") + failed;
+    spent_ms += attempt.report.time_ms;
   }
   Solution slow = solveLogMultigrid(problem, withTimeSpent(options, spent_ms), logScratch(ws));
   slow.report.attempts = {attemptOf(slow.report, true, false)};
