@@ -26,7 +26,7 @@ struct FmgScratch {
 /// levels kept from earlier solves (null: allocated afresh).
 Solution solveMultigridLinear(const Problem& problem, const SolverOptions& options,
                               FmgScratch* scratch = nullptr);
-/// The default solver's first try: the q-space FMG with Galerkin coarse levels to the
+/// The default solver's q-space attempts: the FMG with Galerkin coarse levels to the
 /// relative-residual tolerance (dilated-mask V-cycles continue from its field if it spent its
 /// cycles near the tolerance), giving up early (with a note) when it cannot get there. With
 /// `initial` (replanning): V-cycles on the finest level from that field instead of the FMG.

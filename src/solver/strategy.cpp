@@ -103,11 +103,10 @@ Solution solveDefault(const Problem& problem, const SolverOptions& options, Solv
   // With a drift (eps > 0), q falls exponentially against it, which the q-space cycles can
   // neither represent (underflow) nor converge on in relative terms. The same FMG on u = q / g
   // (q_level.hpp, Gauge) solves the same problem with a symmetric operator, an absorption in
-  // place of the drift, and goes first where the gauge is offered: at eps = 1 it converged
-  // wherever the attempt for q did, in 1.1-2.2 times less time on the generated 513^2 maps,
-  // and at eps = 1.9 it spares the attempt for q that mostly fails there (docs/numerics.md,
-  // "The drift's exponential"). The attempt for q follows where it was not kept (8room_000 at
-  // eps = 1.9: u underflows, q converges).
+  // place of the drift. It goes first where the gauge is offered: it converged wherever the
+  // attempt for q did at eps = 0.5 and 1, mostly in fewer cycles, and at eps = 1.9 where that
+  // attempt mostly fails (docs/numerics.md, "The drift's exponential"). The attempt for q
+  // follows where it was not kept (8room_000 at eps = 1.9: u underflows, q converges).
   const std::optional<Gauge> gauge = symmetricGauge(problem);
   std::vector<const Gauge*> gauges;  // null: the attempt for q itself
   if (gauge) gauges.push_back(&*gauge);
