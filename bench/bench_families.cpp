@@ -10,6 +10,8 @@
 //   build/test/bench/bench_families --pictures docs/images   one 257^2 picture of each family
 //   build/test/bench/bench_families --max-size 1025   no generated map above 1025^2 (and
 //                                                     --min-size N: none below N^2)
+//   build/test/bench/bench_families --epsilon 1       eq. (1)'s perturbation eps, v = (1, 0)
+//                                                     (the searches do not see it)
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -166,7 +168,7 @@ int main(int argc, char** argv) {
   CLI::App app{"hbvp default solver against Dijkstra and A* on map families"};
   bool quick = false;
   int seeds = 2, repeat = 3, min_size = 0, max_size = 2049;
-  double limit_s = 60.0;
+  double limit_s = 60.0, epsilon = 0.0;
   std::string only;
   app.add_flag("--quick", quick, "smaller sizes, one seed");
   app.add_option("--seeds", seeds, "seeds per family")->check(CLI::Range(1, 100));
@@ -178,6 +180,8 @@ int main(int argc, char** argv) {
                  "write one picture of each family to this folder, and stop");
   app.add_option("--min-size", min_size, "skip generated maps smaller than this side, cells");
   app.add_option("--max-size", max_size, "skip generated maps larger than this side, cells");
+  app.add_option("--epsilon", epsilon, "perturbation eps of eq. (1), direction (1, 0)")
+      ->check(CLI::Range(0.0, 1.999));
   CLI11_PARSE(app, argc, argv);
   if (quick) seeds = 1;
   if (!pictures.empty()) {
@@ -186,6 +190,9 @@ int main(int argc, char** argv) {
   }
 
   std::vector<Row> rows;
+  ProblemOptions po;
+  po.perturbation.epsilon = epsilon;
+  if (epsilon > 0.0) std::printf("eps = %g, v = (1, 0)\n\n", epsilon);
   std::printf(
       "| family | map | size | path | cycles | hbvp ms | Dijkstra ms | A* ms | hbvp / Dijkstra | "
       "hbvp / A* | valid | rel. residual |\n");
@@ -196,9 +203,10 @@ int main(int argc, char** argv) {
     row.name = c.name;
     try {
       const OccupancyMap map = c.make();
-      const Problem pb = makeProblem(map, {});
+      const Problem pb = makeProblem(map, {}, po);
       row.width = pb.width(), row.height = pb.height();
       SolverOptions so;
+      so.threads = 1;  // one core, as the searches (the default is every hardware thread)
       so.time_limit_s = limit_s;
       std::vector<double> th, td, ta;
       Solution sol;

@@ -52,6 +52,7 @@ void solveMap(benchmark::State& state, testing::SharedMap sm, Method method, dou
   po.perturbation.direction = {1.0, 0.0};
   const Problem pb = makeProblem(mapNamed(sm), {}, po);
   SolverOptions so;
+  so.threads = 1;  // one core (the default is every hardware thread)
   so.method = method;
   if (method != Method::Hbvp) so.time_limit_s = limitSeconds();
   if (tolerance > 0.0) so.tolerance = tolerance;

@@ -289,6 +289,7 @@ int main(int argc, char** argv) try {
     paper.paper.coarse_mask = PaperMultigridOptions::CoarseMask::Dilated;
     rep.convergence.push_back(convergence(n, "HBVP paper mode, dilated masks", paper));
     SolverOptions def;
+    def.threads = 1;  // one core (the default is every hardware thread)
     def.time_limit_s = 30.0;
     rep.convergence.push_back(convergence(n, "hbvp default (robust)", def));
   }

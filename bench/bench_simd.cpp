@@ -59,6 +59,7 @@ void PaperSolve(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const Problem pb = randomProblem(n);
   SolverOptions o;
+  o.threads = 1;  // one core (the default is every hardware thread)
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.tolerance = 1e-3;
   o.method = Method::HbvpPaper;
@@ -73,6 +74,7 @@ void RedBlackSweep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const Problem pb = randomProblem(n);
   SolverOptions o;
+  o.threads = 1;
   o.method = Method::GsRedBlack;
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.tolerance = 1e-300;  // never met: exactly max_iterations sweeps

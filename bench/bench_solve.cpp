@@ -38,6 +38,7 @@ const Problem& randomProblem(int n) {
 
 SolverOptions paperOptions(Mask mask) {
   SolverOptions o;
+  o.threads = 1;  // one core (the default is every hardware thread)
   o.method = Method::HbvpPaper;
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.paper.coarse_mask = mask;
@@ -49,6 +50,7 @@ void Sweep(benchmark::State& state, Method method) {
   const int n = static_cast<int>(state.range(0));
   const Problem& pb = randomProblem(n);
   SolverOptions o;
+  o.threads = 1;
   o.method = method;
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.tolerance = 1e-300;  // never met: run exactly max_iterations sweeps

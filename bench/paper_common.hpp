@@ -125,6 +125,7 @@ inline OccupancyMap halve(const OccupancyMap& fine) {
 /// eta until ||update||_inf <= 1e-3, hierarchy down to about 9 x 9.
 inline SolverOptions paperHbvpOptions(double budget_s) {
   SolverOptions o;
+  o.threads = 1;  // one core (the default is every hardware thread)
   o.method = Method::HbvpPaper;
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.tolerance = 1e-3;
@@ -139,6 +140,7 @@ inline SolverOptions paperHbvpOptions(double budget_s) {
 /// BVP-GS / BVP-SOR of the paper: same criterion and tolerance as paper HBVP, under a budget.
 inline SolverOptions stationaryOptions(Method m, double budget_s) {
   SolverOptions o;
+  o.threads = 1;
   o.method = m;
   o.criterion = StopCriterion::UpdateMaxNorm;
   o.tolerance = 1e-3;

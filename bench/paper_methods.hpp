@@ -130,11 +130,13 @@ inline CaseResult runCase(const std::string& suite, const std::string& map, int 
       timeSolve(m, pb, stationaryOptions(Method::Gs, budget), cfg.reps, nullptr);
     } else if (spec.id == "hbvp_default") {
       SolverOptions o;  // the library defaults (RelativeResidual 1e-6), plus the safety cap
+      o.threads = 1;    // on one core, as every method here
       o.time_limit_s = cfg.cap_s;
       timeSolve(m, pb, o, std::max(cfg.reps, cfg.default_reps), &out.default_field);
       out.default_converged = m.reason == "converged";
     } else if (spec.id == "loggs") {
       SolverOptions o;  // the robust solver's criterion, under the GS budget
+      o.threads = 1;
       o.method = Method::LogGs;
       o.time_limit_s = budget;
       timeSolve(m, pb, o, cfg.reps, nullptr);

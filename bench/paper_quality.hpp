@@ -155,6 +155,7 @@ inline std::vector<LevelPath> resolutionStudy(const std::filesystem::path& image
     const double f = static_cast<double>(1 << k);
     const Problem pb = makeProblem(maps[k], {});
     SolverOptions o;
+    o.threads = 1;  // one core (the default is every hardware thread)
     o.time_limit_s = cap_s;
     const auto t0 = Clock::now();
     const Solution s = solve(pb, o);
