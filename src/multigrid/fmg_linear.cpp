@@ -31,9 +31,9 @@ constexpr int kAttemptCoarseCycles = 20;
 
 class LinearFmg {
  public:
-  /// `attempt`: the default solver's first try (solveLinearAttempt): intermediate levels get
-  /// at most kAttemptCoarseCycles, and the finest level gives up where q underflows for good
-  /// (multigrid/attempt_monitor.hpp).
+  /// `attempt`: one of the default solver's q-space attempts (solveLinearAttempt): intermediate
+  /// levels get at most kAttemptCoarseCycles, and the finest level gives up where q underflows
+  /// for good (multigrid/attempt_monitor.hpp).
   /// `ws` (may be null): the levels are built in its buffers (Galerkin levels updated around
   /// the cells that changed since its last problem, where few did) and handed back by the
   /// destructor. `gauge` (Galerkin levels only, may be null): solve for u = q / g.
